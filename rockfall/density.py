@@ -1,0 +1,239 @@
+"""Density surfaces of stop points and the regions holding given shares of them.
+
+QGIS-free (numpy and scipy only). The paper (Matas et al. 2017, Figs. 9 and 14) draws
+"polygons containing specific percentages with respect to the total amount of simulated
+blocks" (50, 80, 96, 99 %). This module does the grid part of that work:
+
+1. :func:`grid_for_points` chooses a north-up grid around the points;
+2. :func:`density_surface` bins the points (counts or weights such as volumes) onto it and
+   smooths the histogram with a Gaussian kernel (``scipy.ndimage.gaussian_filter``);
+3. :func:`density_levels` finds, for every percentage p, the smallest set of cells of highest
+   smoothed density that holds p % of the total weight, and labels each cell with the index of
+   the smallest percentage whose region contains it.
+
+Choice documented here: the smoothed surface decides the *shape* (which cells come first), but
+the share a region holds is counted with the *binned point weights*, not with the smoothed
+surface. A region thus holds at least p % of the blocks themselves, as the paper's wording asks,
+and no weight smeared beyond the grid edge by the kernel can bias the share. The region of a
+percentage is the upper level set {density >= threshold}, so the regions are nested by
+construction (a larger share has a lower or equal threshold).
+
+Rows run from north (row 0) to south, as in GDAL rasters: cell (row, col) covers
+x in [x_min + col * cell, x_min + (col + 1) * cell) and y in (y_max - (row + 1) * cell,
+y_max - row * cell].
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Label of cells that belong to no region, in the level raster.
+OUTSIDE = -1
+
+#: Kernel radius in standard deviations used by scipy's gaussian_filter (its default, 4.0);
+#: the default grid margin covers it so that smoothing is not cut at the grid edge.
+KERNEL_TRUNCATE = 4.0
+
+
+@dataclass(frozen=True)
+class DensityGrid:
+    """A north-up grid of square cells: origin at the upper-left corner (m), size in cells."""
+
+    x_min: float
+    y_max: float
+    cell: float
+    cols: int
+    rows: int
+
+    @property
+    def geotransform(self):
+        """The GDAL-style geotransform tuple of the grid (north-up, square cells)."""
+        return (self.x_min, self.cell, 0.0, self.y_max, 0.0, -self.cell)
+
+    @property
+    def cell_area(self):
+        """Area of one cell (m2)."""
+        return self.cell * self.cell
+
+    def extent(self):
+        """(x_min, y_min, x_max, y_max) in CRS units (m)."""
+        return (self.x_min, self.y_max - self.rows * self.cell,
+                self.x_min + self.cols * self.cell, self.y_max)
+
+    def cell_index(self, x, y):
+        """(row, col) integer arrays of the cells holding the points; -1 outside the grid."""
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        col = np.floor((x - self.x_min) / self.cell).astype(np.int64)
+        row = np.floor((self.y_max - y) / self.cell).astype(np.int64)
+        outside = (col < 0) | (col >= self.cols) | (row < 0) | (row >= self.rows)
+        col[outside] = -1
+        row[outside] = -1
+        return row, col
+
+
+@dataclass(frozen=True)
+class DensityLevels:
+    """Result of :func:`density_levels`.
+
+    ``levels``: int32 raster, each cell the index (into ``percentages``) of the smallest
+    percentage whose region contains the cell, or ``OUTSIDE`` (-1).
+    ``percentages``: the requested percentages, sorted ascending.
+    ``thresholds``: density threshold of each region (cells with density >= threshold).
+    ``achieved``: percentage of the total weight each region actually holds (>= requested).
+    ``cell_counts``: number of cells of each region.
+    """
+
+    levels: np.ndarray
+    percentages: np.ndarray
+    thresholds: np.ndarray
+    achieved: np.ndarray
+    cell_counts: np.ndarray
+
+
+def _as_points(x, y, weights):
+    x = np.asarray(x, dtype=np.float64).ravel()
+    y = np.asarray(y, dtype=np.float64).ravel()
+    if x.shape != y.shape:
+        raise ValueError("x and y must have the same length ({} != {})".format(x.size, y.size))
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ValueError("point coordinates x, y must be finite numbers")
+    if weights is None:
+        w = np.ones_like(x)
+    else:
+        w = np.asarray(weights, dtype=np.float64).ravel()
+        if w.shape != x.shape:
+            raise ValueError("weights must have one value per point ({} != {})"
+                             .format(w.size, x.size))
+        if not np.all(np.isfinite(w)):
+            raise ValueError("weights must be finite numbers")
+        if np.any(w < 0):
+            raise ValueError("weights must not be negative (smallest {})".format(w.min()))
+    return x, y, w
+
+
+def grid_for_points(x, y, cell, margin):
+    """Choose a grid of square cells of size ``cell`` (m) around the points.
+
+    The grid reaches at least ``margin`` (m) beyond the outermost points on every side; its
+    corners are snapped to multiples of ``cell`` so that grids of different runs align.
+    Raises ValueError for no points, a non-positive cell or a negative margin.
+    """
+    x = np.asarray(x, dtype=np.float64).ravel()
+    y = np.asarray(y, dtype=np.float64).ravel()
+    if x.size == 0 or x.size != y.size:
+        raise ValueError("grid_for_points needs at least one point with x and y")
+    if not (np.isfinite(cell) and cell > 0):
+        raise ValueError("cell size must be positive (got {})".format(cell))
+    if not (np.isfinite(margin) and margin >= 0):
+        raise ValueError("margin must be zero or positive (got {})".format(margin))
+    # Columns count from the west edge and rows from the north edge (GDAL order); the +1
+    # keeps a point lying exactly on the east or south edge inside the last cell.
+    x_min = np.floor((x.min() - margin) / cell) * cell
+    y_max = np.ceil((y.max() + margin) / cell) * cell
+    cols = int(np.floor((x.max() + margin - x_min) / cell)) + 1
+    rows = int(np.floor((y_max - (y.min() - margin)) / cell)) + 1
+    return DensityGrid(float(x_min), float(y_max), float(cell), cols, rows)
+
+
+def default_margin(cell, bandwidth):
+    """Grid margin (m) that keeps the Gaussian kernel inside the grid: 4 sigma plus 2 cells."""
+    return KERNEL_TRUNCATE * max(float(bandwidth), 0.0) + 2.0 * float(cell)
+
+
+def histogram(x, y, weights, grid):
+    """Sum of the point weights in each cell of ``grid`` (float64 rows x cols).
+
+    Points outside the grid raise ValueError (the grid must be chosen around the points).
+    """
+    x, y, w = _as_points(x, y, weights)
+    row, col = grid.cell_index(x, y)
+    if np.any(row < 0):
+        raise ValueError("{} point(s) lie outside the density grid".format(int(np.sum(row < 0))))
+    flat = np.bincount(row * grid.cols + col, weights=w, minlength=grid.rows * grid.cols)
+    return flat.reshape(grid.rows, grid.cols)
+
+
+def density_surface(x, y, weights, grid, bandwidth):
+    """Smoothed point density on ``grid`` (weight per m2).
+
+    ``bandwidth`` is the standard deviation of the Gaussian kernel in metres (0: no smoothing);
+    it is converted to cells for ``scipy.ndimage.gaussian_filter``. Weight smoothed beyond the
+    grid edge is lost (mode "constant"), which :func:`default_margin` makes negligible.
+    """
+    from scipy.ndimage import gaussian_filter
+
+    hist = histogram(x, y, weights, grid)
+    if not (np.isfinite(bandwidth) and bandwidth >= 0):
+        raise ValueError("bandwidth must be zero or positive (got {})".format(bandwidth))
+    sigma_cells = float(bandwidth) / grid.cell
+    if sigma_cells > 0:
+        smoothed = gaussian_filter(hist, sigma=sigma_cells, mode="constant", cval=0.0,
+                                   truncate=KERNEL_TRUNCATE)
+    else:
+        smoothed = hist.copy()
+    return smoothed / grid.cell_area
+
+
+def check_percentages(percentages):
+    """Sorted, de-duplicated float array of percentages in (0, 100]; ValueError otherwise."""
+    p = np.asarray(percentages, dtype=np.float64).ravel()
+    if p.size == 0:
+        raise ValueError("give at least one percentage")
+    if not np.all(np.isfinite(p)) or np.any(p <= 0) or np.any(p > 100):
+        raise ValueError("percentages must lie in (0, 100] (got {})".format(p.tolist()))
+    return np.unique(p)
+
+
+def density_levels(density, counts, percentages):
+    """Regions of highest ``density`` holding the requested shares of ``counts``.
+
+    ``density``: smoothed surface (decides the order of the cells); ``counts``: binned point
+    weights on the same grid (decides the share). For every p in ``percentages`` the region is
+    the smallest upper level set {density >= t} whose cells hold at least p % of the total
+    weight. Ties at the threshold are all included, so the achieved share may exceed p.
+    Raises ValueError if the total weight is zero.
+    """
+    density = np.asarray(density, dtype=np.float64)
+    counts = np.asarray(counts, dtype=np.float64)
+    if density.shape != counts.shape or density.ndim != 2:
+        raise ValueError("density and counts must be 2-D arrays of the same shape")
+    p = check_percentages(percentages)
+    total = counts.sum()
+    if not total > 0:
+        raise ValueError("the points carry no weight (total weight is zero)")
+    flat_d = density.ravel()
+    flat_c = counts.ravel()
+    order = np.argsort(-flat_d, kind="stable")
+    cum = np.cumsum(flat_c[order])
+    # A relative guard so that p = 100 is reached despite summation rounding.
+    targets = p / 100.0 * total * (1.0 - 1e-12)
+    k = np.searchsorted(cum, targets, side="left")
+    k = np.minimum(k, flat_d.size - 1)
+    thresholds = flat_d[order][k]
+    levels = np.full(flat_d.size, OUTSIDE, dtype=np.int32)
+    achieved = np.empty(p.size)
+    cell_counts = np.empty(p.size, dtype=np.int64)
+    # Largest share first, so that smaller (inner) regions overwrite the label.
+    for i in range(p.size - 1, -1, -1):
+        inside = flat_d >= thresholds[i]
+        levels[inside] = i
+        achieved[i] = 100.0 * flat_c[inside].sum() / total
+        cell_counts[i] = int(inside.sum())
+    return DensityLevels(levels.reshape(density.shape), p, thresholds, achieved, cell_counts)
+
+
+def density_regions(x, y, weights, cell, bandwidth, percentages, margin=None):
+    """Convenience: grid, surface and levels for points in one call.
+
+    Returns (grid, density, DensityLevels). ``margin`` defaults to :func:`default_margin`.
+    """
+    x, y, w = _as_points(x, y, weights)
+    if x.size == 0:
+        raise ValueError("no points to compute a density from")
+    if margin is None:
+        margin = default_margin(cell, bandwidth)
+    grid = grid_for_points(x, y, cell, margin)
+    counts = histogram(x, y, w, grid)
+    density = density_surface(x, y, w, grid, bandwidth)
+    return grid, density, density_levels(density, counts, percentages)
