@@ -1,0 +1,77 @@
+"""Base class of every RockGIS Processing algorithm.
+
+It carries what all algorithms share: translation, instance creation, group handling, help
+string and help URL, the provider icon, and :meth:`RockGISAlgorithm.add_parameter`, which makes
+setting the help text of a parameter part of adding it.
+"""
+
+import os
+
+from qgis.core import QgsProcessingAlgorithm
+from qgis.PyQt.QtCore import QCoreApplication
+from qgis.PyQt.QtGui import QIcon
+
+from ..rockgis_plugin.compat import FLAG_ADVANCED
+
+#: Group id -> display name. Group ids are API (the toolbox and models refer to them).
+GROUPS = {
+    "simulation": "Simulation",
+    "analysis": "Analysis",
+    "calibration": "Calibration",
+}
+
+#: Where the documentation of each algorithm lives; the anchor is the algorithm id.
+HELP_BASE_URL = "https://github.com/rockgis/rockgis/blob/main/docs/algorithms.md"
+
+_ICON_PATH = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "resources", "icons",
+    "rockgis.svg")
+
+
+class RockGISAlgorithm(QgsProcessingAlgorithm):
+    """Common behaviour of the RockGIS algorithms; subclasses set the class attributes."""
+
+    ALG_ID = ""     # lowercase id without provider prefix, e.g. "simulaterockfall"
+    ALG_NAME = ""   # display name
+    GROUP = ""      # display group name
+    GROUP_ID = ""   # lowercase group id, a key of GROUPS
+    HELP = ""       # short help (HTML or plain text) shown in the dialog's help panel
+
+    def tr(self, text):
+        """Translate ``text`` in the RockGIS context."""
+        return QCoreApplication.translate("RockGIS", text)
+
+    def createInstance(self):
+        return type(self)()
+
+    def name(self):
+        return self.ALG_ID
+
+    def displayName(self):
+        return self.tr(self.ALG_NAME)
+
+    def group(self):
+        # The display name follows from the group id when a subclass sets only GROUP_ID.
+        return self.tr(self.GROUP or GROUPS.get(self.GROUP_ID, ""))
+
+    def groupId(self):
+        return self.GROUP_ID
+
+    def shortHelpString(self):
+        return self.tr(self.HELP)
+
+    def helpUrl(self):
+        return "{}#{}".format(HELP_BASE_URL, self.ALG_ID)
+
+    def icon(self):
+        return QIcon(_ICON_PATH)
+
+    def add_parameter(self, param, help_text, advanced=False):
+        """Set the help text (and the Advanced flag) of ``param``, then add it.
+
+        Returns the result of ``addParameter`` (False if a parameter of that name exists).
+        """
+        param.setHelp(self.tr(help_text))
+        if advanced:
+            param.setFlags(param.flags() | FLAG_ADVANCED)
+        return self.addParameter(param)

@@ -1,0 +1,1 @@
+"""The RockGIS Processing provider."""

@@ -1,0 +1,1 @@
+"""RockGIS model: rockfall simulation with fragmentation, QGIS-free (numpy, scipy, numba)."""

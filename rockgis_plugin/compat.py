@@ -1,0 +1,90 @@
+"""Compatibility helpers: optional Python dependencies and enum spellings across QGIS 3.22..4.x.
+
+numba and scipy are not part of QGIS. The plugin loads without them (nothing imports them at
+load time); an algorithm that needs them calls :func:`check_dependencies` first, so the user
+gets an install hint instead of a traceback.
+"""
+
+import importlib.util
+
+from qgis.core import QgsProcessingException
+
+#: module name -> (Debian/Ubuntu package, pip package)
+REQUIREMENTS = {
+    "numpy": ("python3-numpy", "numpy"),
+    "scipy": ("python3-scipy", "scipy"),
+    "numba": ("python3-numba", "numba"),
+}
+
+
+def missing_dependencies(modules=None):
+    """Return the names in ``modules`` (default: all of REQUIREMENTS) that cannot be imported.
+
+    Uses ``importlib.util.find_spec``, which locates a module without importing it, so the
+    check stays cheap (importing numba takes seconds).
+    """
+    names = list(REQUIREMENTS) if modules is None else list(modules)
+    missing = []
+    for name in names:
+        try:
+            found = importlib.util.find_spec(name) is not None
+        except (ImportError, ValueError):
+            found = False
+        if not found:
+            missing.append(name)
+    return missing
+
+
+def dependency_message(missing):
+    """A message telling the user how to install the Python packages ``missing``."""
+    apt = " ".join(REQUIREMENTS.get(name, ("python3-" + name, name))[0] for name in missing)
+    pip = " ".join(REQUIREMENTS.get(name, ("python3-" + name, name))[1] for name in missing)
+    return (
+        "RockGIS needs the Python package(s) {names}, which are not installed for the Python "
+        "that runs QGIS. On Debian/Ubuntu: sudo apt install {apt}. Elsewhere (Windows OSGeo4W "
+        "shell, macOS): python3 -m pip install {pip}. Then restart QGIS."
+    ).format(names=", ".join(missing), apt=apt, pip=pip)
+
+
+def check_dependencies(modules=None):
+    """Raise QgsProcessingException with an install hint if any of ``modules`` is missing."""
+    missing = missing_dependencies(modules)
+    if missing:
+        raise QgsProcessingException(dependency_message(missing))
+
+
+def _enum(*candidates):
+    """The first of the dotted names ``candidates`` (under qgis.core) that exists.
+
+    QGIS 3.36 moved many enums to ``Qgis.*``; Qt6 builds (QGIS 4) may drop the old unscoped
+    spellings. Trying the names in order keeps one code path for both.
+    """
+    from qgis import core
+
+    for dotted in candidates:
+        obj = core
+        try:
+            for part in dotted.split("."):
+                obj = getattr(obj, part)
+        except AttributeError:
+            continue
+        return obj
+    raise AttributeError("none of {} exists in qgis.core".format(", ".join(candidates)))
+
+
+FLAG_ADVANCED = _enum("QgsProcessingParameterDefinition.Flag.FlagAdvanced",
+                      "Qgis.ProcessingParameterFlag.Advanced")
+FLAG_OPTIONAL = _enum("QgsProcessingParameterDefinition.Flag.FlagOptional",
+                      "Qgis.ProcessingParameterFlag.Optional")
+NUMBER_DOUBLE = _enum("QgsProcessingParameterNumber.Type.Double",
+                      "Qgis.ProcessingNumberParameterType.Double")
+NUMBER_INTEGER = _enum("QgsProcessingParameterNumber.Type.Integer",
+                       "Qgis.ProcessingNumberParameterType.Integer")
+SOURCE_POINT = _enum("QgsProcessing.SourceType.TypeVectorPoint",
+                     "Qgis.ProcessingSourceType.VectorPoint")
+SOURCE_POLYGON = _enum("QgsProcessing.SourceType.TypeVectorPolygon",
+                       "Qgis.ProcessingSourceType.VectorPolygon")
+SOURCE_LINE = _enum("QgsProcessing.SourceType.TypeVectorLine",
+                    "Qgis.ProcessingSourceType.VectorLine")
+SOURCE_RASTER = _enum("QgsProcessing.SourceType.TypeRaster",
+                      "Qgis.ProcessingSourceType.Raster")
