@@ -1,0 +1,262 @@
+"""Write the QML styles of RockGIS's outputs with QGIS's own API, so they are valid by construction.
+
+Run with the QGIS Python (headless is fine)::
+
+    QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/styles/make_styles.py [--out DIR]
+
+Each style is built on a throw-away layer of the right geometry, fields and bands (memory
+vector layers, small GeoTIFFs in a temporary folder), then saved with ``saveNamedStyle``.
+
+Styles (file -> the output it is meant for):
+
+* ``stop_points.qml``: stop points of ``rockgis:simulaterockfall``; categorized on ``status``
+  (stopped, left_dem, limit), marker area proportional to ``volume_m3`` (size-assistant
+  transformer: 1 mm at 0 m3 to 6 mm at 25 m3 and above, i.e. scale_linear(sqrt(volume_m3), 0, 5,
+  1, 6)); the largest blocks are drawn first so small fragments stay visible.
+* ``passage_frequency.qml``: passage counts, green - yellow - red on a log-like ramp
+  (1, 10, 100, 1000, 10000 blocks), 0 transparent.
+* ``kinetic_energy.qml``: band 1 (``max``) in kJ, 1 - 100,000 kJ log-like ramp, 0 transparent.
+* ``passing_height.qml``: band 1 in m, 0.5 - 20 m, 0 transparent.
+* ``reach_probability.qml``: 0 - 1, 0 transparent.
+* ``density_polygons.qml``: categorized on ``percent`` (50, 80, 90, 96, 99), outlines with a
+  light fill, labelled "<percent> %" along the outline.
+* ``reference_line.qml``: the reference line (e.g. the forest road), a dashed red line on a white
+  casing.
+* ``cog.qml``: centre-of-gravity points, a red cross-in-circle marker.
+"""
+
+import argparse
+import os
+import tempfile
+
+import numpy as np
+from osgeo import gdal, osr
+from qgis.core import (
+    QgsApplication,
+    QgsCategorizedSymbolRenderer,
+    QgsColorRampShader,
+    QgsDataDefinedSizeLegend,
+    QgsFeatureRequest,
+    QgsFillSymbol,
+    QgsGradientColorRamp,
+    QgsLineSymbol,
+    QgsMarkerSymbol,
+    QgsPalLayerSettings,
+    QgsProperty,
+    QgsRasterLayer,
+    QgsRasterShader,
+    QgsRasterTransparency,
+    QgsRendererCategory,
+    QgsSimpleLineSymbolLayer,
+    QgsSingleBandPseudoColorRenderer,
+    QgsSingleSymbolRenderer,
+    QgsSizeScaleTransformer,
+    QgsTextBufferSettings,
+    QgsTextFormat,
+    QgsVectorLayer,
+    QgsVectorLayerSimpleLabeling,
+)
+from qgis.PyQt.QtGui import QColor
+
+gdal.UseExceptions()
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+#: status text -> fill colour of the stop points
+STATUS_COLOURS = (("stopped", "#8c510a", "stopped"),
+                  ("left_dem", "#7f7f7f", "left the DEM"),
+                  ("limit", "#7b3294", "safety limit reached"))
+#: percent -> outline colour of the density polygons (inner regions warm)
+DENSITY_COLOURS = ((50, "#b2182b"), (80, "#ef8a62"), (90, "#e6c229"), (96, "#67a9cf"),
+                   (99, "#2166ac"))
+GREEN_YELLOW_RED = ("#1a9641", "#a6d96a", "#ffffbf", "#fdae61", "#d7191c")
+
+
+def _save(layer, path):
+    message, ok = layer.saveNamedStyle(path)
+    if not ok:
+        raise RuntimeError("cannot save {}: {}".format(path, message))
+
+
+def _memory_layer(geometry, fields):
+    uri = "{}?crs=EPSG:25831&{}".format(
+        geometry, "&".join("field={}:{}".format(name, kind) for name, kind in fields))
+    layer = QgsVectorLayer(uri, "style", "memory")
+    if not layer.isValid():
+        raise RuntimeError("memory layer {} is invalid".format(uri))
+    return layer
+
+
+def _raster_layer(folder, name, bands):
+    path = os.path.join(folder, name + ".tif")
+    ds = gdal.GetDriverByName("GTiff").Create(path, 4, 4, bands, gdal.GDT_Float32)
+    ds.SetGeoTransform((375000.0, 1.0, 0.0, 4690000.0, 0.0, -1.0))
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25831)
+    ds.SetProjection(srs.ExportToWkt())
+    for b in range(1, bands + 1):
+        ds.GetRasterBand(b).WriteArray(np.arange(16, dtype=np.float32).reshape(4, 4))
+    ds = None
+    layer = QgsRasterLayer(path, name)
+    if not layer.isValid():
+        raise RuntimeError("raster {} is invalid".format(path))
+    return layer
+
+
+def _pseudocolor(layer, stops, colours, unit, transparent_zero=True):
+    """Interpolated pseudocolour on band 1 through ``stops`` (values) and ``colours``."""
+    ramp_fn = QgsColorRampShader(stops[0], stops[-1])
+    ramp_fn.setColorRampType(QgsColorRampShader.Interpolated)
+    ramp_fn.setSourceColorRamp(QgsGradientColorRamp(QColor(colours[0]), QColor(colours[-1])))
+    ramp_fn.setColorRampItemList([
+        QgsColorRampShader.ColorRampItem(value, QColor(colour), "{:g}{}".format(value, unit))
+        for value, colour in zip(stops, colours)])
+    # Values beyond the last stop keep its colour (no clip): the hottest cells must show.
+    ramp_fn.setClip(False)
+    shader = QgsRasterShader()
+    shader.setRasterShaderFunction(ramp_fn)
+    renderer = QgsSingleBandPseudoColorRenderer(layer.dataProvider(), 1, shader)
+    renderer.setClassificationMin(stops[0])
+    renderer.setClassificationMax(stops[-1])
+    if transparent_zero:
+        # A zero means "no block passed here": let the hillshade show through.
+        pixel = QgsRasterTransparency.TransparentSingleValuePixel()
+        pixel.min = 0.0
+        pixel.max = 0.0
+        pixel.percentTransparent = 100.0
+        transparency = QgsRasterTransparency()
+        transparency.setTransparentSingleValuePixelList([pixel])
+        renderer.setRasterTransparency(transparency)
+    renderer.setOpacity(0.85)
+    layer.setRenderer(renderer)
+
+
+def stop_points_style(path):
+    layer = _memory_layer("Point", [("block_id", "integer"), ("volume_m3", "double"),
+                                    ("status", "string")])
+    # Area proportional to volume (Flannery would exaggerate); clamped at 25 m3.
+    size = QgsProperty.fromField("volume_m3")
+    size.setTransformer(QgsSizeScaleTransformer(QgsSizeScaleTransformer.Area, 0.0, 25.0,
+                                                1.0, 6.0, 1.0, 0.5))
+    categories = []
+    for value, colour, label in STATUS_COLOURS:
+        fill = QColor(colour)
+        fill.setAlpha(190)
+        symbol = QgsMarkerSymbol.createSimple({
+            "name": "circle", "color": fill.name(QColor.HexArgb), "outline_color": "#ffffff",
+            "outline_width": "0.15", "size": "2"})
+        symbol.setColor(fill)
+        symbol.setDataDefinedSize(size)
+        categories.append(QgsRendererCategory(value, symbol, label))
+    renderer = QgsCategorizedSymbolRenderer("status", categories)
+    legend = QgsDataDefinedSizeLegend()
+    legend.setTitle("Volume (m3)")
+    legend.setLegendType(QgsDataDefinedSizeLegend.LegendSeparated)
+    legend.setClasses([QgsDataDefinedSizeLegend.SizeClass(v, "{:g} m3".format(v))
+                       for v in (0.1, 1.0, 5.0, 25.0)])
+    renderer.setDataDefinedSizeLegend(legend)
+    renderer.setOrderBy(QgsFeatureRequest.OrderBy(
+        [QgsFeatureRequest.OrderByClause("volume_m3", False)]))
+    renderer.setOrderByEnabled(True)
+    layer.setRenderer(renderer)
+    _save(layer, path)
+
+
+def density_polygons_style(path):
+    layer = _memory_layer("Polygon", [("percent", "double"), ("area_m2", "double")])
+    categories = []
+    for percent, colour in DENSITY_COLOURS:
+        fill = QColor(colour)
+        fill.setAlpha(28)
+        symbol = QgsFillSymbol.createSimple({
+            "color": fill.name(QColor.HexArgb), "outline_color": colour, "outline_width": "0.6",
+            "style": "solid"})
+        symbol.setColor(fill)
+        categories.append(QgsRendererCategory(percent, symbol, "{} %".format(percent)))
+    layer.setRenderer(QgsCategorizedSymbolRenderer("percent", categories))
+
+    settings = QgsPalLayerSettings()
+    settings.fieldName = "format_number(\"percent\", 0) || ' %'"
+    settings.isExpression = True
+    settings.placement = QgsPalLayerSettings.Line
+    text = QgsTextFormat()
+    text.setSize(8.0)
+    text.setColor(QColor("#303030"))
+    buffer = QgsTextBufferSettings()
+    buffer.setEnabled(True)
+    buffer.setSize(0.8)
+    buffer.setColor(QColor("#ffffff"))
+    text.setBuffer(buffer)
+    settings.setFormat(text)
+    layer.setLabeling(QgsVectorLayerSimpleLabeling(settings))
+    layer.setLabelsEnabled(True)
+    _save(layer, path)
+
+
+def reference_line_style(path):
+    layer = _memory_layer("LineString", [("name", "string")])
+    casing = QgsSimpleLineSymbolLayer(QColor("#ffffff"), 1.4)
+    line = QgsSimpleLineSymbolLayer(QColor("#c00000"), 0.7)
+    line.setUseCustomDashPattern(True)
+    line.setCustomDashVector([4.0, 2.0])
+    symbol = QgsLineSymbol([casing, line])
+    layer.setRenderer(QgsSingleSymbolRenderer(symbol))
+    _save(layer, path)
+
+
+def cog_style(path):
+    layer = _memory_layer("Point", [("name", "string")])
+    symbol = QgsMarkerSymbol.createSimple({
+        "name": "cross_fill", "color": "#e31a1c", "outline_color": "#ffffff",
+        "outline_width": "0.4", "size": "5"})
+    layer.setRenderer(QgsSingleSymbolRenderer(symbol))
+    _save(layer, path)
+
+
+def write_styles(out_dir):
+    """Write every QML into ``out_dir``; return the list of paths."""
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+
+    def target(name):
+        paths.append(os.path.join(out_dir, name))
+        return paths[-1]
+
+    stop_points_style(target("stop_points.qml"))
+    density_polygons_style(target("density_polygons.qml"))
+    reference_line_style(target("reference_line.qml"))
+    cog_style(target("cog.qml"))
+    with tempfile.TemporaryDirectory() as tmp:
+        layer = _raster_layer(tmp, "passage", 1)
+        _pseudocolor(layer, [1, 10, 100, 1000, 10000], GREEN_YELLOW_RED, "")
+        _save(layer, target("passage_frequency.qml"))
+        layer = _raster_layer(tmp, "energy", 3)
+        _pseudocolor(layer, [1, 10, 100, 1000, 8000, 100000],
+                     ("#ffffb2", "#fed976", "#feb24c", "#fd8d3c", "#e31a1c", "#800026"), " kJ")
+        _save(layer, target("kinetic_energy.qml"))
+        layer = _raster_layer(tmp, "height", 3)
+        _pseudocolor(layer, [0.5, 2, 5, 10, 20],
+                     ("#edf8fb", "#b3cde3", "#8c96c6", "#8856a7", "#810f7c"), " m")
+        _save(layer, target("passing_height.qml"))
+        layer = _raster_layer(tmp, "reach", 1)
+        _pseudocolor(layer, [0.001, 0.25, 0.5, 0.75, 1.0], GREEN_YELLOW_RED, "")
+        _save(layer, target("reach_probability.qml"))
+        del layer
+    return paths
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=HERE, help="output folder (default: beside this file)")
+    args = parser.parse_args()
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    app = QgsApplication([], False)
+    app.initQgis()
+    try:
+        write_styles(args.out)
+    finally:
+        app.exitQgis()
+
+
+if __name__ == "__main__":
+    main()
