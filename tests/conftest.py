@@ -1,0 +1,200 @@
+"""Test set-up: the plugin as package ``rockgis``, one headless QGIS per session, Processing.
+
+Run with ``/usr/bin/python3 -m pytest --import-mode=importlib`` (``make test`` does): that
+interpreter has the QGIS bindings.
+
+Fixtures:
+    qgis_app         (session, autouse) the QgsApplication, offscreen, temporary profile
+    registry         (session) QgsApplication.processingRegistry(), Processing initialised
+                     and the RockGIS provider registered (through the plugin's initProcessing)
+    provider         (session) the registered RockGISProvider
+    processing_context  a fresh QgsProcessingContext (with QgsProject.instance())
+    feedback         a RecordingFeedback: QgsProcessingFeedback that keeps its messages
+    run_alg          run_alg(alg_id, params, context=None, feedback=None) -> results dict;
+                     checkParameterValues first, exceptions propagate
+    qgis_process     (session) a tests/qgis_process_harness.QgisProcess with the repository
+                     linked as plugin ``rockgis`` and the plugin enabled
+    repo_root        (session) pathlib.Path of the repository root
+"""
+
+import importlib.util
+import os
+import pathlib
+import sys
+
+# numba before QGIS: the order a test run can rely on (see ARCHITECTURE.md, qgis/QGIS#63594);
+# one test checks the other order in a subprocess.
+import numba
+import numpy
+import pytest
+import scipy
+from osgeo import gdal
+from qgis.core import (
+    Qgis,
+    QgsApplication,
+    QgsProcessingContext,
+    QgsProcessingException,
+    QgsProcessingFeedback,
+    QgsProject,
+)
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent
+TESTS_DIR = REPO_ROOT / "tests"
+PACKAGE_NAME = "rockgis"
+
+
+def _register_package():
+    """Make the repository root importable as package ``rockgis``, whatever its folder name.
+
+    The plugin uses relative imports only; QGIS imports it under its folder name. Here the
+    folder may be called anything (CI clones into any folder), so the root ``__init__.py`` is
+    loaded under the fixed name before any test imports it.
+    """
+    if PACKAGE_NAME in sys.modules:
+        return sys.modules[PACKAGE_NAME]
+    spec = importlib.util.spec_from_file_location(
+        PACKAGE_NAME, REPO_ROOT / "__init__.py",
+        submodule_search_locations=[str(REPO_ROOT)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[PACKAGE_NAME] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+_register_package()
+
+# The harness module sits next to this file; load it by path (tests/ is not a package).
+_harness_spec = importlib.util.spec_from_file_location(
+    "qgis_process_harness", TESTS_DIR / "qgis_process_harness.py")
+qgis_process_harness = importlib.util.module_from_spec(_harness_spec)
+sys.modules["qgis_process_harness"] = qgis_process_harness
+_harness_spec.loader.exec_module(qgis_process_harness)
+
+
+def pytest_report_header(config):
+    return [
+        "RockGIS test environment: QGIS {} | GDAL {} | numpy {} | numba {} | scipy {} | "
+        "Python {}".format(Qgis.QGIS_VERSION, gdal.__version__, numpy.__version__,
+                           numba.__version__, scipy.__version__, sys.version.split()[0]),
+        "repository root: {}".format(REPO_ROOT),
+    ]
+
+
+class RecordingFeedback(QgsProcessingFeedback):
+    """A QgsProcessingFeedback that keeps what the algorithm reports, for assertions."""
+
+    def __init__(self):
+        super().__init__()
+        self.infos = []
+        self.warnings = []
+        self.errors = []
+        self.progress_values = []
+        self.progressChanged.connect(self.progress_values.append)
+
+    def pushInfo(self, info):
+        self.infos.append(info)
+        super().pushInfo(info)
+
+    def pushWarning(self, warning):
+        self.warnings.append(warning)
+        super().pushWarning(warning)
+
+    def reportError(self, error, fatalError=False):
+        self.errors.append(error)
+        super().reportError(error, fatalError)
+
+    def text(self):
+        """Everything pushed as info, warning or error, one message a line."""
+        return "\n".join(self.infos + self.warnings + self.errors)
+
+
+@pytest.fixture(scope="session")
+def repo_root():
+    return REPO_ROOT
+
+
+@pytest.fixture(scope="session", autouse=True)
+def qgis_app(tmp_path_factory):
+    """The one QgsApplication of the session: offscreen, with a throw-away profile."""
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    profile = tmp_path_factory.mktemp("qgis_profile")
+    os.environ["QGIS_CUSTOM_CONFIG_PATH"] = str(profile)
+    app = QgsApplication([b"rockgis-tests"], False, str(profile))
+    QgsApplication.setPrefixPath("/usr", True)
+    app.initQgis()
+    # QGIS desktop puts its bundled Python plugins (``processing``) on the path at start-up;
+    # the bare QgsApplication of a test does not, so do what QGIS does.
+    plugins_dir = os.path.join(QgsApplication.pkgDataPath(), "python", "plugins")
+    if plugins_dir not in sys.path:
+        sys.path.append(plugins_dir)
+    yield app
+    app.exitQgis()
+
+
+@pytest.fixture(scope="session")
+def registry(qgis_app):
+    """The Processing registry with Processing initialised and the RockGIS provider added."""
+    from processing.core.Processing import Processing
+
+    Processing.initialize()
+    plugin = sys.modules[PACKAGE_NAME].classFactory(None)
+    plugin.initProcessing()
+    reg = QgsApplication.processingRegistry()
+    assert reg.providerById("rockgis") is not None
+    yield reg
+    plugin.unload()
+
+
+@pytest.fixture(scope="session")
+def provider(registry):
+    return registry.providerById("rockgis")
+
+
+@pytest.fixture
+def processing_context(qgis_app):
+    context = QgsProcessingContext()
+    context.setProject(QgsProject.instance())
+    return context
+
+
+@pytest.fixture
+def feedback():
+    return RecordingFeedback()
+
+
+@pytest.fixture
+def run_alg(registry, processing_context, feedback):
+    """run_alg(alg_id, params, context=None, feedback=None) -> the algorithm's results dict.
+
+    ``alg_id`` with or without the ``rockgis:`` prefix. The parameters are checked with
+    checkParameterValues first (a failure raises QgsProcessingException with its message);
+    exceptions of the algorithm propagate, as they do to a user.
+    """
+
+    default_feedback = feedback
+
+    def run(alg_id, params, context=None, feedback=None):
+        full_id = alg_id if ":" in alg_id else "rockgis:" + alg_id
+        alg = registry.createAlgorithmById(full_id)
+        if alg is None:
+            raise LookupError("no algorithm {}".format(full_id))
+        ctx = context if context is not None else processing_context
+        fb = feedback if feedback is not None else default_feedback
+        ok, message = alg.checkParameterValues(params, ctx)
+        if not ok:
+            raise QgsProcessingException(message)
+        results, ok = alg.run(params, ctx, fb, catchExceptions=False)
+        if not ok:
+            raise QgsProcessingException("{} failed: {}".format(full_id, fb.text()))
+        return results
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def qgis_process(tmp_path_factory):
+    """qgis_process.bin with the repository as plugin ``rockgis``, enabled, own profile."""
+    harness = qgis_process_harness.QgisProcess(
+        tmp_path_factory.mktemp("qgis_process"), plugin_source=REPO_ROOT)
+    harness.enable()
+    return harness
