@@ -1,0 +1,52 @@
+# RockGIS developer commands. `make test` installs what it needs (Debian/Ubuntu, as root) and
+# runs the whole test suite in a headless QGIS.
+
+PYTHON := /usr/bin/python3
+VERSION := $(shell sed -n 's/^version=//p' metadata.txt)
+DIST ?= dist
+
+# Debian packages the plugin and its tests need (Debian 12: QGIS 3.22, numba 0.56).
+APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba python3-scipy \
+	python3-pytest python3-matplotlib python3-hypothesis python3-distributed xvfb flake8 \
+	git make
+
+# The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.
+PYTEST := QT_QPA_PLATFORM=offscreen $(PYTHON) -m pytest --import-mode=importlib
+
+.PHONY: deps test lint package
+
+deps:
+	@missing=""; \
+	for p in $(APT_PACKAGES); do \
+		dpkg-query -W -f='$${Status}' "$$p" 2>/dev/null | grep -q "install ok installed" \
+			|| missing="$$missing $$p"; \
+	done; \
+	if [ -z "$$missing" ]; then echo "deps: all required packages are installed."; exit 0; fi; \
+	if ! command -v apt-get >/dev/null 2>&1; then \
+		echo "deps: cannot install (no apt-get). Install QGIS >= 3.22 with its Python bindings,"; \
+		echo "      then for the Python that runs QGIS: numpy scipy numba pytest matplotlib"; \
+		echo "      hypothesis distributed flake8 (pip names). Missing Debian packages:$$missing"; \
+		exit 1; \
+	fi; \
+	if [ "$$(id -u)" != 0 ]; then \
+		echo "deps: missing packages:$$missing"; \
+		echo "      run as root:  sudo apt-get update && sudo apt-get install -y$$missing"; \
+		echo "      (or run 'sudo make deps')"; \
+		exit 1; \
+	fi; \
+	echo "deps: installing:$$missing"; \
+	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing
+
+test: deps
+	$(PYTEST) tests
+
+lint:
+	flake8 --max-line-length=100 .
+
+# The installable plugin: only committed files (git archive), under a folder rockgis/,
+# without what .gitattributes marks export-ignore (tests, Makefile, CI, docs sources).
+package:
+	@test -n "$(VERSION)" || { echo "package: no version= in metadata.txt"; exit 1; }
+	mkdir -p $(DIST)
+	git archive --format=zip --prefix=rockgis/ -o $(DIST)/rockgis-$(VERSION).zip HEAD
+	@echo "package: $(DIST)/rockgis-$(VERSION).zip"
