@@ -4,5 +4,12 @@ To add an algorithm: one import line and one entry in ``ALGORITHMS`` (the classe
 provider instantiates each).
 """
 
+from .density_polygons import DensityPolygonsAlgorithm
+from .deposit_statistics import DepositStatisticsAlgorithm
+from .fit_power_law import FitPowerLawAlgorithm
+
 ALGORITHMS = [
+    DensityPolygonsAlgorithm,
+    DepositStatisticsAlgorithm,
+    FitPowerLawAlgorithm,
 ]

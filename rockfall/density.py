@@ -30,6 +30,10 @@ import numpy as np
 #: Label of cells that belong to no region, in the level raster.
 OUTSIDE = -1
 
+#: Largest density grid accepted (cells); a larger one means the cell size is too small for
+#: the extent of the points (memory: a few arrays of this many float64 values).
+MAX_GRID_CELLS = 25_000_000
+
 #: Kernel radius in standard deviations used by scipy's gaussian_filter (its default, 4.0);
 #: the default grid margin covers it so that smoothing is not cut at the grid edge.
 KERNEL_TRUNCATE = 4.0
@@ -133,6 +137,9 @@ def grid_for_points(x, y, cell, margin):
     y_max = np.ceil((y.max() + margin) / cell) * cell
     cols = int(np.floor((x.max() + margin - x_min) / cell)) + 1
     rows = int(np.floor((y_max - (y.min() - margin)) / cell)) + 1
+    if cols * rows > MAX_GRID_CELLS:
+        raise ValueError("a density grid of {} x {} cells of {} m is too large (limit {} cells): "
+                         "choose a larger cell size".format(rows, cols, cell, MAX_GRID_CELLS))
     return DensityGrid(float(x_min), float(y_max), float(cell), cols, rows)
 
 

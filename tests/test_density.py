@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rockfall import density as dn
+from rockgis.rockfall import density as dn
 
 
 def clusters(seed=0):
@@ -108,3 +108,8 @@ def test_bad_weights_raise():
         dn.density_regions([0.0, 1.0], [0.0, 1.0], [1.0, -1.0], 1.0, 1.0, [50])
     with pytest.raises(ValueError):
         dn.density_regions([0.0, 1.0], [0.0, 1.0], [0.0, 0.0], 1.0, 1.0, [50])
+
+
+def test_too_fine_a_grid_is_refused():
+    with pytest.raises(ValueError, match="larger cell size"):
+        dn.grid_for_points([0.0, 1e5], [0.0, 1e5], 1.0, 0.0)

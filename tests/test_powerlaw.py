@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rockfall.powerlaw import cumulative_frequency, fit_power_law
+from rockgis.rockfall.powerlaw import cumulative_frequency, fit_power_law
 
 
 def eq6_samples(c, b, n, seed):

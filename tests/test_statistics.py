@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rockfall import statistics as st
+from rockgis.rockfall import statistics as st
 
 
 def ring(n, radius, cx=0.0, cy=0.0):

@@ -1,0 +1,163 @@
+"""Reading vector inputs of the analysis algorithms into numpy arrays, with clear errors.
+
+Every error names the parameter (layer) and the field at fault, in words a geologist reads:
+a missing field, a value that is not a number, an empty layer, a geographic CRS where
+distances in metres are needed.
+"""
+
+import numpy as np
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsFeatureRequest,
+    QgsGeometry,
+    QgsProcessingException,
+    QgsWkbTypes,
+)
+
+
+def require_projected(crs, layer_name):
+    """Raise unless ``crs`` is a valid projected CRS (distances, areas need metres)."""
+    if not crs.isValid():
+        raise QgsProcessingException(
+            "{} has no coordinate reference system. Distances and areas are computed in "
+            "metres: assign a projected CRS (for example a UTM zone) to the layer."
+            .format(layer_name))
+    if crs.isGeographic():
+        raise QgsProcessingException(
+            "{} is in a geographic CRS ({}), in degrees. Distances and areas are computed in "
+            "metres: reproject the layer to a projected CRS (for example a UTM zone) first."
+            .format(layer_name, crs.authid() or crs.description()))
+
+
+def field_index(source, field, layer_name, parameter_name):
+    """Index of ``field`` in ``source``; QgsProcessingException listing the fields if absent."""
+    idx = source.fields().lookupField(field)
+    if idx < 0:
+        raise QgsProcessingException(
+            "{} has no field '{}' (set {}). Its fields are: {}.".format(
+                layer_name, field, parameter_name,
+                ", ".join(source.fields().names()) or "none"))
+    return idx
+
+
+def _request(crs, context):
+    request = QgsFeatureRequest()
+    if crs is not None:
+        request.setDestinationCrs(crs, context.transformContext())
+    return request
+
+
+def _number(value, layer_name, field, fid):
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise QgsProcessingException(
+            "{}: field '{}' of feature {} is not a number ({!r}); fill in or remove that "
+            "feature.".format(layer_name, field, fid, value)) from None
+    if not np.isfinite(number):
+        raise QgsProcessingException(
+            "{}: field '{}' of feature {} is not a finite number ({})."
+            .format(layer_name, field, fid, number))
+    return number
+
+
+def read_points(source, context, layer_name, numeric=(), text=(), crs=None, feedback=None):
+    """Points of ``source`` as arrays, in ``crs`` (default: the layer's own).
+
+    ``numeric``: (field name, parameter name) pairs read as float64 arrays (every value must
+    be a number); ``text``: (field name, parameter name) pairs read as lists of str.
+    Multipoint features give one point per part, sharing the attributes. Features without
+    geometry are skipped with a warning. Returns (x, y, {field: values}).
+    Raises QgsProcessingException for missing fields, non-numbers and an empty layer.
+    """
+    numeric_idx = [(f, field_index(source, f, layer_name, p)) for f, p in numeric]
+    text_idx = [(f, field_index(source, f, layer_name, p)) for f, p in text]
+    xs, ys = [], []
+    values = {f: [] for f, _ in numeric_idx + text_idx}
+    skipped = 0
+    for feature in source.getFeatures(_request(crs, context)):
+        geom = feature.geometry()
+        if geom is None or geom.isNull() or geom.isEmpty():
+            skipped += 1
+            continue
+        if QgsWkbTypes.isMultiType(geom.wkbType()):
+            points = geom.asMultiPoint()
+        else:
+            points = [geom.asPoint()]
+        nums = [_number(feature[i], layer_name, f, feature.id()) for f, i in numeric_idx]
+        texts = [str(feature[i]) for _f, i in text_idx]
+        for point in points:
+            xs.append(point.x())
+            ys.append(point.y())
+            for (f, _i), v in zip(numeric_idx, nums):
+                values[f].append(v)
+            for (f, _i), v in zip(text_idx, texts):
+                values[f].append(v)
+    if skipped and feedback is not None:
+        feedback.pushWarning("{}: {} feature(s) without geometry were skipped."
+                             .format(layer_name, skipped))
+    if not xs:
+        raise QgsProcessingException("{} holds no points.".format(layer_name))
+    out = {f: np.asarray(v, dtype=np.float64) for f, v in values.items()
+           if f in dict(numeric_idx)}
+    out.update({f: v for f, v in values.items() if f in dict(text_idx)})
+    return np.asarray(xs, dtype=np.float64), np.asarray(ys, dtype=np.float64), out
+
+
+def read_values(source, context, layer_name, field, parameter_name, group_field=None,
+                group_parameter=None):
+    """Numbers of ``field`` of every feature of ``source`` (a layer or a table), and the
+    group label (str) of each when ``group_field`` is given. Returns (values, groups|None)."""
+    idx = field_index(source, field, layer_name, parameter_name)
+    gidx = (field_index(source, group_field, layer_name, group_parameter)
+            if group_field else None)
+    request = QgsFeatureRequest().setFlags(QgsFeatureRequest.NoGeometry)
+    values, groups = [], []
+    for feature in source.getFeatures(request):
+        values.append(_number(feature[idx], layer_name, field, feature.id()))
+        if gidx is not None:
+            groups.append(str(feature[gidx]))
+    if not values:
+        raise QgsProcessingException("{} holds no features.".format(layer_name))
+    return np.asarray(values, dtype=np.float64), (groups if gidx is not None else None)
+
+
+def release_centroid(source, context, layer_name, crs):
+    """(x, y) of the centroid of all release geometries (points or polygons) in ``crs``."""
+    parts = [f.geometry() for f in source.getFeatures(_request(crs, context))
+             if f.hasGeometry() and not f.geometry().isEmpty()]
+    if not parts:
+        raise QgsProcessingException("{} holds no geometries.".format(layer_name))
+    if QgsWkbTypes.geometryType(parts[0].wkbType()) == QgsWkbTypes.PolygonGeometry:
+        union = QgsGeometry.unaryUnion(parts)
+    else:
+        union = QgsGeometry.collectGeometry(parts)
+    centre = union.centroid()
+    if centre.isNull() or centre.isEmpty():
+        raise QgsProcessingException("{}: its centroid cannot be computed (invalid "
+                                     "geometries?).".format(layer_name))
+    point = centre.asPoint()
+    return point.x(), point.y()
+
+
+def line_parts(source, context, layer_name, crs):
+    """Vertex arrays (K, 2) of every part of every line of ``source``, in ``crs``."""
+    parts = []
+    for feature in source.getFeatures(_request(crs, context)):
+        geom = feature.geometry()
+        if geom is None or geom.isNull() or geom.isEmpty():
+            continue
+        lines = (geom.asMultiPolyline() if QgsWkbTypes.isMultiType(geom.wkbType())
+                 else [geom.asPolyline()])
+        for line in lines:
+            if len(line) >= 2:
+                parts.append(np.array([[p.x(), p.y()] for p in line], dtype=np.float64))
+    if not parts:
+        raise QgsProcessingException("{} holds no line with two vertices or more."
+                                     .format(layer_name))
+    return parts
+
+
+def no_crs():
+    """The invalid CRS that table sinks (no geometry) take."""
+    return QgsCoordinateReferenceSystem()
