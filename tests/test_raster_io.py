@@ -88,8 +88,26 @@ def test_read_raster_errors_name_the_input(tmp_path, dem_path):
                        (0.0, 10.0, 1.0, 100.0, 1.0, -10.0))
     with pytest.raises(QgsProcessingException, match="rotated"):
         read_raster(rotated)
-    # GDAL's own setting is left as it was (errors as exceptions only inside raster_io).
-    assert gdal.GetUseExceptions() == 0
+
+
+@pytest.mark.parametrize("exceptions_on", [False, True])
+def test_gdal_exception_setting_is_restored(tmp_path, exceptions_on):
+    """raster_io turns GDAL errors into exceptions only while it works; the process-wide
+    setting others rely on is left as it was, on or off, even after an error."""
+    was_on = gdal.GetUseExceptions()
+    try:
+        if exceptions_on:
+            gdal.UseExceptions()
+        else:
+            gdal.DontUseExceptions()
+        with pytest.raises(QgsProcessingException):
+            read_raster(tmp_path / "missing.tif")
+        assert bool(gdal.GetUseExceptions()) == exceptions_on
+    finally:
+        if was_on:
+            gdal.UseExceptions()
+        else:
+            gdal.DontUseExceptions()
 
 
 def test_round_trip_with_band_names(tmp_path, dem_path):
