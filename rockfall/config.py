@@ -1,0 +1,79 @@
+"""Numerical tolerances, limits and model defaults, in one place and used by name.
+
+Every value here is a documented choice where the paper (Matas et al. 2017) is silent; the
+ones a user may want to change are exposed as fields of :class:`rockfall.Params`.
+"""
+
+#: Gravitational acceleration (m/s2).
+GRAVITY = 9.81
+
+# --- Contact finding along the flight parabola -----------------------------------------
+#: A flight step moves the block at most this fraction of the smaller cell side (3D path
+#: length), so no terrain feature of the bilinear surface is stepped over.
+FLIGHT_STEP_FRACTION = 0.5
+#: The contact is refined until the block is at most this far above the surface (m).
+CONTACT_TOLERANCE_M = 1e-4
+#: Upper bound on root-refinement iterations (Illinois regula falsi with bisection guard).
+MAX_REFINE_ITERATIONS = 60
+
+# --- Contact (rolling / sliding) phase ---------------------------------------------------
+#: A contact step moves the block at most this fraction of the smaller cell side.
+CONTACT_STEP_FRACTION = 0.25
+#: After a rebound, a normal speed below this (m/s) means the block no longer flies: it
+#: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
+ROLL_NORMAL_SPEED = 1.0
+#: While in contact, a speed component into the new surface larger than this (m/s) is an
+#: impact (rebound, breakage check), not a smooth change of direction.
+CONTACT_IMPACT_SPEED = 1.0
+
+# --- Safety limits (status `limit`) --------------------------------------------------------
+MAX_IMPACTS = 5000
+MAX_TIME_S = 1200.0
+MAX_PATH_M = 50000.0
+MAX_CONTACT_STEPS = 2_000_000
+
+# --- Restitution: size effect and perturbation ----------------------------------------------
+#: Reference volume (m3) at which the size law equals the table value.
+REFERENCE_VOLUME_M3 = 1.0
+#: Relative change of rn and rt from the reference volume to a very large (or very small)
+#: block: r(V) = r0 * (1 + s * tanh(log10(V / Vref) / DECADES)).
+SIZE_EFFECT = 0.1
+#: Number of decades of volume over which the size effect develops (tanh scale).
+SIZE_EFFECT_DECADES = 2.0
+#: The size law never raises a coefficient above this (unless the table value itself is).
+RESTITUTION_CEILING = 0.98
+
+# --- Fragmentation ----------------------------------------------------------------------------
+#: Default breakage energy loss coefficient C_b (Eq. 2). The paper gives no value; 0.1 is a
+#: tenth of the impact energy, in the range Giacomini et al. (2009) report as roughly constant.
+BREAKAGE_ENERGY_LOSS = 0.1
+#: Default largest number of final pieces one released block may break into.
+MAX_FRAGMENTS_PER_BLOCK = 10_000
+#: Run-wide budget of final pieces: MAX_FRAGMENTS is lowered (with a warning) where
+#: released blocks x MAX_FRAGMENTS would exceed it, so memory stays bounded.
+MAX_PIECES_TOTAL = 20_000_000
+
+# --- Raster summaries ----------------------------------------------------------------------
+#: Fixed-point quanta for exact (order-independent) sums of energy (kJ) and height (m).
+ENERGY_QUANTUM_KJ = 1e-6
+HEIGHT_QUANTUM_M = 1e-6
+#: Logarithmic histogram bins for the per-cell percentiles: values below the first edge go
+#: into bin 0, the rest into bins of constant ratio. Resolution: 10**(1/BINS_PER_DECADE).
+HIST_BINS_PER_DECADE = 8
+ENERGY_HIST_MIN_KJ = 1e-3
+HEIGHT_HIST_MIN_M = 1e-2
+ENERGY_HIST_DECADES = 10
+HEIGHT_HIST_DECADES = 5
+#: The high percentile reported with max and mean.
+HIGH_PERCENTILE = 95.0
+
+# --- Work organisation ------------------------------------------------------------------------
+#: Released blocks per chunk between progress reports and raster merges.
+DEFAULT_CHUNK_SIZE = 256
+#: First-attempt capacity per released block (pieces, raster cell records, path vertices);
+#: blocks that need more are re-run with exactly what they need.
+PIECES_PER_BLOCK_FIRST = 64
+CELLS_PER_BLOCK_FIRST = 8192
+VERTICES_PER_BLOCK_FIRST = 4096
+#: Trajectory lines are only recorded for runs up to this many released blocks.
+MAX_TRAJECTORY_BLOCKS = 1000

@@ -1,0 +1,780 @@
+"""Propagation of released blocks and their fragments (lumped mass), one released block per
+parallel iteration.
+
+One released block is one task: its pieces (the block, then every fragment it breaks into)
+live on a small stack and are propagated one after the other, depth first, so the work of a
+block never leaves its thread. Outputs go into the block's own slices of flat buffers
+(final pieces, raster cell records, path vertices). A block that needs more room than its
+slice still finishes its simulation and reports how much it needed; the caller re-runs it
+with exactly that room (the simulation is deterministic, so the re-run is identical).
+
+Physics (Matas et al. 2017; MODEL.md sections 2 and 3):
+- flight: the exact parabola under gravity (no drag); contacts found by stepping along it and
+  refining the first sign change of h(t) = z(t) - z_dem(x(t), y(t)) (Illinois regula falsi);
+- rebound, Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t- in the frame of the bilinear patch's normal;
+- fragmentation after the rebound: Eq. 4 (criterion), Eq. 2 (energy loss C_b E_k^bi),
+  Eqs. 6-7 (volumes), Eq. 8 (same speed for all fragments), directions in a cone;
+- contact phase (beyond the paper): Coulomb sliding/rolling friction along the surface with
+  energy-consistent speed, take-off where the ground drops away faster than a free fall.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .rng import (BREAK_CRITERION, CONE_AZIMUTH, CONE_POLAR, FRAGMENT_VOLUME, REBOUND_N,
+                  REBOUND_T, piece_key, uniform, uniform_open0)
+from .terrain import cell_index, surface
+
+# indices into the float64 parameter vector `prm` (see rockfall/simulate.py::_param_vector)
+P_G = 0
+P_DENSITY = 1
+P_VARIATION = 2
+P_SIZE_EFFECT = 3
+P_VSTOP = 4
+P_ROLLING = 5
+P_FRAGMENTATION = 6
+P_ETHRESHOLD_J = 7
+P_PBR = 8
+P_CB = 9
+P_C = 10
+P_B = 11
+P_HALF_CONE = 12
+P_MAX_PIECES = 13
+P_MAX_IMPACTS = 14
+P_MAX_TIME = 15
+P_MAX_PATH = 16
+P_FLIGHT_STEP = 17
+P_CONTACT_STEP = 18
+P_TOL = 19
+P_ROLL_VN = 20
+P_CONTACT_IMPACT_VN = 21
+P_REF_VOLUME = 22
+P_SIZE_DECADES = 23
+P_CEILING = 24
+P_MAX_ITER = 25
+P_MAX_CONTACT_STEPS = 26
+P_RECORD_VERTICES = 27
+P_VERTEX_SPACING = 28
+N_PARAMS = 29
+
+# stop reasons (rockfall.STATUS_NAMES)
+STOPPED = 0
+LEFT_DEM = 1
+LIMIT = 2
+
+# pending-piece stack columns
+S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_VOL, S_TIME, S_PATH, S_IMPACTS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
+S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN = 10, 11, 12, 13, 14
+S_COLS = 15
+
+# mode of a piece
+FLY = 0
+CONTACT = 1
+DONE = 2
+
+
+@njit(cache=True)
+def size_law(r0, volume, prm):
+    """Restitution grows slightly with block size (paper section 3.1 states the effect, not
+    the law): r(V) = r0 (1 + s tanh(log10(V / Vref) / D)), monotone, bounded by r0 (1 +- s),
+    equal to r0 at Vref, and never raised above the ceiling (unless r0 itself is)."""
+    s = prm[P_SIZE_EFFECT]
+    r = r0 * (1.0 + s * math.tanh(math.log10(volume / prm[P_REF_VOLUME]) / prm[P_SIZE_DECADES]))
+    ceiling = prm[P_CEILING]
+    if r0 > ceiling:
+        ceiling = r0
+    if r > ceiling and r > r0:
+        r = ceiling if ceiling > r0 else r0
+    return r
+
+
+@njit(cache=True)
+def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, rows, cols,
+                   rec_cell, rec_piece, rec_e, rec_h, start, cap, count, last_cell):
+    """Record every cell the segment (x0, y0)-(x1, y1) crosses (Amanatides-Woo grid walk), with
+    the piece's energy (kJ) and passing height (m). Consecutive records of the same cell are
+    merged (max). Returns (count, last_cell); writes only while count < cap."""
+    u0 = (x0 - x_min) / cw
+    v0 = (y_max - y0) / ch
+    u1 = (x1 - x_min) / cw
+    v1 = (y_max - y1) / ch
+    j = int(math.floor(u0))
+    i = int(math.floor(v0))
+    j_end = int(math.floor(u1))
+    i_end = int(math.floor(v1))
+    du = u1 - u0
+    dv = v1 - v0
+    step_j = 1 if du > 0 else -1
+    step_i = 1 if dv > 0 else -1
+    if du != 0.0:
+        t_dj = abs(1.0 / du)
+        t_j = ((j + 1 - u0) if du > 0 else (u0 - j)) * t_dj
+    else:
+        t_dj = 1e300
+        t_j = 1e300
+    if dv != 0.0:
+        t_di = abs(1.0 / dv)
+        t_i = ((i + 1 - v0) if dv > 0 else (v0 - i)) * t_di
+    else:
+        t_di = 1e300
+        t_i = 1e300
+    n_steps = abs(j_end - j) + abs(i_end - i)
+    for s in range(n_steps + 1):
+        if 0 <= i < rows and 0 <= j < cols:
+            cell = i * cols + j
+            if cell == last_cell and count > 0:
+                k = start + count - 1
+                if count <= cap:
+                    if energy > rec_e[k]:
+                        rec_e[k] = energy
+                    if height > rec_h[k]:
+                        rec_h[k] = height
+            else:
+                if count < cap:
+                    k = start + count
+                    rec_cell[k] = cell
+                    rec_piece[k] = piece
+                    rec_e[k] = energy
+                    rec_h[k] = height
+                count += 1
+                last_cell = cell
+        if s == n_steps:
+            break
+        if t_j < t_i:
+            j += step_j
+            t_j += t_dj
+        else:
+            i += step_i
+            t_i += t_di
+    return count, last_cell
+
+
+@njit(cache=True)
+def record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece, start, cap, count):
+    if count < cap:
+        k = start + count
+        vx_out[k] = x
+        vy_out[k] = y
+        vz_out[k] = z
+        v_piece[k] = piece
+    return count + 1
+
+
+@njit(cache=True)
+def _grow(stack):
+    new = np.empty((stack.shape[0] * 2, S_COLS))
+    new[:stack.shape[0]] = stack
+    return new
+
+
+@njit(cache=True)
+def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
+                  dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
+                  p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
+                  o_emax, o_imp, o_status, o_bx, o_by, o_be,
+                  c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
+                  v_off, v_cap, vx_out, vy_out, vz_out, v_piece,
+                  counts):
+    """Propagate released block r and all its fragments.
+
+    counts[r, :] = final pieces, cell records, vertices, all pieces (including broken ones),
+    breakages, breakages refused by the piece cap.
+    """
+    x_min = geo[0]
+    y_max = geo[1]
+    cw = geo[2]
+    ch = geo[3]
+    rows, cols = dem.shape
+    g = prm[P_G]
+    density = prm[P_DENSITY]
+    variation = prm[P_VARIATION]
+    vstop = prm[P_VSTOP]
+    rolling = prm[P_ROLLING] > 0.5
+    fragmentation = prm[P_FRAGMENTATION] > 0.5
+    e_threshold = prm[P_ETHRESHOLD_J]
+    p_br = prm[P_PBR]
+    c_b = prm[P_CB]
+    pl_c = prm[P_C]
+    pl_b = prm[P_B]
+    half_cone = prm[P_HALF_CONE]
+    max_pieces = int(prm[P_MAX_PIECES])
+    max_impacts = int(prm[P_MAX_IMPACTS])
+    max_time = prm[P_MAX_TIME]
+    max_path = prm[P_MAX_PATH]
+    flight_step = prm[P_FLIGHT_STEP]
+    contact_step = prm[P_CONTACT_STEP]
+    tol = prm[P_TOL]
+    roll_vn = prm[P_ROLL_VN]
+    contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
+    max_iter = int(prm[P_MAX_ITER])
+    max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
+    record_vertices = prm[P_RECORD_VERTICES] > 0.5
+    vertex_spacing = prm[P_VERTEX_SPACING]
+
+    n_final = 0
+    n_cells = 0
+    n_verts = 0
+    n_pieces = 1
+    n_break = 0
+    n_capped = 0
+    last_cell = -1
+    pstart = p_off[r]
+    pcap = p_cap[r]
+    cstart = c_off[r]
+    ccap = c_cap[r]
+    vstart = v_off[r]
+    vcap = v_cap[r]
+    x_rel = rx[r]
+    y_rel = ry[r]
+
+    stack = np.empty((8, S_COLS))
+    top = 0
+    stack[0, S_X] = rx[r]
+    stack[0, S_Y] = ry[r]
+    stack[0, S_Z] = rz[r]
+    stack[0, S_VX] = rvx[r]
+    stack[0, S_VY] = rvy[r]
+    stack[0, S_VZ] = rvz[r]
+    stack[0, S_VOL] = rvol[r]
+    stack[0, S_TIME] = 0.0
+    stack[0, S_PATH] = 0.0
+    stack[0, S_IMPACTS] = 0.0
+    stack[0, S_PIECE] = 0.0
+    stack[0, S_PARENT] = -1.0
+    stack[0, S_GEN] = 0.0
+    stack[0, S_BIRTH_E] = 0.5 * rvol[r] * density * (rvx[r] ** 2 + rvy[r] ** 2 + rvz[r] ** 2)
+    stack[0, S_FROZEN] = 0.0
+    top = 1
+
+    while top > 0:
+        top -= 1
+        x = stack[top, S_X]
+        y = stack[top, S_Y]
+        z = stack[top, S_Z]
+        vx = stack[top, S_VX]
+        vy = stack[top, S_VY]
+        vz = stack[top, S_VZ]
+        vol = stack[top, S_VOL]
+        time = stack[top, S_TIME]
+        path = stack[top, S_PATH]
+        impacts = int(stack[top, S_IMPACTS])
+        piece = int(stack[top, S_PIECE])
+        parent = int(stack[top, S_PARENT])
+        gen = int(stack[top, S_GEN])
+        birth_e = stack[top, S_BIRTH_E]
+        bx = x
+        by = y
+        mass = vol * density
+        base = piece_key(seed, root_key[r], piece)
+        e_max = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
+        status = STOPPED
+        last_cell = -1
+        since_vertex = 0.0
+
+        frozen = stack[top, S_FROZEN] > 0.5
+        h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+        t_fin = 0.0
+        if ok <= 0:
+            # released (or born) off the usable terrain: nothing to propagate
+            mode = DONE
+            status = LEFT_DEM
+        elif frozen:
+            # a fragment set left with no energy after breakage stops at the impact point
+            mode = DONE
+            status = STOPPED
+        else:
+            if z < h:
+                z = h
+            if record_vertices:
+                n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
+                                        vstart, vcap, n_verts)
+            mode = FLY
+            if z - h <= tol:
+                z = h
+                nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+                nx = -gx / nrm
+                ny = -gy / nrm
+                nz = 1.0 / nrm
+                vn = vx * nx + vy * ny + vz * nz
+                speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+                if rolling and vn < roll_vn:
+                    vx -= vn * nx
+                    vy -= vn * ny
+                    vz -= vn * nz
+                    mode = CONTACT
+                elif speed < vstop:
+                    mode = DONE
+            cell = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
+            n_cells, last_cell = record_segment(
+                x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, rows, cols,
+                rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
+
+        broken = False
+        contact_steps = 0
+        while mode != DONE:
+            impact = False
+            if mode == FLY:
+                # ---- flight: exact parabola, contact by stepping and root refinement -----
+                h0, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                f_lo = z - h0
+                if f_lo < 0.0:
+                    f_lo = 0.0
+                t_lo = 0.0
+                x_lo = x
+                y_lo = y
+                hit = False
+                while True:
+                    vz_t = vz - g * t_lo
+                    sp = math.sqrt(vx * vx + vy * vy + vz_t * vz_t)
+                    dt = flight_step / (sp + 1e-9)
+                    dt_fall = math.sqrt(2.0 * flight_step / g)
+                    if dt > dt_fall:
+                        dt = dt_fall
+                    t_hi = t_lo + dt
+                    x_hi = x + vx * t_hi
+                    y_hi = y + vy * t_hi
+                    z_hi = z + vz * t_hi - 0.5 * g * t_hi * t_hi
+                    h_hi, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x_hi, y_hi)
+                    if ok <= 0:
+                        # leaves the DEM (or reaches nodata) in this step: end at the last
+                        # position on the terrain
+                        t_fin = t_lo
+                        status = LEFT_DEM
+                        mode = DONE
+                        break
+                    f_hi = z_hi - h_hi
+                    if f_hi <= 0.0:
+                        # refine the first sign change: Illinois regula falsi, bisection guard
+                        a = t_lo
+                        fa = f_lo
+                        b = t_hi
+                        fb = f_hi
+                        side = 0
+                        for _ in range(max_iter):
+                            if fa - fb > 0.0:
+                                t_m = b - fb * (b - a) / (fb - fa)
+                            else:
+                                t_m = 0.5 * (a + b)
+                            if not (a < t_m < b):
+                                t_m = 0.5 * (a + b)
+                            xm = x + vx * t_m
+                            ym = y + vy * t_m
+                            zm = z + vz * t_m - 0.5 * g * t_m * t_m
+                            hm, gxm, gym, okm = surface(dem, nodata, x_min, y_max, cw, ch,
+                                                        xm, ym)
+                            fm = zm - hm
+                            if okm <= 0:
+                                fm = -1.0
+                            if fm > 0.0:
+                                a = t_m
+                                fa = fm
+                                if side == 1:
+                                    fb *= 0.5
+                                side = 1
+                            else:
+                                b = t_m
+                                fb = fm
+                                if side == -1:
+                                    fa *= 0.5
+                                side = -1
+                            if (fm > 0.0 and fm < tol) or (b - a) < 1e-12:
+                                break
+                        # the contact is taken on the air side (above ground by < tol)
+                        t_fin = a
+                        hit = True
+                        break
+                    e_here = 0.5 * mass * sp * sp
+                    n_cells, last_cell = record_segment(
+                        x_lo, y_lo, x_hi, y_hi, 1e-3 * e_here, max(f_lo, f_hi), piece,
+                        x_min, y_max, cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h,
+                        cstart, ccap, n_cells, last_cell)
+                    if e_here > e_max:
+                        e_max = e_here
+                    seg = math.sqrt((x_hi - x_lo) ** 2 + (y_hi - y_lo) ** 2
+                                    + (z_hi - (z + vz * t_lo - 0.5 * g * t_lo * t_lo)) ** 2)
+                    path += seg
+                    if record_vertices:
+                        since_vertex += seg
+                        if since_vertex >= vertex_spacing:
+                            since_vertex = 0.0
+                            n_verts = record_vertex(x_hi, y_hi, z_hi, piece, vx_out, vy_out,
+                                                    vz_out, v_piece, vstart, vcap, n_verts)
+                    t_lo = t_hi
+                    f_lo = f_hi
+                    x_lo = x_hi
+                    y_lo = y_hi
+                    if time + t_lo > max_time or path > max_path:
+                        t_fin = t_lo
+                        status = LIMIT
+                        mode = DONE
+                        break
+                # move to the end of the flight
+                x_new = x + vx * t_fin
+                y_new = y + vy * t_fin
+                z_new = z + vz * t_fin - 0.5 * g * t_fin * t_fin
+                vz = vz - g * t_fin
+                time += t_fin
+                if hit:
+                    seg = math.sqrt((x_new - x_lo) ** 2 + (y_new - y_lo) ** 2)
+                    path += seg
+                    n_cells, last_cell = record_segment(
+                        x_lo, y_lo, x_new, y_new, 1e-3 * 0.5 * mass * (vx * vx + vy * vy
+                                                                      + vz * vz),
+                        f_lo, piece, x_min, y_max, cw, ch, rows, cols, rec_cell, rec_piece,
+                        rec_e, rec_h, cstart, ccap, n_cells, last_cell)
+                x = x_new
+                y = y_new
+                z = z_new
+                if hit:
+                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                    z = h  # snap onto the surface (it was above by < tol: no energy gained)
+                    impact = True
+                else:
+                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                    if ok > 0 and z < h:
+                        z = h
+            else:
+                # ---- contact phase: sliding / rolling along the surface -------------------
+                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+                nx = -gx / nrm
+                ny = -gy / nrm
+                nz = 1.0 / nrm
+                cidx = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
+                mu = mu_t[cls[cidx // cols, cidx % cols]]
+                # keep the velocity in the tangent plane
+                vn = vx * nx + vy * ny + vz * nz
+                vx -= vn * nx
+                vy -= vn * ny
+                vz -= vn * nz
+                speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+                # gravity's tangential part and the Coulomb friction it works against
+                gtx = g * nz * nx
+                gty = g * nz * ny
+                gtz = -g + g * nz * nz
+                gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
+                friction = mu * g * nz
+                if speed < vstop and gt <= friction:
+                    mode = DONE
+                    status = STOPPED
+                    break
+                if speed > 1e-9:
+                    ax = gtx - friction * vx / speed
+                    ay = gty - friction * vy / speed
+                    az = gtz - friction * vz / speed
+                else:
+                    # from rest on a slope steeper than the friction angle
+                    scale = 1.0 - friction / gt
+                    ax = gtx * scale
+                    ay = gty * scale
+                    az = gtz * scale
+                amag = math.sqrt(ax * ax + ay * ay + az * az)
+                # a step moves at most contact_step, whether speed or acceleration dominates
+                dt = math.sqrt(2.0 * contact_step / (amag + 1e-12))
+                if speed * dt > contact_step:
+                    dt = contact_step / speed
+                # take-off: does the free-fall parabola stay above the ground?
+                xb = x + vx * dt
+                yb = y + vy * dt
+                zb = z + vz * dt - 0.5 * g * dt * dt
+                hb, gxb, gyb, okb = surface(dem, nodata, x_min, y_max, cw, ch, xb, yb)
+                if okb > 0 and zb > hb + tol and speed > vstop:
+                    mode = FLY
+                    continue
+                x1 = x + vx * dt + 0.5 * ax * dt * dt
+                y1 = y + vy * dt + 0.5 * ay * dt * dt
+                h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, x1, y1)
+                if ok1 <= 0:
+                    mode = DONE
+                    status = LEFT_DEM
+                    break
+                ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
+                # energy-consistent speed: kinetic + potential - friction work
+                s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
+                frac = 1.0
+                if s2 <= 0.0 and speed < vstop:
+                    # slow, and the step would have to climb: at rest in a hollow or crease
+                    # of the surface (a local slope steeper than friction, but no way down)
+                    mode = DONE
+                    status = STOPPED
+                    break
+                if s2 <= 0.0:
+                    # the block comes to rest inside the step: where, from the linear
+                    # energy balance along it
+                    denom = speed * speed - s2
+                    frac = speed * speed / denom if denom > 0.0 else 0.0
+                    x1 = x + (x1 - x) * frac
+                    y1 = y + (y1 - y) * frac
+                    h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, x1, y1)
+                    s2 = 0.0
+                    ds *= frac
+                    dt *= frac
+                nrm1 = math.sqrt(gx1 * gx1 + gy1 * gy1 + 1.0)
+                nx1 = -gx1 / nrm1
+                ny1 = -gy1 / nrm1
+                nz1 = 1.0 / nrm1
+                wx = vx + ax * dt
+                wy = vy + ay * dt
+                wz = vz + az * dt
+                wn = wx * nx1 + wy * ny1 + wz * nz1
+                n_cells, last_cell = record_segment(
+                    x, y, x1, y1, 1e-3 * 0.5 * mass * speed * speed, 0.0, piece, x_min, y_max,
+                    cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap,
+                    n_cells, last_cell)
+                path += ds
+                time += dt
+                x = x1
+                y = y1
+                z = h1
+                s1 = math.sqrt(s2)
+                if s1 * s1 * 0.5 * mass > e_max:
+                    e_max = 0.5 * mass * s1 * s1
+                if record_vertices:
+                    since_vertex += ds
+                    if since_vertex >= vertex_spacing:
+                        since_vertex = 0.0
+                        n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                                v_piece, vstart, vcap, n_verts)
+                contact_steps += 1
+                if (time > max_time or path > max_path or contact_steps > max_contact_steps):
+                    mode = DONE
+                    status = LIMIT
+                    break
+                wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
+                if wn < -contact_impact_vn and wmag > 0.0:
+                    # the surface turns into the block's path sharply: an impact
+                    vx = wx * s1 / wmag
+                    vy = wy * s1 / wmag
+                    vz = wz * s1 / wmag
+                    impact = True
+                    gx = gx1
+                    gy = gy1
+                    h = h1
+                else:
+                    tx = wx - wn * nx1
+                    ty = wy - wn * ny1
+                    tz = wz - wn * nz1
+                    tmag = math.sqrt(tx * tx + ty * ty + tz * tz)
+                    if tmag > 0.0:
+                        vx = tx * s1 / tmag
+                        vy = ty * s1 / tmag
+                        vz = tz * s1 / tmag
+                    else:
+                        vx = 0.0
+                        vy = 0.0
+                        vz = 0.0
+                    continue
+
+            if not impact:
+                continue
+            # ---- impact: rebound (Eq. 3), then fragmentation (Eqs. 1-8) -------------------
+            impacts += 1
+            if impacts > max_impacts:
+                status = LIMIT
+                mode = DONE
+                break
+            nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+            nx = -gx / nrm
+            ny = -gy / nrm
+            nz = 1.0 / nrm
+            vn = vx * nx + vy * ny + vz * nz
+            if vn > 0.0:
+                vn = 0.0  # grazing contact: no normal speed into the ground
+            tx = vx - vn * nx
+            ty = vy - vn * ny
+            tz = vz - vn * nz
+            e_before = 0.5 * mass * (vx * vx + vy * vy + vz * vz)  # E_k^bi (J)
+            if e_before > e_max:
+                e_max = e_before
+            cidx = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
+            k_cls = cls[cidx // cols, cidx % cols]
+            rn = size_law(rn_t[k_cls], vol, prm)
+            rt = size_law(rt_t[k_cls], vol, prm)
+            if variation > 0.0:
+                # stochastic perturbation of each coefficient at every impact (paper 4.2)
+                rn *= 1.0 + variation * (2.0 * uniform(base, impacts, REBOUND_N, 0) - 1.0)
+                rt *= 1.0 + variation * (2.0 * uniform(base, impacts, REBOUND_T, 0) - 1.0)
+            if rn > 1.0:
+                rn = 1.0
+            if rt > 1.0:
+                rt = 1.0
+            # Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t-
+            vx = -rn * vn * nx + rt * tx
+            vy = -rn * vn * ny + rt * ty
+            vz = -rn * vn * nz + rt * tz
+            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            vn_out = -rn * vn
+
+            if (fragmentation and e_before > e_threshold
+                    and p_br < uniform(base, impacts, BREAK_CRITERION, 0)):
+                # Eq. 4 met. Eqs. 6-7: V_i = (c / R_i)^(1/b) until the sum reaches V_0, the
+                # last one taking the remainder. First count (draws have addresses, so the
+                # second pass below repeats them exactly).
+                first = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, 0)) ** (1.0 / pl_b)
+                if first < vol:
+                    final_now = n_final + top + 1  # final pieces if this one stays whole
+                    room = max_pieces - final_now + 1  # fragments this breakage may make
+                    total = 0.0
+                    n_frag = 0
+                    while total < vol and n_frag <= room:
+                        v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, n_frag)) ** (
+                            1.0 / pl_b)
+                        total += v_i
+                        n_frag += 1
+                    if total < vol or n_frag > room:
+                        n_capped += 1  # the cap refuses this breakage: the block goes on whole
+                    else:
+                        n_break += 1
+                        broken = True
+                        # Eq. 2: E_b = C_b E_k^bi, taken after the rebound loss (Eq. 1)
+                        e_after = 0.5 * mass * speed * speed
+                        e_left = e_after - c_b * e_before
+                        # Eq. 8: the energy left is shared in proportion to mass, so every
+                        # fragment leaves with the same speed
+                        v_frag = math.sqrt(2.0 * e_left / mass) if e_left > 0.0 else 0.0
+                        # cone axis: the post-rebound velocity (the normal if it has none)
+                        if speed > 1e-12:
+                            axx = vx / speed
+                            axy = vy / speed
+                            axz = vz / speed
+                        else:
+                            axx = nx
+                            axy = ny
+                            axz = nz
+                        # orthonormal basis around the axis
+                        if abs(axz) < 0.9:
+                            hx, hy, hz = 0.0, 0.0, 1.0
+                        else:
+                            hx, hy, hz = 1.0, 0.0, 0.0
+                        e1x = axy * hz - axz * hy
+                        e1y = axz * hx - axx * hz
+                        e1z = axx * hy - axy * hx
+                        e1n = math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+                        e1x /= e1n
+                        e1y /= e1n
+                        e1z /= e1n
+                        e2x = axy * e1z - axz * e1y
+                        e2y = axz * e1x - axx * e1z
+                        e2z = axx * e1y - axy * e1x
+                        cos_half = math.cos(half_cone)
+                        remaining = vol
+                        for k in range(n_frag):
+                            if k < n_frag - 1:
+                                v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME,
+                                                            k)) ** (1.0 / pl_b)
+                                remaining -= v_i
+                            else:
+                                v_i = remaining  # Eq. 7: the last takes the remainder
+                            # uniform in solid angle inside the cone (half apex angle)
+                            cos_p = 1.0 - uniform(base, impacts, CONE_POLAR, k) * (1.0 - cos_half)
+                            sin_p = math.sqrt(max(0.0, 1.0 - cos_p * cos_p))
+                            psi = 2.0 * math.pi * uniform(base, impacts, CONE_AZIMUTH, k)
+                            dx = cos_p * axx + sin_p * (math.cos(psi) * e1x + math.sin(psi) * e2x)
+                            dy = cos_p * axy + sin_p * (math.cos(psi) * e1y + math.sin(psi) * e2y)
+                            dz = cos_p * axz + sin_p * (math.cos(psi) * e1z + math.sin(psi) * e2z)
+                            dn = dx * nx + dy * ny + dz * nz
+                            if dn < 0.0:
+                                # into the ground: folded back above it (mirror in the plane)
+                                dx -= 2.0 * dn * nx
+                                dy -= 2.0 * dn * ny
+                                dz -= 2.0 * dn * nz
+                            if top >= stack.shape[0]:
+                                stack = _grow(stack)
+                            stack[top, S_X] = x
+                            stack[top, S_Y] = y
+                            stack[top, S_Z] = z
+                            stack[top, S_VX] = v_frag * dx
+                            stack[top, S_VY] = v_frag * dy
+                            stack[top, S_VZ] = v_frag * dz
+                            stack[top, S_VOL] = v_i
+                            stack[top, S_TIME] = time
+                            stack[top, S_PATH] = path
+                            stack[top, S_IMPACTS] = impacts
+                            stack[top, S_PIECE] = n_pieces
+                            stack[top, S_PARENT] = piece
+                            stack[top, S_GEN] = gen + 1
+                            stack[top, S_BIRTH_E] = 0.5 * v_i * density * v_frag * v_frag
+                            stack[top, S_FROZEN] = 1.0 if v_frag <= 0.0 else 0.0
+                            top += 1
+                            n_pieces += 1
+                        mode = DONE
+                        break
+            # ---- after the rebound: fly on, roll, or stop --------------------------------
+            if speed < vstop:
+                if rolling:
+                    # stays if the slope is within the friction angle, else slides on
+                    mu = mu_t[k_cls]
+                    gtn = g * math.sqrt(max(0.0, 1.0 - nz * nz))
+                    if gtn <= mu * g * nz:
+                        mode = DONE
+                        status = STOPPED
+                        break
+                    vx -= vn_out * nx
+                    vy -= vn_out * ny
+                    vz -= vn_out * nz
+                    mode = CONTACT
+                else:
+                    mode = DONE
+                    status = STOPPED
+                    break
+            elif rolling and vn_out < roll_vn:
+                # bounces too low to fly: contact phase with the tangential velocity
+                vx -= vn_out * nx
+                vy -= vn_out * ny
+                vz -= vn_out * nz
+                mode = CONTACT
+            else:
+                mode = FLY
+
+        if record_vertices:
+            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
+                                    vstart, vcap, n_verts)
+            # a separator so that pieces' vertex runs never join
+            n_verts = record_vertex(np.nan, np.nan, np.nan, piece, vx_out, vy_out, vz_out,
+                                    v_piece, vstart, vcap, n_verts)
+        if broken:
+            continue
+        # ---- a final piece: write its stop record ----------------------------------------
+        if n_final < pcap:
+            k = pstart + n_final
+            o_x[k] = x
+            o_y[k] = y
+            o_z[k] = z
+            o_vol[k] = vol
+            o_piece[k] = piece
+            o_parent[k] = parent
+            o_gen[k] = gen
+            o_runout[k] = math.sqrt((x - x_rel) ** 2 + (y - y_rel) ** 2)
+            o_emax[k] = 1e-3 * e_max
+            o_imp[k] = impacts
+            o_status[k] = status
+            o_bx[k] = bx
+            o_by[k] = by
+            o_be[k] = 1e-3 * birth_e
+        n_final += 1
+
+    counts[r, 0] = n_final
+    counts[r, 1] = n_cells
+    counts[r, 2] = n_verts
+    counts[r, 3] = n_pieces
+    counts[r, 4] = n_break
+    counts[r, 5] = n_capped
+
+
+@njit(parallel=True, nogil=True, cache=True)
+def run_roots(todo, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
+              dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
+              p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
+              o_emax, o_imp, o_status, o_bx, o_by, o_be,
+              c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
+              v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts):
+    """Propagate the released blocks listed in `todo` (indices into the root arrays), in
+    parallel; every block writes only into its own slices and row of `counts`."""
+    for k in prange(todo.size):
+        simulate_root(todo[k], root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
+                      dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
+                      p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
+                      o_emax, o_imp, o_status, o_bx, o_by, o_be,
+                      c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
+                      v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts)

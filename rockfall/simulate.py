@@ -1,0 +1,400 @@
+"""The public, validating entry point: ``simulate(terrain, releases, params, ...)``.
+
+Work is organised in chunks of released blocks. A chunk runs in parallel (one released block
+per iteration, its fragments on its own stack), then its cell records are added to the
+rasters in block order, serially. Memory is bounded by the chunk, not by the thread count:
+each thread holds only its current block's small stack; the chunk's flat buffers hold at most
+``chunk x CELLS_PER_BLOCK_FIRST`` cell records (16 bytes each, about 32 MB at the default
+chunk) plus the few blocks that needed more, and the rasters exist once.
+Results do not depend on threads, chunk size or order: every random draw has an address
+(seed, block, piece, impact, purpose), and every raster summary merges exactly.
+"""
+import time as _time
+
+import numpy as np
+
+from . import config
+from .coverage import CoverageTable
+from .params import Params
+
+STATUS_NAMES = ("stopped", "left_dem", "limit")
+
+
+class Cancelled(Exception):
+    """Raised when the progress callback asks to stop."""
+
+
+class SimulationResult:
+    """Stops, rasters and counts of one simulation.
+
+    stops: dict of equal-length arrays, one entry per final piece, ordered by released block
+        then piece (x, y, z, volume_m3, mass_kg, block_id, root_id, parent_id, generation,
+        source_id, runout_m, max_energy_kj, impacts, status, birth_x, birth_y,
+        birth_energy_kj). block_id numbers every piece of the run (broken ones included, so
+        that parent_id refers to the piece a fragment came from; -1 for released blocks).
+    passage: int32 raster, pieces passing each cell (each piece once per cell).
+    reach: int32 raster, released blocks any piece of which reached the cell.
+    reach_probability: reach / released blocks.
+    energy_max / energy_mean / energy_p95: kJ per cell over the pieces passing it.
+    height_max / height_mean / height_p95: passing height above ground (m).
+    """
+
+    RASTERS = ("passage", "reach_probability", "energy_max", "energy_mean", "energy_p95",
+               "height_max", "height_mean", "height_p95")
+
+    def __init__(self):
+        self.stops = {}
+        self.summary = {}
+        self.trajectories = []
+
+    def __repr__(self):
+        return (f"SimulationResult({self.summary.get('released_blocks', 0)} released, "
+                f"{self.summary.get('final_blocks', 0)} final pieces)")
+
+
+def _param_vector(params, terrain):
+    from .kernel import propagate as k
+    prm = np.zeros(k.N_PARAMS)
+    cell = min(terrain.cell_w, terrain.cell_h)
+    prm[k.P_G] = config.GRAVITY
+    prm[k.P_DENSITY] = params.rock_density
+    prm[k.P_VARIATION] = params.restitution_variation
+    prm[k.P_SIZE_EFFECT] = params.size_effect
+    prm[k.P_VSTOP] = params.stop_velocity
+    prm[k.P_ROLLING] = 1.0 if params.rolling else 0.0
+    prm[k.P_FRAGMENTATION] = 1.0 if params.fragmentation else 0.0
+    prm[k.P_ETHRESHOLD_J] = params.energy_threshold_kj * 1e3
+    prm[k.P_PBR] = params.survival_probability
+    prm[k.P_CB] = params.breakage_energy_loss
+    prm[k.P_C] = params.power_law_c
+    prm[k.P_B] = params.power_law_b
+    prm[k.P_HALF_CONE] = np.radians(params.cone_angle_deg) / 2.0  # theta is the FULL angle
+    prm[k.P_MAX_PIECES] = params.max_fragments
+    prm[k.P_MAX_IMPACTS] = params.max_impacts
+    prm[k.P_MAX_TIME] = params.max_time_s
+    prm[k.P_MAX_PATH] = params.max_path_m
+    prm[k.P_FLIGHT_STEP] = config.FLIGHT_STEP_FRACTION * cell
+    prm[k.P_CONTACT_STEP] = config.CONTACT_STEP_FRACTION * cell
+    prm[k.P_TOL] = config.CONTACT_TOLERANCE_M
+    prm[k.P_ROLL_VN] = config.ROLL_NORMAL_SPEED
+    prm[k.P_CONTACT_IMPACT_VN] = config.CONTACT_IMPACT_SPEED
+    prm[k.P_REF_VOLUME] = config.REFERENCE_VOLUME_M3
+    prm[k.P_SIZE_DECADES] = config.SIZE_EFFECT_DECADES
+    prm[k.P_CEILING] = config.RESTITUTION_CEILING
+    prm[k.P_MAX_ITER] = config.MAX_REFINE_ITERATIONS
+    prm[k.P_MAX_CONTACT_STEPS] = config.MAX_CONTACT_STEPS
+    prm[k.P_RECORD_VERTICES] = 0.0
+    prm[k.P_VERTEX_SPACING] = cell
+    return prm
+
+
+def _validate(terrain, releases, params, coverage, table, default_class):
+    if params is None:
+        params = Params()
+    params.validate()
+    if table is None:
+        table = CoverageTable.default()
+    if len(releases) == 0:
+        raise ValueError("releases: there are no blocks to release")
+    if coverage is None:
+        if default_class is None:
+            default_class = int(table.codes[0])
+        cls = np.full(terrain.shape, table.index_of(default_class), dtype=np.int32)
+    else:
+        coverage = np.asarray(coverage)
+        if coverage.shape != terrain.shape:
+            raise ValueError(f"coverage raster: shape {coverage.shape} differs from the DEM's "
+                             f"{terrain.shape}; resample it onto the DEM grid first")
+        cls = table.index_raster(coverage, default_class=default_class)
+    ground = np.asarray(terrain.height(releases.x, releases.y), dtype=np.float64).ravel()
+    bad = np.flatnonzero(~np.isfinite(ground))
+    if bad.size:
+        raise ValueError("releases: block(s) " + ", ".join(map(str, bad[:10]))
+                         + (" and more" if bad.size > 10 else "")
+                         + " are outside the DEM or on nodata")
+    total = len(releases) * params.max_fragments
+    if params.fragmentation and total > config.MAX_PIECES_TOTAL:
+        # deterministic memory guard: it depends on the inputs only
+        capped = max(1, config.MAX_PIECES_TOTAL // len(releases))
+        params = Params(**{**params.__dict__, "max_fragments": int(capped)})
+        warning = (f"max_fragments lowered to {capped} so that at most "
+                   f"{config.MAX_PIECES_TOTAL:,} pieces fit in memory")
+    else:
+        warning = None
+    return params, table, cls, ground, warning
+
+
+def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
+             progress=None, threads=None, chunk_size=None, trajectories=False,
+             default_class=None, root_ids=None):
+    """Simulate the released blocks over the terrain.
+
+    terrain: rockfall.Terrain. releases: rockfall.Releases (one entry per block).
+    params: rockfall.Params. coverage: class codes on the DEM grid (None: the whole DEM is
+    `default_class`, by default the table's first class). table: CoverageTable (default:
+    paper Table 1). seed: integer; fixes the run. progress: callable(fraction) called between
+    chunks; returning True cancels (raises Cancelled). threads: numba threads (default: all).
+    chunk_size: released blocks per chunk (default: adaptive, about a quarter second each;
+    results do not depend on it). trajectories: record path vertices (small runs only).
+    root_ids: global ids of the released blocks (for distributed runs; default 0..n-1).
+    """
+    params, table, cls, ground, warning = _validate(terrain, releases, params, coverage,
+                                                    table, default_class)
+    if trajectories and len(releases) > config.MAX_TRAJECTORY_BLOCKS:
+        raise ValueError(f"trajectories: recorded only for runs of up to "
+                         f"{config.MAX_TRAJECTORY_BLOCKS} released blocks "
+                         f"({len(releases)} given)")
+    import numba
+
+    from .kernel.propagate import run_roots
+    from .kernel.rasters import merge_records, percentile_from_hist
+
+    old_threads = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        return _run(terrain, releases, params, table, cls, ground, int(seed), progress,
+                    chunk_size, trajectories, warning, root_ids, run_roots, merge_records,
+                    percentile_from_hist)
+    finally:
+        numba.set_num_threads(old_threads)
+
+
+class _Buffers:
+    """Flat output buffers for one attempt over a set of blocks, each block its slice."""
+
+    def __init__(self, n_roots, p_cap, c_cap, v_cap):
+        self.p_cap = np.asarray(p_cap, dtype=np.int64)
+        self.c_cap = np.asarray(c_cap, dtype=np.int64)
+        self.v_cap = np.asarray(v_cap, dtype=np.int64)
+        self.p_off = np.concatenate(([0], np.cumsum(self.p_cap)[:-1])).astype(np.int64)
+        self.c_off = np.concatenate(([0], np.cumsum(self.c_cap)[:-1])).astype(np.int64)
+        self.v_off = np.concatenate(([0], np.cumsum(self.v_cap)[:-1])).astype(np.int64)
+        np_, nc, nv = int(self.p_cap.sum()), int(self.c_cap.sum()), int(self.v_cap.sum())
+        f = np.float64
+        self.o = [np.empty(np_, f), np.empty(np_, f), np.empty(np_, f), np.empty(np_, f),
+                  np.empty(np_, np.int64), np.empty(np_, np.int64), np.empty(np_, np.int64),
+                  np.empty(np_, f), np.empty(np_, f), np.empty(np_, np.int64),
+                  np.empty(np_, np.int64), np.empty(np_, f), np.empty(np_, f),
+                  np.empty(np_, f)]
+        self.rec = [np.empty(nc, np.int64), np.empty(nc, np.int32), np.empty(nc, np.float32),
+                    np.empty(nc, np.float32)]
+        self.vert = [np.empty(nv, f), np.empty(nv, f), np.empty(nv, f),
+                     np.empty(nv, np.int64)]
+        self.counts = np.zeros((n_roots, 6), dtype=np.int64)
+
+
+_STOP_FIELDS = ("x", "y", "z", "volume_m3", "piece", "parent_piece", "generation", "runout_m",
+                "max_energy_kj", "impacts", "status", "birth_x", "birth_y", "birth_energy_kj")
+
+
+def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
+         trajectories, warning, root_ids, run_roots, merge_records, percentile_from_hist):
+    t_start = _time.perf_counter()
+    n = len(releases)
+    rows, cols = terrain.shape
+    n_cells = rows * cols
+    prm = _param_vector(params, terrain)
+    if trajectories:
+        from .kernel import propagate as kp
+        prm[kp.P_RECORD_VERTICES] = 1.0
+    geo = np.array([terrain.x_min, terrain.y_max, terrain.cell_w, terrain.cell_h])
+    root_key = (np.arange(n, dtype=np.int64) if root_ids is None
+                else np.ascontiguousarray(np.asarray(root_ids, dtype=np.int64)))
+    rz = ground + releases.height
+    rn_t = np.ascontiguousarray(table.rn)
+    rt_t = np.ascontiguousarray(table.rt)
+    mu_t = np.ascontiguousarray(table.friction)
+
+    # rasters (exist once) and the merge state
+    passage = np.zeros(n_cells, np.int32)
+    reach = np.zeros(n_cells, np.int32)
+    e_max = np.zeros(n_cells, np.float32)
+    h_max = np.zeros(n_cells, np.float32)
+    e_sum = np.zeros(n_cells, np.int64)
+    h_sum = np.zeros(n_cells, np.int64)
+    hist_row = np.full(n_cells, -1, np.int64)
+    n_e_bins = 2 + config.ENERGY_HIST_DECADES * config.HIST_BINS_PER_DECADE
+    n_h_bins = 2 + config.HEIGHT_HIST_DECADES * config.HIST_BINS_PER_DECADE
+    hist_cap = min(n_cells, 4096)
+    e_hist = np.zeros((hist_cap, n_e_bins), np.int32)
+    h_hist = np.zeros((hist_cap, n_h_bins), np.int32)
+    piece_stamp = np.zeros(n_cells, np.int64)
+    root_stamp = np.zeros(n_cells, np.int64)
+    tmp_e = np.zeros(n_cells, np.float32)
+    tmp_h = np.zeros(n_cells, np.float32)
+    state = np.zeros(3, np.int64)
+
+    stop_parts = {name: [] for name in _STOP_FIELDS}
+    stop_root = []
+    pieces_per_root = np.zeros(n, np.int64)
+    breakages = 0
+    capped = 0
+    vert_parts = []
+
+    kernel_args = (root_key, np.uint64(seed & 0xFFFFFFFFFFFFFFFF), releases.x, releases.y,
+                   rz, releases.vx, releases.vy, releases.vz, releases.volume,
+                   terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, geo, prm)
+    adaptive = chunk_size is None
+    chunk = 32 if adaptive else max(1, int(chunk_size))
+    done = 0
+    compiled_probe = False
+    while done < n:
+        t_chunk = _time.perf_counter()
+        todo = np.arange(done, min(n, done + chunk), dtype=np.int64)
+        m = todo.size
+        # first attempt: the usual room per block
+        buf = _Buffers(n, _caps(todo, n, config.PIECES_PER_BLOCK_FIRST),
+                       _caps(todo, n, config.CELLS_PER_BLOCK_FIRST),
+                       _caps(todo, n, config.VERTICES_PER_BLOCK_FIRST if trajectories else 0))
+        _call(run_roots, todo, kernel_args, buf)
+        over = todo[(buf.counts[todo, 0] > buf.p_cap[todo]) | (buf.counts[todo, 1] > buf.c_cap[todo])
+                    | (buf.counts[todo, 2] > buf.v_cap[todo])]
+        bufs = [(np.setdiff1d(todo, over, assume_unique=True), buf)]
+        if over.size:
+            # the few blocks that needed more room: again, with exactly what they need
+            big = _Buffers(n, _caps(over, n, 0, buf.counts[:, 0]),
+                           _caps(over, n, 0, buf.counts[:, 1]),
+                           _caps(over, n, 0, buf.counts[:, 2]))
+            _call(run_roots, over, kernel_args, big)
+            bufs.append((over, big))
+        # merge in block order
+        owner = np.zeros(n, np.int64)
+        for b_i, (ids, _) in enumerate(bufs):
+            owner[ids] = b_i
+        for b_i, (ids, b) in enumerate(bufs):
+            pieces_per_root[ids] = b.counts[ids, 3]
+            breakages += int(b.counts[ids, 4].sum())
+            capped += int(b.counts[ids, 5].sum())
+        for r in todo:
+            b = bufs[owner[r]][1]
+            need = int(b.counts[r, 1])
+            while True:
+                one = np.array([r], dtype=np.int64)
+                merged = merge_records(one, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
+                                       b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
+                                       hist_row, e_hist, h_hist, piece_stamp, root_stamp,
+                                       tmp_e, tmp_h, np.empty(max(need, 1), np.int64), state,
+                                       config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
+                                       config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M,
+                                       float(config.HIST_BINS_PER_DECADE))
+                if merged == 1:
+                    break
+                new_cap = min(n_cells, max(int(state[2]) + need, int(e_hist.shape[0] * 1.5)))
+                e_hist = _grow_rows(e_hist, new_cap)
+                h_hist = _grow_rows(h_hist, new_cap)
+            nf = int(b.counts[r, 0])
+            s = int(b.p_off[r])
+            order = np.argsort(b.o[4][s:s + nf], kind="stable")
+            for name, arr in zip(_STOP_FIELDS, b.o):
+                stop_parts[name].append(arr[s:s + nf][order])
+            stop_root.append(np.full(nf, r, np.int64))
+            if trajectories:
+                s = int(b.v_off[r])
+                nv = int(b.counts[r, 2])
+                vert_parts.append((r, b.vert[0][s:s + nv].copy(), b.vert[1][s:s + nv].copy(),
+                                   b.vert[2][s:s + nv].copy(), b.vert[3][s:s + nv].copy()))
+        done += m
+        elapsed = _time.perf_counter() - t_chunk
+        if adaptive and compiled_probe:
+            # aim at about a quarter second per chunk, so progress and cancel stay responsive
+            rate = m / max(elapsed, 1e-6)
+            chunk = int(min(4096, max(8, 0.25 * rate)))
+        compiled_probe = True
+        if progress is not None and progress(done / n):
+            raise Cancelled("cancelled by the user")
+
+    result = SimulationResult()
+    stops = {name: (np.concatenate(parts) if parts else np.empty(0))
+             for name, parts in stop_parts.items()}
+    root = np.concatenate(stop_root) if stop_root else np.empty(0, np.int64)
+    piece_base = np.concatenate(([0], np.cumsum(pieces_per_root)[:-1])).astype(np.int64)
+    parent = stops.pop("parent_piece").astype(np.int64)
+    piece = stops.pop("piece").astype(np.int64)
+    stops["block_id"] = piece_base[root] + piece
+    stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
+    stops["root_id"] = root_key[root]
+    stops["source_id"] = releases.source_id[root]
+    stops["generation"] = stops["generation"].astype(np.int64)
+    stops["impacts"] = stops["impacts"].astype(np.int64)
+    stops["status"] = stops["status"].astype(np.int64)
+    stops["mass_kg"] = stops["volume_m3"] * params.rock_density
+    stops["piece"] = piece
+    stops["release_index"] = root
+    result.stops = stops
+
+    shape = terrain.shape
+    result.passage = passage.reshape(shape)
+    result.reach = reach.reshape(shape)
+    result.reach_probability = (reach / float(n)).reshape(shape)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cnt = np.maximum(passage, 1)
+        result.energy_max = e_max.astype(np.float64).reshape(shape)
+        result.energy_mean = np.where(passage > 0, e_sum * config.ENERGY_QUANTUM_KJ / cnt,
+                                      0.0).reshape(shape)
+        result.height_max = h_max.astype(np.float64).reshape(shape)
+        result.height_mean = np.where(passage > 0, h_sum * config.HEIGHT_QUANTUM_M / cnt,
+                                      0.0).reshape(shape)
+    p = np.zeros(n_cells)
+    percentile_from_hist(hist_row, e_hist, result.energy_max.ravel(), config.ENERGY_HIST_MIN_KJ,
+                         float(config.HIST_BINS_PER_DECADE), config.HIGH_PERCENTILE, p)
+    result.energy_p95 = p.reshape(shape).copy()
+    percentile_from_hist(hist_row, h_hist, result.height_max.ravel(), config.HEIGHT_HIST_MIN_M,
+                         float(config.HIST_BINS_PER_DECADE), config.HIGH_PERCENTILE, p)
+    result.height_p95 = p.reshape(shape).copy()
+    # the exact, mergeable per-cell summaries (for distributed runs)
+    result.sums = {"e_sum": e_sum.reshape(shape), "h_sum": h_sum.reshape(shape),
+                   "hist_row": hist_row.reshape(shape), "e_hist": e_hist[:state[2]],
+                   "h_hist": h_hist[:state[2]]}
+    result.pieces_per_root = pieces_per_root
+    if trajectories:
+        result.trajectories = _split_vertices(vert_parts, piece_base)
+
+    status = stops["status"]
+    vol = stops["volume_m3"]
+    result.summary = {
+        "released_blocks": n,
+        "final_blocks": int(vol.size),
+        "released_volume": float(releases.volume.sum()),
+        "deposited_volume": float(vol[status == 0].sum()),
+        "left_dem_volume": float(vol[status == 1].sum()),
+        "limit_volume": float(vol[status == 2].sum()),
+        "breakages": int(breakages),
+        "capped_breakages": int(capped),
+        "max_fragments": int(params.max_fragments),
+        "warning": warning,
+        "seed": seed,
+        "wall_time_s": _time.perf_counter() - t_start,
+    }
+    return result
+
+
+def _caps(ids, n, value, need=None):
+    cap = np.zeros(n, np.int64)
+    cap[ids] = value if need is None else need[ids]
+    return cap
+
+
+def _grow_rows(hist, rows):
+    new = np.zeros((rows, hist.shape[1]), hist.dtype)
+    new[:hist.shape[0]] = hist
+    return new
+
+
+def _call(run_roots, todo, kernel_args, b):
+    run_roots(todo, *kernel_args, b.p_off, b.p_cap, *b.o, b.c_off, b.c_cap, *b.rec,
+              b.v_off, b.v_cap, *b.vert, b.counts)
+
+
+def _split_vertices(vert_parts, piece_base):
+    """Trajectory polylines: list of (root, block_id, xyz array) from the vertex runs."""
+    lines = []
+    for r, xs, ys, zs, pieces in vert_parts:
+        start = 0
+        for k in range(xs.size + 1):
+            if k == xs.size or np.isnan(xs[k]):
+                if k - start >= 2:
+                    lines.append((int(r), int(piece_base[r] + pieces[start]),
+                                  np.column_stack((xs[start:k], ys[start:k], zs[start:k]))))
+                start = k + 1
+    return lines

@@ -1,0 +1,114 @@
+"""The terrain: a north-up DEM grid with bilinear heights and the normal of the same patch.
+
+Heights are given at cell centres. Between four neighbouring centres the surface is the
+bilinear patch through them; its normal is the normalised (-dz/dx, -dz/dy, 1). The usable
+domain is the rectangle spanned by the outermost cell centres (half a cell inside the raster
+edge); a block that leaves it, or enters a patch with a nodata corner, ends with `left_dem`.
+"""
+import math
+
+import numpy as np
+
+
+class Terrain:
+    """A DEM on a north-up grid.
+
+    Parameters
+    ----------
+    dem : 2-D array (rows, cols), heights in m; row 0 is the northern (top) row.
+    x_min, y_max : float, the grid's west and north edges (m, projected CRS).
+    cell_w, cell_h : float, cell width and height (m, positive).
+    nodata_mask : optional 2-D bool array, True where the DEM has no data.
+    """
+
+    def __init__(self, dem, x_min, y_max, cell_w, cell_h, nodata_mask=None):
+        dem = np.asarray(dem, dtype=np.float64)
+        if dem.ndim != 2:
+            raise ValueError(f"DEM: expected a 2-D array, got {dem.ndim} dimensions")
+        if dem.shape[0] < 2 or dem.shape[1] < 2:
+            raise ValueError(f"DEM: needs at least 2 x 2 cells, got {dem.shape[0]} x {dem.shape[1]}")
+        for name, value in (("cell width", cell_w), ("cell height", cell_h)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"DEM: {name} must be a positive number of metres, got {value}")
+        if nodata_mask is None:
+            nodata_mask = np.zeros(dem.shape, dtype=bool)
+        nodata_mask = np.asarray(nodata_mask, dtype=bool) | ~np.isfinite(dem)
+        if nodata_mask.shape != dem.shape:
+            raise ValueError("DEM: the nodata mask does not have the DEM's shape")
+        if nodata_mask.all():
+            raise ValueError("DEM: every cell is nodata; there is no terrain to simulate on")
+        self.dem = np.ascontiguousarray(np.where(nodata_mask, 0.0, dem))
+        self.nodata = np.ascontiguousarray(nodata_mask.astype(np.uint8))
+        self.x_min = float(x_min)
+        self.y_max = float(y_max)
+        self.cell_w = float(cell_w)
+        self.cell_h = float(cell_h)
+
+    @classmethod
+    def from_geotransform(cls, dem, geotransform, nodata_mask=None):
+        """Build from a GDAL geotransform; only north-up grids (no rotation) are accepted."""
+        x0, cw, rx, y0, ry, ch = (float(v) for v in geotransform)
+        if rx != 0.0 or ry != 0.0:
+            raise ValueError("DEM: the grid is rotated (geotransform terms 2 and 4 are not 0); "
+                             "warp it to a north-up grid first (e.g. gdalwarp)")
+        if ch >= 0:
+            raise ValueError("DEM: the grid is not north-up (positive cell height in the "
+                             "geotransform); warp it to a north-up grid first (e.g. gdalwarp)")
+        return cls(dem, x0, y0, cw, -ch, nodata_mask)
+
+    @property
+    def shape(self):
+        return self.dem.shape
+
+    @property
+    def rows(self):
+        return self.dem.shape[0]
+
+    @property
+    def cols(self):
+        return self.dem.shape[1]
+
+    @property
+    def geotransform(self):
+        return (self.x_min, self.cell_w, 0.0, self.y_max, 0.0, -self.cell_h)
+
+    def extent(self):
+        """(x_min, y_min, x_max, y_max) of the raster."""
+        return (self.x_min, self.y_max - self.rows * self.cell_h,
+                self.x_min + self.cols * self.cell_w, self.y_max)
+
+    def cell_of(self, x, y):
+        """Row and column index of the cell holding (x, y) (arrays), -1 outside the raster."""
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        col = np.floor((x - self.x_min) / self.cell_w).astype(np.int64)
+        row = np.floor((self.y_max - y) / self.cell_h).astype(np.int64)
+        outside = (col < 0) | (col >= self.cols) | (row < 0) | (row >= self.rows)
+        return np.where(outside, -1, row), np.where(outside, -1, col)
+
+    def height(self, x, y):
+        """Bilinear height at (x, y) (scalars or arrays); NaN outside the domain or on nodata."""
+        from .kernel.terrain import surface
+        x = np.atleast_1d(np.asarray(x, dtype=np.float64))
+        y = np.atleast_1d(np.asarray(y, dtype=np.float64))
+        out = np.empty((x.size, 4))
+        for k in range(x.size):
+            out[k] = surface(self.dem, self.nodata, self.x_min, self.y_max, self.cell_w,
+                             self.cell_h, x.flat[k], y.flat[k])
+        h = np.where(out[:, 3] > 0, out[:, 0], np.nan)
+        return h.reshape(x.shape) if h.size > 1 else float(h[0])
+
+    def normal(self, x, y):
+        """Unit normal (nx, ny, nz) of the bilinear patch at (x, y); NaN outside."""
+        from .kernel.terrain import surface
+        h, gx, gy, ok = surface(self.dem, self.nodata, self.x_min, self.y_max, self.cell_w,
+                                self.cell_h, float(x), float(y))
+        if ok <= 0:
+            return (math.nan, math.nan, math.nan)
+        norm = math.sqrt(gx * gx + gy * gy + 1.0)
+        return (-gx / norm, -gy / norm, 1.0 / norm)
+
+    def inside(self, x, y):
+        """True where (x, y) lies in the usable domain on data."""
+        h = self.height(x, y)
+        return np.isfinite(h)
