@@ -1,6 +1,9 @@
 """rockgis_plugin.raster_io: rasters in, arrays out, and back, on small GDAL-made GeoTIFFs."""
 
 import os
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -90,24 +93,47 @@ def test_read_raster_errors_name_the_input(tmp_path, dem_path):
         read_raster(rotated)
 
 
-@pytest.mark.parametrize("exceptions_on", [False, True])
-def test_gdal_exception_setting_is_restored(tmp_path, exceptions_on):
-    """raster_io turns GDAL errors into exceptions only while it works; the process-wide
-    setting others rely on is left as it was, on or off, even after an error."""
-    was_on = gdal.GetUseExceptions()
-    try:
-        if exceptions_on:
-            gdal.UseExceptions()
+def test_gdal_exception_setting_is_kept(tmp_path):
+    """raster_io turns GDAL errors into exceptions only while it works: the process-wide
+    setting others rely on is left as it was, also after an error."""
+    before = gdal.GetUseExceptions()
+    with pytest.raises(QgsProcessingException):
+        read_raster(tmp_path / "missing.tif")
+    assert gdal.GetUseExceptions() == before
+
+
+def test_gdal_exceptions_stay_off_in_a_fresh_process(tmp_path, repo_root):
+    """Where nobody turned GDAL exceptions on (as in QGIS desktop), they stay off.
+
+    In a subprocess: other test modules turn them on for this process, and GDAL 3.6 refuses
+    to turn them off again once ogr's are on too.
+    """
+    script = textwrap.dedent("""
+        import importlib.util, sys
+        from osgeo import gdal
+        root = sys.argv[1]
+        spec = importlib.util.spec_from_file_location(
+            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules["rockgis"] = mod
+        spec.loader.exec_module(mod)
+        from rockgis.rockgis_plugin.raster_io import read_raster
+        from qgis.core import QgsProcessingException
+        assert gdal.GetUseExceptions() == 0
+        try:
+            read_raster(sys.argv[2])
+        except QgsProcessingException:
+            pass
         else:
-            gdal.DontUseExceptions()
-        with pytest.raises(QgsProcessingException):
-            read_raster(tmp_path / "missing.tif")
-        assert bool(gdal.GetUseExceptions()) == exceptions_on
-    finally:
-        if was_on:
-            gdal.UseExceptions()
-        else:
-            gdal.DontUseExceptions()
+            raise AssertionError("no error for a missing raster")
+        assert gdal.GetUseExceptions() == 0
+        sys.stdout.write("KEPT-OFF\\n")
+    """)
+    proc = subprocess.run([sys.executable, "-c", script, str(repo_root),
+                           str(tmp_path / "missing.tif")], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "KEPT-OFF" in proc.stdout
 
 
 def test_round_trip_with_band_names(tmp_path, dem_path):
