@@ -120,7 +120,8 @@ def qgis_app(tmp_path_factory):
     profile = tmp_path_factory.mktemp("qgis_profile")
     os.environ["QGIS_CUSTOM_CONFIG_PATH"] = str(profile)
     app = QgsApplication([b"rockgis-tests"], False, str(profile))
-    QgsApplication.setPrefixPath("/usr", True)
+    # Debian installs QGIS under /usr; elsewhere set QGIS_PREFIX_PATH.
+    QgsApplication.setPrefixPath(os.environ.get("QGIS_PREFIX_PATH", "/usr"), True)
     app.initQgis()
     # QGIS desktop puts its bundled Python plugins (``processing``) on the path at start-up;
     # the bare QgsApplication of a test does not, so do what QGIS does.
