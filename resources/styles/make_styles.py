@@ -2,7 +2,10 @@
 
 Run with the QGIS Python (headless is fine)::
 
-    QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/styles/make_styles.py [--out DIR]
+    QT_HASH_SEED=0 QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/styles/make_styles.py
+
+(``QT_HASH_SEED=0`` fixes the order in which Qt writes XML attributes, so that rebuilding an
+unchanged style gives an unchanged file and diffs stay readable.)
 
 Each style is built on a throw-away layer of the right geometry, fields and bands (memory
 vector layers, small GeoTIFFs in a temporary folder), then saved with ``saveNamedStyle``.
@@ -134,10 +137,11 @@ def _pseudocolor(layer, stops, colours, unit, transparent_zero=True):
 def stop_points_style(path):
     layer = _memory_layer("Point", [("block_id", "integer"), ("volume_m3", "double"),
                                     ("status", "string")])
-    # Area proportional to volume (Flannery would exaggerate); clamped at 25 m3.
+    # Area proportional to volume, clamped at 25 m3; a NULL volume (and the legend swatch of
+    # each status, drawn without a feature) gets 2.5 mm.
     size = QgsProperty.fromField("volume_m3")
     size.setTransformer(QgsSizeScaleTransformer(QgsSizeScaleTransformer.Area, 0.0, 25.0,
-                                                1.0, 6.0, 1.0, 0.5))
+                                                1.0, 6.0, 2.5, 0.5))
     categories = []
     for value, colour, label in STATUS_COLOURS:
         fill = QColor(colour)
@@ -149,6 +153,10 @@ def stop_points_style(path):
         symbol.setDataDefinedSize(size)
         categories.append(QgsRendererCategory(value, symbol, label))
     renderer = QgsCategorizedSymbolRenderer("status", categories)
+    # The size legend is drawn from the source symbol, so it carries the same size property.
+    source = categories[0].symbol().clone()
+    source.setColor(QColor("#bdbdbd"))
+    renderer.setSourceSymbol(source)
     legend = QgsDataDefinedSizeLegend()
     legend.setTitle("Volume (m3)")
     legend.setLegendType(QgsDataDefinedSizeLegend.LegendSeparated)

@@ -1,0 +1,136 @@
+"""render_map draws RockGIS outputs into a PNG with QGIS's renderer (headless)."""
+
+import numpy as np
+import pytest
+from osgeo import gdal, ogr, osr
+
+from rockgis.rockgis_plugin.map_render import render_map
+
+gdal.UseExceptions()
+ogr.UseExceptions()
+
+X0, Y0, NX, NY, CELL = 375000.0, 4690000.0, 60, 80, 2.0
+
+
+def _srs():
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25831)
+    return srs
+
+
+def _raster(path, array, dtype):
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), NX, NY, 1, dtype)
+    ds.SetGeoTransform((X0, CELL, 0.0, Y0, 0.0, -CELL))
+    ds.SetProjection(_srs().ExportToWkt())
+    ds.GetRasterBand(1).WriteArray(array)
+    ds = None
+    return str(path)
+
+
+def _vector(path, name, geom_type, fields, rows):
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(path))
+    lyr = ds.CreateLayer(name, _srs(), geom_type)
+    for field, kind in fields:
+        lyr.CreateField(ogr.FieldDefn(field, kind))
+    for values, wkt in rows:
+        feat = ogr.Feature(lyr.GetLayerDefn())
+        for (field, _), value in zip(fields, values):
+            feat.SetField(field, value)
+        feat.SetGeometry(ogr.CreateGeometryFromWkt(wkt))
+        lyr.CreateFeature(feat)
+    ds = None
+    return str(path)
+
+
+def _stops(path, volume, n=30):
+    rng = np.random.default_rng(3)
+    rows = [((volume, "stopped" if k % 5 else "left_dem"),
+             "POINT ({} {})".format(X0 + 20 + 80 * rng.random(), Y0 - 40 - 100 * rng.random()))
+            for k in range(n)]
+    return _vector(path, "stops", ogr.wkbPoint,
+                   [("volume_m3", ogr.OFTReal), ("status", ogr.OFTString)], rows)
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    """A small tilted, bumpy DEM with a passage blob, stops, density polygons and a road."""
+    folder = tmp_path_factory.mktemp("map_site")
+    jj, ii = np.meshgrid(np.arange(NX), np.arange(NY))
+    dem = 500.0 - 0.8 * ii * CELL + 3.0 * np.sin(jj / 4.0) * np.cos(ii / 6.0)
+    passage = np.zeros((NY, NX), dtype=np.int32)
+    blob = ((jj - 30) ** 2 + (ii - 40) ** 2) < 15 ** 2
+    passage[blob] = 20000  # beyond the top of the ramp: drawn in its red
+    centre = "POINT ({} {})".format(X0 + 60, Y0 - 80)
+    polygons = [((p,), ogr.CreateGeometryFromWkt(centre).Buffer(r).ExportToWkt())
+                for p, r in ((50, 10), (80, 18), (90, 24), (96, 30), (99, 36))]
+    return {
+        "dem": _raster(folder / "dem.tif", dem, gdal.GDT_Float32),
+        "passage_frequency": _raster(folder / "passage.tif", passage, gdal.GDT_Int32),
+        "stop_points": _stops(folder / "stops.gpkg", 2.0),
+        "density_polygons": _vector(folder / "density.gpkg", "density", ogr.wkbPolygon,
+                                    [("percent", ogr.OFTReal)], polygons),
+        "reference_line": _vector(
+            folder / "road.gpkg", "road", ogr.wkbLineString, [("name", ogr.OFTString)],
+            [(("road",), "LINESTRING ({} {}, {} {})".format(X0, Y0 - 120, X0 + 120, Y0 - 110))]),
+    }
+
+
+def _read_png(path):
+    ds = gdal.Open(str(path))
+    assert ds.GetDriver().ShortName == "PNG"
+    return ds.ReadAsArray().astype(np.int32)  # bands x rows x cols
+
+
+def _red_pixels(rgba):
+    r, g, b = rgba[0], rgba[1], rgba[2]
+    return int(((r > 180) & (g < 90) & (b < 90)).sum())
+
+
+def _ink(rgba):
+    """Pixels that are not (near) white."""
+    return int((rgba[:3].min(axis=0) < 200).sum())
+
+
+def test_render_map_writes_a_png_of_the_requested_size(site, tmp_path):
+    png = tmp_path / "map.png"
+    out = render_map(str(png), site, width=640, height=480, title="Test site")
+    assert out == str(png) and png.is_file()
+    rgba = _read_png(png)
+    assert rgba.shape[1:] == (480, 640)
+    rgb = rgba[:3].reshape(3, -1)
+    assert rgb.std(axis=1).max() > 10.0  # not one flat colour
+    assert np.unique(rgb.T, axis=0).shape[0] > 50
+    # Only the PNG is left behind (the temporary file was moved into place).
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.png"]
+
+
+def test_passage_raster_is_drawn_with_its_style(site, tmp_path):
+    with_passage = _read_png(render_map(
+        str(tmp_path / "a.png"), {"dem": site["dem"],
+                                  "passage_frequency": site["passage_frequency"]},
+        width=400, height=400))
+    hillshade_only = _read_png(render_map(
+        str(tmp_path / "b.png"), {"dem": site["dem"]}, width=400, height=400))
+    assert _red_pixels(hillshade_only) < 50
+    assert _red_pixels(with_passage) > 2000
+
+
+def test_stop_points_are_sized_by_volume(site, tmp_path):
+    extent = (X0, Y0 - NY * CELL, X0 + NX * CELL, Y0)
+    small = _read_png(render_map(
+        str(tmp_path / "small.png"), {"stop_points": _stops(tmp_path / "s.gpkg", 0.01)},
+        extent=extent, width=400, height=400))
+    large = _read_png(render_map(
+        str(tmp_path / "large.png"), {"stop_points": _stops(tmp_path / "l.gpkg", 25.0)},
+        extent=extent, width=400, height=400))
+    # Same legend, frame and scale bar in both: the difference is the markers' area (30 discs of
+    # 6 mm against 30 of 1 mm on a 270 mm page drawn 400 px wide: about 1,900 px against 60).
+    assert _ink(large) - _ink(small) > 1000
+
+
+def test_unknown_key_and_unreadable_file_are_refused(site, tmp_path):
+    with pytest.raises(ValueError, match="passage_frequencies"):
+        render_map(str(tmp_path / "x.png"), {"passage_frequencies": site["passage_frequency"]})
+    with pytest.raises(ValueError, match="stop_points"):
+        render_map(str(tmp_path / "x.png"), {"stop_points": str(tmp_path / "missing.gpkg")})
+    assert not (tmp_path / "x.png").exists()
