@@ -134,3 +134,31 @@ def test_unknown_key_and_unreadable_file_are_refused(site, tmp_path):
     with pytest.raises(ValueError, match="stop_points"):
         render_map(str(tmp_path / "x.png"), {"stop_points": str(tmp_path / "missing.gpkg")})
     assert not (tmp_path / "x.png").exists()
+
+
+STYLE_TARGETS = {
+    "stop_points.qml": "stop_points", "density_polygons.qml": "density_polygons",
+    "reference_line.qml": "reference_line", "passage_frequency.qml": "passage_frequency",
+    "kinetic_energy.qml": "passage_frequency", "passing_height.qml": "passage_frequency",
+    "reach_probability.qml": "passage_frequency", "cog.qml": "stop_points",
+}
+
+
+@pytest.mark.parametrize("qml", sorted(STYLE_TARGETS))
+def test_every_style_loads_onto_its_kind_of_layer(site, repo_root, qml):
+    from qgis.core import QgsRasterLayer, QgsVectorLayer
+
+    path = repo_root / "resources" / "styles" / qml
+    assert path.is_file()
+    source = site[STYLE_TARGETS[qml]]
+    if source.endswith(".tif"):
+        layer = QgsRasterLayer(source, "r", "gdal")
+        expected = "singlebandpseudocolor"
+    else:
+        layer = QgsVectorLayer(source, "v", "ogr")
+        expected = {"stop_points.qml": "categorizedSymbol",
+                    "density_polygons.qml": "categorizedSymbol"}.get(qml, "singleSymbol")
+    assert layer.isValid()
+    message, ok = layer.loadNamedStyle(str(path))
+    assert ok, message
+    assert layer.renderer().type() == expected
