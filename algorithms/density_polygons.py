@@ -137,4 +137,5 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             sink.addFeature(feature, QgsFeatureSink.FastInsert)
             feedback.pushInfo("{:g} %: {:.1f} m2, encloses {:.2f} %.".format(
                 item["percent"], item["area_m2"], item["achieved_percent"]))
+        del sink     # commit the output (a GeoPackage writer commits when it goes)
         return {self.OUTPUT: dest_id}

@@ -161,6 +161,9 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
                 feedback.pushInfo("{}: c = {:.5g}, b = {:.4g}, R2 = {:.4f} ({} fragments)."
                                   .format(label, fit.c, fit.b, fit.r2, fit.n))
 
+        # Close the table (a GeoPackage commits when its writer goes) before the report.
+        del sink
+
         report = HtmlReport("RockGIS power-law fit of fragment volumes")
         report.paragraph(
             "P = c V^-b (Eq. 5 of Matas et al. 2017), P the relative cumulative frequency of "

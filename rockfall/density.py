@@ -11,12 +11,16 @@ blocks" (50, 80, 96, 99 %). This module does the grid part of that work:
    smoothed density that holds p % of the total weight, and labels each cell with the index of
    the smallest percentage whose region contains it.
 
-Choice documented here: the smoothed surface decides the *shape* (which cells come first), but
-the share a region holds is counted with the *binned point weights*, not with the smoothed
-surface. A region thus holds at least p % of the blocks themselves, as the paper's wording asks,
-and no weight smeared beyond the grid edge by the kernel can bias the share. The region of a
-percentage is the upper level set {density >= threshold}, so the regions are nested by
-construction (a larger share has a lower or equal threshold).
+Choice documented here: a region is an upper level set {density >= t} of the smoothed surface
+(so its outline is a contour of the kernel estimate, and the regions are nested by
+construction: a larger share has a lower or equal threshold), with t chosen so that the region
+encloses p % of the *binned point weights*, not p % of the smoothed surface. A region thus
+holds at least p % of the blocks themselves, as the paper's wording asks ("polygons containing
+specific percentages with respect to the total amount of simulated blocks"). Taking p % of the
+smoothed surface instead would enclose noticeably more than p % of the points (smoothing
+moves weight outwards from a compact cluster); that share is reported as ``density_share``.
+The shape still depends on the bandwidth: a bandwidth smaller than the spacing of sparse points
+(a small field inventory) gives separate islands around the points.
 
 Rows run from north (row 0) to south, as in GDAL rasters: cell (row, col) covers
 x in [x_min + col * cell, x_min + (col + 1) * cell) and y in (y_max - (row + 1) * cell,
@@ -84,7 +88,8 @@ class DensityLevels:
     percentage whose region contains the cell, or ``OUTSIDE`` (-1).
     ``percentages``: the requested percentages, sorted ascending.
     ``thresholds``: density threshold of each region (cells with density >= threshold).
-    ``achieved``: percentage of the total weight each region actually holds (>= requested).
+    ``achieved``: percentage of the point weight each region encloses (>= requested).
+    ``density_share``: percentage of the smoothed surface each region holds (for information).
     ``cell_counts``: number of cells of each region.
     """
 
@@ -92,6 +97,7 @@ class DensityLevels:
     percentages: np.ndarray
     thresholds: np.ndarray
     achieved: np.ndarray
+    density_share: np.ndarray
     cell_counts: np.ndarray
 
 
@@ -198,36 +204,43 @@ def density_levels(density, counts, percentages):
     ``density``: smoothed surface (decides the order of the cells); ``counts``: binned point
     weights on the same grid (decides the share). For every p in ``percentages`` the region is
     the smallest upper level set {density >= t} whose cells hold at least p % of the total
-    weight. Ties at the threshold are all included, so the achieved share may exceed p.
-    Raises ValueError if the total weight is zero.
+    point weight. Ties at the threshold are all included, so the achieved share may exceed p.
+    Raises ValueError if the points carry no weight.
     """
     density = np.asarray(density, dtype=np.float64)
     counts = np.asarray(counts, dtype=np.float64)
     if density.shape != counts.shape or density.ndim != 2:
         raise ValueError("density and counts must be 2-D arrays of the same shape")
     p = check_percentages(percentages)
-    total = counts.sum()
-    if not total > 0:
+    total = density.sum()
+    total_counts = counts.sum()
+    if not (total > 0 and total_counts > 0):
         raise ValueError("the points carry no weight (total weight is zero)")
     flat_d = density.ravel()
     flat_c = counts.ravel()
     order = np.argsort(-flat_d, kind="stable")
     cum = np.cumsum(flat_c[order])
     # A relative guard so that p = 100 is reached despite summation rounding.
-    targets = p / 100.0 * total * (1.0 - 1e-12)
+    targets = p / 100.0 * total_counts * (1.0 - 1e-12)
     k = np.searchsorted(cum, targets, side="left")
     k = np.minimum(k, flat_d.size - 1)
     thresholds = flat_d[order][k]
+    # A zero threshold would take in the whole grid (it can arise only from rounding, since a
+    # cell holding a point has a positive density); the support of the density suffices.
+    thresholds = np.maximum(thresholds, flat_d[flat_d > 0].min())
     levels = np.full(flat_d.size, OUTSIDE, dtype=np.int32)
     achieved = np.empty(p.size)
+    density_share = np.empty(p.size)
     cell_counts = np.empty(p.size, dtype=np.int64)
     # Largest share first, so that smaller (inner) regions overwrite the label.
     for i in range(p.size - 1, -1, -1):
         inside = flat_d >= thresholds[i]
         levels[inside] = i
-        achieved[i] = 100.0 * flat_c[inside].sum() / total
+        achieved[i] = 100.0 * flat_c[inside].sum() / total_counts
+        density_share[i] = 100.0 * flat_d[inside].sum() / total
         cell_counts[i] = int(inside.sum())
-    return DensityLevels(levels.reshape(density.shape), p, thresholds, achieved, cell_counts)
+    return DensityLevels(levels.reshape(density.shape), p, thresholds, achieved, density_share,
+                         cell_counts)
 
 
 def density_regions(x, y, weights, cell, bandwidth, percentages, margin=None):

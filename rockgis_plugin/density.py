@@ -54,7 +54,8 @@ def density_polygons(x, y, weights, crs_wkt, cell_size, bandwidth_m, percentages
     Returns one dict per percentage, ascending: ``percent``, ``area_m2``, ``geometry`` (a
     multipolygon QgsGeometry of the whole region, so regions are nested: the 80 % polygon
     contains the 50 % one), ``achieved_percent`` (share of the weight the region really holds,
-    >= percent) and ``threshold`` (density, weight per m2, at the region's edge). No points:
+    >= percent), ``density_percent`` (share of the smoothed surface it holds, for information)
+    and ``threshold`` (density, weight per m2, at the region's edge). No points:
     an empty list. Stops between levels when ``feedback`` is cancelled (the levels done so far
     are returned). Raises QgsProcessingException for invalid values.
     """
@@ -83,6 +84,7 @@ def density_polygons(x, y, weights, crs_wkt, cell_size, bandwidth_m, percentages
             "area_m2": float(geometry.area()),
             "geometry": geometry,
             "achieved_percent": float(levels.achieved[i]),
+            "density_percent": float(levels.density_share[i]),
             "threshold": float(levels.thresholds[i]),
         })
     if feedback is not None and not feedback.isCanceled():

@@ -113,3 +113,18 @@ def test_bad_weights_raise():
 def test_too_fine_a_grid_is_refused():
     with pytest.raises(ValueError, match="larger cell size"):
         dn.grid_for_points([0.0, 1e5], [0.0, 1e5], 1.0, 0.0)
+
+
+def test_bandwidth_joins_sparse_points_into_one_region():
+    from scipy.ndimage import label
+
+    x = np.array([0.0, 30.0, 0.0, 30.0])
+    y = np.array([0.0, 0.0, 30.0, 30.0])
+    parts = []
+    for bandwidth in (3.0, 20.0):
+        _g, _d, lev = dn.density_regions(x, y, None, 1.0, bandwidth, [80])
+        parts.append(label(lev.levels == 0)[1])
+        assert lev.achieved[0] == pytest.approx(100.0)
+        assert 0 < lev.density_share[0] <= 100.0
+    # Narrow kernel: an island per point; wide kernel: one region holding all four.
+    assert parts == [4, 1]
