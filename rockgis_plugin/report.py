@@ -78,6 +78,8 @@ class HtmlReport:
         files_name = stem + "_files"
         final_files = os.path.join(folder, files_name)
         tmp_files = tempfile.mkdtemp(prefix="." + files_name + ".", dir=folder)
+        # mkdtemp/mkstemp create private entries; a report is meant to be shared and served.
+        os.chmod(tmp_files, 0o755)
         tmp_html = None
         try:
             body = []
@@ -101,6 +103,7 @@ class HtmlReport:
             fd, tmp_html = tempfile.mkstemp(prefix="." + stem + ".", suffix=".html", dir=folder)
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
                 handle.write(text)
+            os.chmod(tmp_html, 0o644)
             if os.path.isdir(final_files):
                 shutil.rmtree(final_files)
             os.replace(tmp_files, final_files)
@@ -167,8 +170,9 @@ def plot_volume_distributions(fig, series):
     ax = fig.add_subplot(1, 1, 1)
     for i, (label, (v, n)) in enumerate(series.items()):
         if len(v):
-            ax.step(v, n, where="post", label=label, color=_colour(label, i),
-                    linewidth=2.0 if label == "field" else 1.2)
+            # Markers keep a curve of one distinct volume visible.
+            ax.plot(v, n, drawstyle="steps-post", marker="o", markersize=2.5, label=label,
+                    color=_colour(label, i), linewidth=2.0 if label == "field" else 1.2)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("Block volume V (m3)")

@@ -376,3 +376,31 @@ def test_qgis_process_fit_power_law(qgis_process, fragments, tmp_path):
     # The two groups pooled are no single power law: a poorer fit.
     assert out["results"]["R2"] < min(rows["a"]["r2"], rows["b"]["r2"])
     check_report(out["results"]["REPORT"], min_images=1)
+
+
+# ---------------------------------------------------------------------------------------------
+def test_report_is_written_whole_or_not_at_all(tmp_path):
+    from rockgis.rockgis_plugin.report import HtmlReport
+
+    good = HtmlReport("first")
+    good.table(["a", "b"], [[1, 2.5], ["x<y", float("nan")]])
+    good.figure(lambda fig: fig.add_subplot(1, 1, 1).plot([1, 2], [3, 4]), "a line")
+    images = good.write(tmp_path / "r.html")
+    text, shown = check_report(tmp_path / "r.html", min_images=1)
+    assert [pathlib.Path(p).name for p in images] == [pathlib.Path(s).name for s in shown]
+    assert "x&lt;y" in text
+
+    def broken(fig):
+        raise RuntimeError("drawing failed")
+
+    bad = HtmlReport("second")
+    bad.figure(lambda fig: fig.add_subplot(1, 1, 1).plot([0, 1]), "fine")
+    bad.figure(broken, "fails")
+    with pytest.raises(RuntimeError):
+        bad.write(tmp_path / "r.html")
+    # The earlier report is untouched, and no temporary file or folder is left behind.
+    assert check_report(tmp_path / "r.html", min_images=1)[0] == text
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.html", "r_files"]
+    with pytest.raises(RuntimeError):
+        bad.write(tmp_path / "new.html")
+    assert not (tmp_path / "new.html").exists() and not (tmp_path / "new_files").exists()
