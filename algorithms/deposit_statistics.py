@@ -152,8 +152,9 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterField(
                 self.VOLUME_FIELD, self.tr("Volume field of the stop points (m3)"),
                 defaultValue="volume_m3", parentLayerParameterName=self.STOP_POINTS,
-                type=QgsProcessingParameterField.DataType.Numeric),
-            "Numeric field with the block volume in m3; it weights the centre of gravity.")
+                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
+            "Numeric field with the block volume in m3; it weights the centre of gravity. "
+            "Empty: volume_m3.")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.RUNOUT_FIELD, self.tr("Runout field of the stop points (m)"),
@@ -172,7 +173,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                 self.INVENTORY_VOLUME_FIELD, self.tr("Volume field of the inventory (m3)"),
                 defaultValue="volume_m3", parentLayerParameterName=self.INVENTORY,
                 type=QgsProcessingParameterField.DataType.Numeric, optional=True),
-            "Numeric field with the volume in m3 of each inventoried block.")
+            "Numeric field with the volume in m3 of each inventoried block. Empty: volume_m3.")
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.REFERENCE_LINE, self.tr("Reference line (for example a road)"),
@@ -225,7 +226,8 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                            "the density behind the extent polygons.", advanced=True)
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
-                "COG", self.tr("Centres of gravity"), QgsProcessing.SourceType.TypeVectorPoint),
+                "COG", self.tr("Centres of gravity"), QgsProcessing.SourceType.TypeVectorPoint,
+                optional=True, createByDefault=True),
             "Mass-weighted centre of gravity of every run and of the inventory (kind "
             "simulated/field), with the distance to the field one (m).")
         for key, title, text in (
@@ -243,10 +245,12 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                  "(intersection over union).")):
             self.add_parameter(
                 QgsProcessingParameterFeatureSink(key, self.tr(title),
-                                                  QgsProcessing.SourceType.TypeVector), text)
+                                                  QgsProcessing.SourceType.TypeVector,
+                                                  optional=True, createByDefault=True), text)
         self.add_parameter(
             QgsProcessingParameterFileDestination(
-                self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)")),
+                self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)"),
+                optional=True, createByDefault=True),
             "HTML report with the tables and plots (map, runout histograms, volume "
             "distributions, crossings); its images lie in the folder <name>_files next to it.")
         self.addOutput(QgsProcessingOutputNumber("RUNS", self.tr("Number of runs")))
@@ -276,13 +280,13 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         require_projected(crs, "STOP_POINTS")
         run_field = self._optional_field(parameters, self.RUN_FIELD, context, stops, "run",
                                          "STOP_POINTS")
-        volume_field = self.parameterAsString(parameters, self.VOLUME_FIELD, context)
-        if not volume_field:
-            raise QgsProcessingException("Set VOLUME_FIELD to the volume field of STOP_POINTS.")
+        volume_field = (self.parameterAsString(parameters, self.VOLUME_FIELD, context)
+                        or "volume_m3")
         runout_field = self._optional_field(parameters, self.RUNOUT_FIELD, context, stops,
                                             "runout_m", "STOP_POINTS")
         inventory = self.parameterAsSource(parameters, self.INVENTORY, context)
-        inv_field = self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
+        inv_field = (self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
+                     or "volume_m3")
         line_source = self.parameterAsSource(parameters, self.REFERENCE_LINE, context)
         release = self.parameterAsSource(parameters, self.RELEASE, context)
         cut = self.parameterAsDouble(parameters, self.VOLUME_CUT, context)
@@ -292,9 +296,6 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         cell = self.parameterAsDouble(parameters, self.CELL_SIZE, context)
         bandwidth = self.parameterAsDouble(parameters, self.BANDWIDTH, context)
         report_path = self.parameterAsFileOutput(parameters, self.REPORT, context)
-        if inventory is not None and not inv_field:
-            raise QgsProcessingException(
-                "Set INVENTORY_VOLUME_FIELD to the volume field of INVENTORY.")
         if line_source is not None and release is None:
             raise QgsProcessingException(
                 "REFERENCE_LINE needs RELEASE: a block's path to the line is taken from the "
@@ -362,13 +363,16 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
 
         outputs = self._write_tables(parameters, context, crs, data, order, edges, lines)
         feedback.setProgress(92.0)
-        self._write_report(report_path, data, order, edges, lines, centre, cut, rule,
-                           extent_pct, stops.sourceName())
+        if report_path:
+            self._write_report(report_path, data, order, edges, lines, centre, cut, rule,
+                               extent_pct, stops.sourceName())
         feedback.setProgress(100.0)
         distances = [data[r]["cog_distance"] for r in runs
                      if not math.isnan(data[r]["cog_distance"])]
+        outputs = {key: value for key, value in outputs.items() if value is not None}
+        if report_path:
+            outputs[self.REPORT] = report_path
         outputs.update({
-            self.REPORT: report_path,
             "RUNS": len(runs),
             "MEAN_COG_DISTANCE": float(np.mean(distances)) if distances else NAN,
         })
@@ -415,11 +419,15 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         sink, dest = self.parameterAsSink(parameters, key, context, fields, geometry,
                                           crs if crs is not None else no_crs())
         if sink is None:
+            if parameters.get(key) is None:
+                return None, None, fields     # an optional output the user skipped
             raise QgsProcessingException(self.invalidSinkError(parameters, key))
         return sink, dest, fields
 
     @staticmethod
     def _add(sink, fields, attributes, geometry=None):
+        if sink is None:
+            return
         feature = QgsFeature(fields)
         if geometry is not None:
             feature.setGeometry(geometry)

@@ -58,8 +58,9 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterField(
                 self.VOLUME_FIELD, self.tr("Volume field (m3)"), defaultValue="volume_m3",
                 parentLayerParameterName=self.INPUT,
-                type=QgsProcessingParameterField.DataType.Numeric),
-            "Numeric field with the volume of each fragment in m3 (values must be > 0).")
+                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
+            "Numeric field with the volume of each fragment in m3 (values must be > 0). "
+            "Empty: volume_m3.")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.GROUP_FIELD, self.tr("Group field (one fit per group)"),
@@ -81,12 +82,14 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
             "fit (0: none).", advanced=True)
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
-                self.OUTPUT, self.tr("Power-law fits"), QgsProcessing.SourceType.TypeVector),
+                self.OUTPUT, self.tr("Power-law fits"), QgsProcessing.SourceType.TypeVector,
+                optional=True, createByDefault=True),
             "Table, one row per group (and one for all volumes): group, n (fragments), "
             "n_points (distinct volumes fitted), c, b, r2 (log-log), v_min_m3, v_max_m3.")
         self.add_parameter(
             QgsProcessingParameterFileDestination(
-                self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)")),
+                self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)"),
+                optional=True, createByDefault=True),
             "HTML report with the fit table and the log-log plot of the cumulative "
             "frequencies and fitted lines; its image lies in the folder <name>_files next "
             "to it.")
@@ -98,13 +101,12 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
         source = self.parameterAsSource(parameters, self.INPUT, context)
         if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INPUT))
-        volume_field = self.parameterAsString(parameters, self.VOLUME_FIELD, context)
+        volume_field = (self.parameterAsString(parameters, self.VOLUME_FIELD, context)
+                        or "volume_m3")
         group_field = self.parameterAsString(parameters, self.GROUP_FIELD, context)
         v_min = self.parameterAsDouble(parameters, self.MIN_VOLUME, context) or None
         v_max = self.parameterAsDouble(parameters, self.MAX_VOLUME, context) or None
         report_path = self.parameterAsFileOutput(parameters, self.REPORT, context)
-        if not volume_field:
-            raise QgsProcessingException("Set VOLUME_FIELD to the field with the volumes.")
         if v_min and v_max and v_min >= v_max:
             raise QgsProcessingException(
                 "MIN_VOLUME ({:g}) must be smaller than MAX_VOLUME ({:g}).".format(v_min, v_max))
@@ -130,7 +132,7 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
             fields.append(QgsField(name, kind))
         sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
                                              QgsWkbTypes.NoGeometry, no_crs())
-        if sink is None:
+        if sink is None and parameters.get(self.OUTPUT) is not None:
             raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
 
         rows, plot_series, overall = [], {}, None
@@ -150,7 +152,8 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
                       if fit else [int(vols.size), 0, nan, nan, nan, nan, nan])
             feature = QgsFeature(fields)
             feature.setAttributes([label] + values)
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            if sink is not None:
+                sink.addFeature(feature, QgsFeatureSink.FastInsert)
             rows.append([label] + values)
             if label != ALL_GROUPS or len(batches) == 1:
                 v, p = cumulative_frequency(vols)
@@ -162,24 +165,29 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
                                   .format(label, fit.c, fit.b, fit.r2, fit.n))
 
         # Close the table (a GeoPackage commits when its writer goes) before the report.
+        has_table = sink is not None
         del sink
 
-        report = HtmlReport("RockGIS power-law fit of fragment volumes")
-        report.paragraph(
-            "P = c V^-b (Eq. 5 of Matas et al. 2017), P the relative cumulative frequency of "
-            "the fragments with a volume of at least V, fitted by least squares in log10-log10 "
-            "space. Volume field: {}.".format(volume_field))
-        report.table(["group", "n", "points fitted", "c", "b", "R2", "V min (m3)",
-                      "V max (m3)"], rows)
-        report.figure(lambda fig: plot_power_law_fits(fig, plot_series),
-                      "Relative cumulative frequency of fragment volumes and fitted power laws")
-        report.write(report_path)
-        feedback.setProgress(100.0)
         nan = float("nan")
-        return {
-            self.OUTPUT: dest_id,
-            self.REPORT: report_path,
+        results = {
             "C": overall.c if overall else nan,
             "B": overall.b if overall else nan,
             "R2": overall.r2 if overall else nan,
         }
+        if has_table:
+            results[self.OUTPUT] = dest_id
+        if report_path:
+            report = HtmlReport("RockGIS power-law fit of fragment volumes")
+            report.paragraph(
+                "P = c V^-b (Eq. 5 of Matas et al. 2017), P the relative cumulative frequency "
+                "of the fragments with a volume of at least V, fitted by least squares in "
+                "log10-log10 space. Volume field: {}.".format(volume_field))
+            report.table(["group", "n", "points fitted", "c", "b", "R2", "V min (m3)",
+                          "V max (m3)"], rows)
+            report.figure(lambda fig: plot_power_law_fits(fig, plot_series),
+                          "Relative cumulative frequency of fragment volumes and fitted power "
+                          "laws")
+            report.write(report_path)
+            results[self.REPORT] = report_path
+        feedback.setProgress(100.0)
+        return results

@@ -404,3 +404,14 @@ def test_report_is_written_whole_or_not_at_all(tmp_path):
     with pytest.raises(RuntimeError):
         bad.write(tmp_path / "new.html")
     assert not (tmp_path / "new.html").exists() and not (tmp_path / "new_files").exists()
+
+
+def test_qgis_process_with_defaults_only(qgis_process, deposit, fragments, tmp_path):
+    # Field names default to the simulation's (run, volume_m3, runout_m) and every output is
+    # optional: the stop points and a report are all a command line needs.
+    out = qgis_process.run("depositstatistics", STOP_POINTS=deposit["STOP_POINTS"],
+                           REPORT=str(tmp_path / "only.html"))
+    assert out["results"]["RUNS"] == 2
+    check_report(out["results"]["REPORT"], min_images=2)
+    out = qgis_process.run("fitpowerlaw", INPUT=fragments)
+    assert out["results"]["B"] > 0
