@@ -12,13 +12,13 @@ GRAVITY = 9.81
 #: length), so no terrain feature of the bilinear surface is stepped over.
 FLIGHT_STEP_FRACTION = 0.5
 #: The contact is refined until the block is at most this far above the surface (m).
-CONTACT_TOLERANCE_M = 1e-4
+CONTACT_TOLERANCE_M = 1e-5
 #: Upper bound on root-refinement iterations (Illinois regula falsi with bisection guard).
 MAX_REFINE_ITERATIONS = 60
 
 # --- Contact (rolling / sliding) phase ---------------------------------------------------
 #: A contact step moves the block at most this fraction of the smaller cell side.
-CONTACT_STEP_FRACTION = 0.25
+CONTACT_STEP_FRACTION = 0.5
 #: After a rebound, a normal speed below this (m/s) means the block no longer flies: it
 #: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
 ROLL_NORMAL_SPEED = 1.0
@@ -48,7 +48,7 @@ RESTITUTION_CEILING = 0.98
 #: tenth of the impact energy, in the range Giacomini et al. (2009) report as roughly constant.
 BREAKAGE_ENERGY_LOSS = 0.1
 #: Default largest number of final pieces one released block may break into.
-MAX_FRAGMENTS_PER_BLOCK = 10_000
+MAX_FRAGMENTS_PER_BLOCK = 5_000
 #: Run-wide budget of final pieces: MAX_FRAGMENTS is lowered (with a warning) where
 #: released blocks x MAX_FRAGMENTS would exceed it, so memory stays bounded.
 MAX_PIECES_TOTAL = 20_000_000
@@ -72,8 +72,10 @@ HIGH_PERCENTILE = 95.0
 DEFAULT_CHUNK_SIZE = 256
 #: First-attempt capacity per released block (pieces, raster cell records, path vertices);
 #: blocks that need more are re-run with exactly what they need.
-PIECES_PER_BLOCK_FIRST = 64
-CELLS_PER_BLOCK_FIRST = 8192
+PIECES_PER_BLOCK_FIRST = 16
+CELLS_PER_BLOCK_FIRST = 4096
+#: Cell records one chunk may reserve (16 bytes each): 1 GiB of address space at most.
+CHUNK_RECORD_BUDGET = 64_000_000
 VERTICES_PER_BLOCK_FIRST = 4096
 #: Trajectory lines are only recorded for runs up to this many released blocks.
 MAX_TRAJECTORY_BLOCKS = 1000

@@ -30,8 +30,9 @@ class SimulationResult:
     stops: dict of equal-length arrays, one entry per final piece, ordered by released block
         then piece (x, y, z, volume_m3, mass_kg, block_id, root_id, parent_id, generation,
         source_id, runout_m, max_energy_kj, impacts, status, birth_x, birth_y,
-        birth_energy_kj). block_id numbers every piece of the run (broken ones included, so
-        that parent_id refers to the piece a fragment came from; -1 for released blocks).
+        birth_energy_kj, final_speed (m/s; 0 for stopped pieces)). block_id numbers every
+        piece of the run (broken ones included, so that parent_id refers to the piece a
+        fragment came from; -1 for released blocks).
     passage: int32 raster, pieces passing each cell (each piece once per cell).
     reach: int32 raster, released blocks any piece of which reached the cell.
     reach_probability: reach / released blocks.
@@ -176,7 +177,7 @@ class _Buffers:
                   np.empty(np_, np.int64), np.empty(np_, np.int64), np.empty(np_, np.int64),
                   np.empty(np_, f), np.empty(np_, f), np.empty(np_, np.int64),
                   np.empty(np_, np.int64), np.empty(np_, f), np.empty(np_, f),
-                  np.empty(np_, f)]
+                  np.empty(np_, f), np.empty(np_, f)]
         self.rec = [np.empty(nc, np.int64), np.empty(nc, np.int32), np.empty(nc, np.float32),
                     np.empty(nc, np.float32)]
         self.vert = [np.empty(nv, f), np.empty(nv, f), np.empty(nv, f),
@@ -185,7 +186,8 @@ class _Buffers:
 
 
 _STOP_FIELDS = ("x", "y", "z", "volume_m3", "piece", "parent_piece", "generation", "runout_m",
-                "max_energy_kj", "impacts", "status", "birth_x", "birth_y", "birth_energy_kj")
+                "max_energy_kj", "impacts", "status", "birth_x", "birth_y", "birth_energy_kj",
+                "final_speed")
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
@@ -235,21 +237,27 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     kernel_args = (root_key, np.uint64(seed & 0xFFFFFFFFFFFFFFFF), releases.x, releases.y,
                    rz, releases.vx, releases.vy, releases.vz, releases.volume,
                    terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, geo, prm)
+    piece_est, cell_est, vert_est = _room_estimate(releases.volume, params, terrain,
+                                                   trajectories)
     adaptive = chunk_size is None
     chunk = 32 if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False
     while done < n:
         t_chunk = _time.perf_counter()
-        todo = np.arange(done, min(n, done + chunk), dtype=np.int64)
+        # first attempt: room from the estimate, as many blocks as the chunk and the record
+        # budget allow (np.empty reserves address space; untouched pages cost no memory)
+        end = min(n, done + chunk)
+        csum = np.cumsum(cell_est[done:end])
+        end = done + max(1, int(np.searchsorted(csum, config.CHUNK_RECORD_BUDGET, "right")))
+        todo = np.arange(done, min(end, n), dtype=np.int64)
         m = todo.size
-        # first attempt: the usual room per block
-        buf = _Buffers(n, _caps(todo, n, config.PIECES_PER_BLOCK_FIRST),
-                       _caps(todo, n, config.CELLS_PER_BLOCK_FIRST),
-                       _caps(todo, n, config.VERTICES_PER_BLOCK_FIRST if trajectories else 0))
+        buf = _Buffers(n, _caps(todo, n, 0, piece_est), _caps(todo, n, 0, cell_est),
+                       _caps(todo, n, 0, vert_est))
         _call(run_roots, todo, kernel_args, buf)
-        over = todo[(buf.counts[todo, 0] > buf.p_cap[todo]) | (buf.counts[todo, 1] > buf.c_cap[todo])
-                    | (buf.counts[todo, 2] > buf.v_cap[todo])]
+        cnt = buf.counts[todo]
+        over = todo[(cnt[:, 0] > buf.p_cap[todo]) | (cnt[:, 1] > buf.c_cap[todo])
+                    | (cnt[:, 2] > buf.v_cap[todo])]
         bufs = [(np.setdiff1d(todo, over, assume_unique=True), buf)]
         if over.size:
             # the few blocks that needed more room: again, with exactly what they need
@@ -367,6 +375,30 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         "wall_time_s": _time.perf_counter() - t_start,
     }
     return result
+
+
+def _room_estimate(volume, params, terrain, trajectories):
+    """First-attempt room per released block: final pieces, cell records and vertices.
+
+    Without fragmentation a block is one piece. With it, a block that shatters makes about
+    V0 / E[V_i] pieces, E[V_i] ~ vmin (1 + ln(V0 / vmin)) for b = 1 and vmin = c^(1/b) (Eq. 6);
+    three times that leaves room for later generations. A piece crosses at most about
+    rows + cols cells on a straight path; twice that covers a winding one. Blocks that need
+    more are re-run with exactly what they needed, so the estimate affects speed only.
+    """
+    if params.fragmentation:
+        vmin = params.power_law_c ** (1.0 / params.power_law_b)
+        ratio = np.maximum(volume / vmin, 1.0)
+        est = 1.0 + 3.0 * ratio / (1.0 + np.log(ratio))
+        pieces = np.clip(np.ceil(est), config.PIECES_PER_BLOCK_FIRST,
+                         max(config.PIECES_PER_BLOCK_FIRST, params.max_fragments))
+    else:
+        pieces = np.ones(volume.size)
+    per_piece = 2 * (terrain.rows + terrain.cols)
+    cells = np.maximum(config.CELLS_PER_BLOCK_FIRST, per_piece * (1.0 + 0.5 * (pieces - 1)))
+    verts = (np.full(volume.size, config.VERTICES_PER_BLOCK_FIRST) * pieces if trajectories
+             else np.zeros(volume.size))
+    return pieces.astype(np.int64), cells.astype(np.int64), verts.astype(np.int64)
 
 
 def _caps(ids, n, value, need=None):

@@ -26,7 +26,8 @@ class Terrain:
         if dem.ndim != 2:
             raise ValueError(f"DEM: expected a 2-D array, got {dem.ndim} dimensions")
         if dem.shape[0] < 2 or dem.shape[1] < 2:
-            raise ValueError(f"DEM: needs at least 2 x 2 cells, got {dem.shape[0]} x {dem.shape[1]}")
+            raise ValueError(f"DEM: needs at least 2 x 2 cells, got "
+                             f"{dem.shape[0]} x {dem.shape[1]}")
         for name, value in (("cell width", cell_w), ("cell height", cell_h)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"DEM: {name} must be a positive number of metres, got {value}")

@@ -162,6 +162,42 @@ def record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece, start, cap, c
 
 
 @njit(cache=True)
+def cone_direction(axx, axy, axz, cos_half, nx, ny, nz, u_polar, u_azimuth):
+    """A unit vector uniform in solid angle inside the cone of half apex angle acos(cos_half)
+    around the unit axis (paper section 3.3, Fig. 5): cos(polar) uniform in [cos_half, 1],
+    azimuth uniform. A direction into the ground (below the plane of normal n) is folded
+    back above it by mirroring in that plane."""
+    if abs(axz) < 0.9:
+        hx, hy, hz = 0.0, 0.0, 1.0
+    else:
+        hx, hy, hz = 1.0, 0.0, 0.0
+    e1x = axy * hz - axz * hy
+    e1y = axz * hx - axx * hz
+    e1z = axx * hy - axy * hx
+    e1n = math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+    e1x /= e1n
+    e1y /= e1n
+    e1z /= e1n
+    e2x = axy * e1z - axz * e1y
+    e2y = axz * e1x - axx * e1z
+    e2z = axx * e1y - axy * e1x
+    cos_p = 1.0 - u_polar * (1.0 - cos_half)
+    sin_p = math.sqrt(max(0.0, 1.0 - cos_p * cos_p))
+    psi = 2.0 * math.pi * u_azimuth
+    cps = math.cos(psi)
+    sps = math.sin(psi)
+    dx = cos_p * axx + sin_p * (cps * e1x + sps * e2x)
+    dy = cos_p * axy + sin_p * (cps * e1y + sps * e2y)
+    dz = cos_p * axz + sin_p * (cps * e1z + sps * e2z)
+    dn = dx * nx + dy * ny + dz * nz
+    if dn < 0.0:
+        dx -= 2.0 * dn * nx
+        dy -= 2.0 * dn * ny
+        dz -= 2.0 * dn * nz
+    return dx, dy, dz
+
+
+@njit(cache=True)
 def _grow(stack):
     new = np.empty((stack.shape[0] * 2, S_COLS))
     new[:stack.shape[0]] = stack
@@ -172,7 +208,7 @@ def _grow(stack):
 def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                   dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
                   p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-                  o_emax, o_imp, o_status, o_bx, o_by, o_be,
+                  o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
                   c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
                   v_off, v_cap, vx_out, vy_out, vz_out, v_piece,
                   counts):
@@ -305,7 +341,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     mode = CONTACT
                 elif speed < vstop:
                     mode = DONE
-            cell = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
             n_cells, last_cell = record_segment(
                 x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, rows, cols,
                 rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
@@ -418,11 +453,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 if hit:
                     seg = math.sqrt((x_new - x_lo) ** 2 + (y_new - y_lo) ** 2)
                     path += seg
+                    e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
                     n_cells, last_cell = record_segment(
-                        x_lo, y_lo, x_new, y_new, 1e-3 * 0.5 * mass * (vx * vx + vy * vy
-                                                                      + vz * vz),
-                        f_lo, piece, x_min, y_max, cw, ch, rows, cols, rec_cell, rec_piece,
-                        rec_e, rec_h, cstart, ccap, n_cells, last_cell)
+                        x_lo, y_lo, x_new, y_new, 1e-3 * e_end, f_lo, piece, x_min, y_max,
+                        cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap,
+                        n_cells, last_cell)
                 x = x_new
                 y = y_new
                 z = z_new
@@ -642,21 +677,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             axx = nx
                             axy = ny
                             axz = nz
-                        # orthonormal basis around the axis
-                        if abs(axz) < 0.9:
-                            hx, hy, hz = 0.0, 0.0, 1.0
-                        else:
-                            hx, hy, hz = 1.0, 0.0, 0.0
-                        e1x = axy * hz - axz * hy
-                        e1y = axz * hx - axx * hz
-                        e1z = axx * hy - axy * hx
-                        e1n = math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
-                        e1x /= e1n
-                        e1y /= e1n
-                        e1z /= e1n
-                        e2x = axy * e1z - axz * e1y
-                        e2y = axz * e1x - axx * e1z
-                        e2z = axx * e1y - axy * e1x
                         cos_half = math.cos(half_cone)
                         remaining = vol
                         for k in range(n_frag):
@@ -666,19 +686,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                                 remaining -= v_i
                             else:
                                 v_i = remaining  # Eq. 7: the last takes the remainder
-                            # uniform in solid angle inside the cone (half apex angle)
-                            cos_p = 1.0 - uniform(base, impacts, CONE_POLAR, k) * (1.0 - cos_half)
-                            sin_p = math.sqrt(max(0.0, 1.0 - cos_p * cos_p))
-                            psi = 2.0 * math.pi * uniform(base, impacts, CONE_AZIMUTH, k)
-                            dx = cos_p * axx + sin_p * (math.cos(psi) * e1x + math.sin(psi) * e2x)
-                            dy = cos_p * axy + sin_p * (math.cos(psi) * e1y + math.sin(psi) * e2y)
-                            dz = cos_p * axz + sin_p * (math.cos(psi) * e1z + math.sin(psi) * e2z)
-                            dn = dx * nx + dy * ny + dz * nz
-                            if dn < 0.0:
-                                # into the ground: folded back above it (mirror in the plane)
-                                dx -= 2.0 * dn * nx
-                                dy -= 2.0 * dn * ny
-                                dz -= 2.0 * dn * nz
+                            dx, dy, dz = cone_direction(
+                                axx, axy, axz, cos_half, nx, ny, nz,
+                                uniform(base, impacts, CONE_POLAR, k),
+                                uniform(base, impacts, CONE_AZIMUTH, k))
                             if top >= stack.shape[0]:
                                 stack = _grow(stack)
                             stack[top, S_X] = x
@@ -752,6 +763,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             o_bx[k] = bx
             o_by[k] = by
             o_be[k] = 1e-3 * birth_e
+            o_speed[k] = math.sqrt(vx * vx + vy * vy + vz * vz) if status != STOPPED else 0.0
         n_final += 1
 
     counts[r, 0] = n_final
@@ -766,7 +778,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
 def run_roots(todo, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
               dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
               p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-              o_emax, o_imp, o_status, o_bx, o_by, o_be,
+              o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
               c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
               v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts):
     """Propagate the released blocks listed in `todo` (indices into the root arrays), in
@@ -775,6 +787,6 @@ def run_roots(todo, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         simulate_root(todo[k], root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                       dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
                       p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-                      o_emax, o_imp, o_status, o_bx, o_by, o_be,
+                      o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
                       c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
                       v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts)
