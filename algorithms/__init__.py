@@ -7,9 +7,11 @@ provider instantiates each).
 from .density_polygons import DensityPolygonsAlgorithm
 from .deposit_statistics import DepositStatisticsAlgorithm
 from .fit_power_law import FitPowerLawAlgorithm
+from .simulate_rockfall import SimulateRockfallAlgorithm
 
 ALGORITHMS = [
     DensityPolygonsAlgorithm,
     DepositStatisticsAlgorithm,
     FitPowerLawAlgorithm,
+    SimulateRockfallAlgorithm,
 ]

@@ -1,0 +1,681 @@
+"""rockgis:simulaterockfall - rockfall propagation with fragmentation (Matas et al. 2017).
+
+Orchestration only: the inputs are read and checked by ``rockgis_plugin.simulation_io``, the
+physics is ``rockfall.simulate``, the density polygons come from the shared
+``rockgis_plugin.density.density_polygons`` (the one rockgis:densitypolygons uses).
+
+Choices documented here (and in the help):
+* SOURCES multipoints with several points are an error naming the feature (each point would need
+  its own attributes); single-point multipoints are read as points.
+* Repetitions: run r (0-based) uses rockfall.streams.derive_seed(SEED, r) and is numbered r + 1
+  in the outputs. PASSAGE_FREQUENCY is the sum over runs, REACH_PROBABILITY the blocks that
+  reached a cell over the blocks released in all runs; energy and height bands: max over runs,
+  mean weighted by passages, p95 the largest of the runs' p95 (exact for one run). The numbers
+  (RELEASED_BLOCKS, ...) are totals over all runs, matching the stop-point layer.
+* DENSITY_POLYGONS: shares of the stopped blocks (status stopped) of all runs together, on a
+  grid of the DEM's cell size smoothed with a Gaussian of DENSITY_BANDWIDTH_CELLS cells.
+* Nothing is written before every run has finished: a cancelled run leaves no output at all.
+"""
+
+import math
+import os
+import time
+
+import numpy as np
+from osgeo import gdal
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsFeature,
+    QgsFeatureSink,
+    QgsField,
+    QgsFields,
+    QgsProcessing,
+    QgsProcessingException,
+    QgsProcessingLayerPostProcessorInterface,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterField,
+    QgsProcessingParameterFile,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterString,
+    QgsWkbTypes,
+)
+from qgis.PyQt.QtCore import QVariant
+
+from ..rockfall import config
+from ..rockfall.coverage import CoverageTable
+from ..rockfall.params import Params
+from ..rockgis_plugin.compat import check_dependencies
+from .base import RockGISAlgorithm
+
+_STYLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                           "resources", "styles")
+
+#: Smoothing of the density polygons, in DEM cells (5 m on a 2 m DEM).
+DENSITY_BANDWIDTH_CELLS = 2.5
+
+#: Share of the progress bar given to the simulation; the rest is writing the outputs.
+SIMULATION_SHARE = 85.0
+
+#: Parameter key -> field of rockfall.Params (errors of Params.validate name the key).
+PARAM_KEYS = {
+    "ROCK_DENSITY": "rock_density",
+    "RESTITUTION_VARIATION": "restitution_variation",
+    "STOP_VELOCITY": "stop_velocity",
+    "ENERGY_THRESHOLD": "energy_threshold_kj",
+    "SURVIVAL_PROBABILITY": "survival_probability",
+    "BREAKAGE_ENERGY_LOSS": "breakage_energy_loss",
+    "POWER_LAW_C": "power_law_c",
+    "POWER_LAW_B": "power_law_b",
+    "CONE_ANGLE": "cone_angle_deg",
+    "MAX_FRAGMENTS": "max_fragments",
+}
+
+
+def parse_percentages(text):
+    """'50,80,90' -> sorted unique floats in (0, 100); QgsProcessingException otherwise."""
+    try:
+        values = [float(t) for t in str(text).replace(";", ",").split(",") if t.strip()]
+    except ValueError:
+        raise QgsProcessingException(
+            "DENSITY_PERCENTAGES must be numbers separated by commas, such as 50,80,90,96,99 "
+            "(got '{}').".format(text)) from None
+    if not values:
+        raise QgsProcessingException("DENSITY_PERCENTAGES is empty; give at least one "
+                                     "percentage, such as 50,80,90,96,99.")
+    bad = [v for v in values if not (0.0 < v < 100.0) or not math.isfinite(v)]
+    if bad:
+        raise QgsProcessingException(
+            "DENSITY_PERCENTAGES must lie strictly between 0 and 100; {:g} does not (got '{}')."
+            .format(bad[0], text))
+    return sorted(set(values))
+
+
+class _LoadStyle(QgsProcessingLayerPostProcessorInterface):
+    """Applies a QML style to an output layer when QGIS loads it."""
+
+    def __init__(self, qml_path):
+        super().__init__()
+        self.qml_path = qml_path
+
+    def postProcessLayer(self, layer, context, feedback):
+        if layer is not None and layer.isValid() and os.path.exists(self.qml_path):
+            layer.loadNamedStyle(self.qml_path)
+            layer.triggerRepaint()
+
+
+class SimulateRockfallAlgorithm(RockGISAlgorithm):
+    ALG_ID = "simulaterockfall"
+    ALG_NAME = "Simulate rockfall (with fragmentation)"
+    GROUP_ID = "simulation"
+    GROUP = "Simulation"
+    HELP = (
+        "Simulates rockfall blocks falling, bouncing, rolling and breaking over a DEM, as the "
+        "RockGIS model of Matas et al. (2017): lumped-mass flight (parabolas), rebounds with the "
+        "normal and tangential restitution coefficients of the ground cover (Eq. 3, Table 1), "
+        "optional rolling/sliding, and fragmentation at impacts (Eqs. 1-8).<br>"
+        "Release points carry optional fields n_blocks, volume (m3), height (m above ground), "
+        "vx, vy, vz (m/s), matched without regard to case; absent or empty values take the "
+        "parameter defaults. An integer field source_id, if present, numbers the release "
+        "points in the outputs (otherwise their feature id). With an IBSD (block size "
+        "distribution), every IBSD block is assigned to a random release point, anew for "
+        "every run.<br>"
+        "Outputs: stop points of every final block or fragment; passage frequency, kinetic "
+        "energy, passing height (bands max, mean, p95) and reach probability rasters on the "
+        "DEM grid; density polygons holding given shares of the stopped blocks; optionally "
+        "the trajectories (small runs only).<br>"
+        "Repetitions: run r uses a seed derived from SEED and r and is numbered r in the "
+        "outputs. Passage frequency is then summed over runs and reach probability is "
+        "reached / released over all runs; energy and height: max over runs, mean weighted by "
+        "passages, p95 the largest of the runs' p95. The numbers are totals over all runs. "
+        "The same inputs and seed give the same outputs.<br>"
+        "The first run on a machine compiles the simulation kernel (15-30 s); later runs use "
+        "the cache.")
+
+    DEM = "DEM"
+    COVERAGE = "COVERAGE"
+    COVERAGE_TABLE = "COVERAGE_TABLE"
+    DEFAULT_CLASS = "DEFAULT_CLASS"
+    SOURCES = "SOURCES"
+    N_BLOCKS = "N_BLOCKS"
+    BLOCK_VOLUME = "BLOCK_VOLUME"
+    RELEASE_HEIGHT = "RELEASE_HEIGHT"
+    IBSD = "IBSD"
+    IBSD_FIELD = "IBSD_FIELD"
+    ROCK_DENSITY = "ROCK_DENSITY"
+    RESTITUTION_VARIATION = "RESTITUTION_VARIATION"
+    STOP_VELOCITY = "STOP_VELOCITY"
+    ROLLING = "ROLLING"
+    FRAGMENTATION = "FRAGMENTATION"
+    ENERGY_THRESHOLD = "ENERGY_THRESHOLD"
+    SURVIVAL_PROBABILITY = "SURVIVAL_PROBABILITY"
+    BREAKAGE_ENERGY_LOSS = "BREAKAGE_ENERGY_LOSS"
+    POWER_LAW_C = "POWER_LAW_C"
+    POWER_LAW_B = "POWER_LAW_B"
+    CONE_ANGLE = "CONE_ANGLE"
+    MAX_FRAGMENTS = "MAX_FRAGMENTS"
+    SEED = "SEED"
+    REPETITIONS = "REPETITIONS"
+    DENSITY_PERCENTAGES = "DENSITY_PERCENTAGES"
+    # (a later issue adds the Advanced ENGINE and DASK_SCHEDULER parameters)
+
+    STOP_POINTS = "STOP_POINTS"
+    PASSAGE_FREQUENCY = "PASSAGE_FREQUENCY"
+    DENSITY_POLYGONS = "DENSITY_POLYGONS"
+    KINETIC_ENERGY = "KINETIC_ENERGY"
+    PASSING_HEIGHT = "PASSING_HEIGHT"
+    REACH_PROBABILITY = "REACH_PROBABILITY"
+    TRAJECTORIES = "TRAJECTORIES"
+
+    NUMBERS = (("RELEASED_BLOCKS", "Released blocks (all runs)"),
+               ("FINAL_BLOCKS", "Final blocks and fragments (all runs)"),
+               ("RELEASED_VOLUME", "Released volume (m3, all runs)"),
+               ("DEPOSITED_VOLUME", "Deposited volume (m3, all runs)"),
+               ("LEFT_DEM_VOLUME", "Volume that left the DEM (m3, all runs)"),
+               ("BREAKAGES", "Breakages (all runs)"))
+
+    RASTER_NODATA = -9999.0
+
+    def __init__(self):
+        super().__init__()
+        # Post-processors must outlive processAlgorithm (else Python frees them: PyQGIS trap).
+        self._post_processors = []
+
+    # ------------------------------------------------------------------------------------
+    def _number(self, key, title, kind, default, help_text, minimum=None, maximum=None,
+                advanced=False):
+        kwargs = {}
+        if minimum is not None:
+            kwargs["minValue"] = minimum
+        if maximum is not None:
+            kwargs["maxValue"] = maximum
+        param = QgsProcessingParameterNumber(key, self.tr(title), kind, default, **kwargs)
+        self.add_parameter(param, help_text, advanced=advanced)
+
+    def initAlgorithm(self, config_=None):
+        double = QgsProcessingParameterNumber.Type.Double
+        integer = QgsProcessingParameterNumber.Type.Integer
+        self.add_parameter(
+            QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (projected CRS, metres)")),
+            "Digital elevation model, band 1, heights in m, in a projected CRS with metre "
+            "units, north-up. Nodata cells end a trajectory (status left_dem).")
+        self.add_parameter(
+            QgsProcessingParameterRasterLayer(self.COVERAGE, self.tr("Ground cover (classes)"),
+                                              optional=True),
+            "Optional raster of integer ground-cover classes (codes of the coverage table). It "
+            "is resampled onto the DEM grid (nearest neighbour) whatever its extent, cell size "
+            "or CRS; DEM cells it does not cover get DEFAULT_CLASS (with a warning giving their "
+            "share). Without it the whole DEM is DEFAULT_CLASS.")
+        self.add_parameter(
+            QgsProcessingParameterFile(self.COVERAGE_TABLE, self.tr("Coverage table (CSV)"),
+                                       extension="csv", optional=True),
+            "Optional CSV with header class,name,rn,rt,friction: the normal and tangential "
+            "restitution coefficients (0-1) and the rolling friction coefficient of every "
+            "class. Default: the paper's Table 1 (1 forest 0.20/0.40, 2 talus deposit "
+            "0.37/0.50, 3 bare rock 0.52/0.70).")
+        self._number(self.DEFAULT_CLASS, "Default ground-cover class", integer, 2,
+                     "Class code used where there is no coverage raster or it has no data "
+                     "(default 2, talus deposit of the default table).", advanced=True)
+        self.add_parameter(
+            QgsProcessingParameterFeatureSource(
+                self.SOURCES, self.tr("Release points"),
+                [QgsProcessing.SourceType.TypeVectorPoint]),
+            "Release points, in any CRS (transformed to the DEM's). Optional fields, matched "
+            "without regard to case: n_blocks, volume (m3), height (release height above "
+            "ground, m), vx, vy, vz (initial velocity, m/s); an integer source_id numbers them "
+            "in the outputs. Multipoints with several points are refused: split them first.")
+        self._number(self.N_BLOCKS, "Blocks per release point", integer, 10,
+                     "Blocks released from every point without an n_blocks value (ignored "
+                     "with an IBSD).", minimum=1)
+        self._number(self.BLOCK_VOLUME, "Block volume (m3)", double, 1.0,
+                     "Volume (m3) of the blocks of points without a volume value (ignored with "
+                     "an IBSD).", minimum=1e-9)
+        self._number(self.RELEASE_HEIGHT, "Release height above ground (m)", double, 20.0,
+                     "Height (m) above the ground at which blocks of points without a height "
+                     "value start (paper: about 20 m).", minimum=0.0)
+        self.add_parameter(
+            QgsProcessingParameterFeatureSource(
+                self.IBSD, self.tr("In situ block size distribution (IBSD)"),
+                [QgsProcessing.SourceType.TypeVector], optional=True),
+            "Optional table or layer with one block volume (m3) per feature. When given, each "
+            "block is assigned to a random release point, anew for every run (seed), and "
+            "N_BLOCKS, n_blocks and the volumes of the release points are ignored.")
+        self.add_parameter(
+            QgsProcessingParameterField(
+                self.IBSD_FIELD, self.tr("IBSD volume field (m3)"), defaultValue="volume",
+                parentLayerParameterName=self.IBSD, optional=True),
+            "Field of IBSD holding the block volumes in m3 (numbers, > 0).")
+        self._number(self.ROCK_DENSITY, "Rock density (kg/m3)", double, 2700.0,
+                     "Density of the rock (kg/m3); masses and energies follow from it.",
+                     minimum=1.0, advanced=True)
+        self._number(self.RESTITUTION_VARIATION, "Restitution variation (fraction)", double,
+                     0.15, "Relative random perturbation of rn and rt at every impact, uniform "
+                     "in [-v, +v] (paper: 0.15). Must be below 1.", minimum=0.0, maximum=0.99,
+                     advanced=True)
+        self._number(self.STOP_VELOCITY, "Stop velocity (m/s)", double, 0.5,
+                     "A block slower than this stops (m/s).", minimum=0.001, advanced=True)
+        self.add_parameter(
+            QgsProcessingParameterBoolean(self.ROLLING, self.tr("Rolling / sliding phase"),
+                                          defaultValue=True),
+            "When rebounds become small the block rolls or slides with the friction of the "
+            "ground cover (beyond the paper). Off: pure bouncing, as the paper's first version.",
+            advanced=True)
+        self.add_parameter(
+            QgsProcessingParameterBoolean(self.FRAGMENTATION, self.tr("Fragmentation"),
+                                          defaultValue=True),
+            "Blocks may break at impacts (paper Eqs. 1-8). Off: every block stays whole.")
+        self._number(self.ENERGY_THRESHOLD, "Breakage energy threshold (kJ)", double, 8000.0,
+                     "E_threshold of Eq. 4 (kJ): only impacts with more kinetic energy can break "
+                     "a block (paper: 8000 kJ).", minimum=0.0, advanced=True)
+        self._number(self.SURVIVAL_PROBABILITY, "Survival probability P_br", double, 0.7,
+                     "P_br of Eq. 4 (0-1): an impact above the threshold breaks the block when "
+                     "P_br < a uniform random number (paper: 0.7).", minimum=0.0, maximum=1.0,
+                     advanced=True)
+        self._number(self.BREAKAGE_ENERGY_LOSS, "Breakage energy loss C_b (fraction)", double,
+                     float(config.BREAKAGE_ENERGY_LOSS),
+                     "C_b of Eq. 2 (0-1): share of the impact energy spent on breaking. The "
+                     "paper gives no value; default {:g}.".format(config.BREAKAGE_ENERGY_LOSS),
+                     minimum=0.0, maximum=1.0, advanced=True)
+        self._number(self.POWER_LAW_C, "Fragment power law c (m3)", double, 0.02,
+                     "c of Eqs. 5-6 (> 0): fragment volumes V = (c / R)^(1/b); the smallest "
+                     "fragment is c^(1/b) (paper: 0.02).", minimum=1e-9, advanced=True)
+        self._number(self.POWER_LAW_B, "Fragment power law b", double, 1.0,
+                     "b of Eqs. 5-6 (> 0); a larger b gives more fragments (paper: 1.0).",
+                     minimum=1e-6, advanced=True)
+        self._number(self.CONE_ANGLE, "Fragment cone angle (degrees, full apex)", double, 10.0,
+                     "FULL apex angle theta (degrees, 0-180) of the cone around the rebound "
+                     "velocity in which fragments leave (paper: 10).", minimum=0.0,
+                     maximum=180.0, advanced=True)
+        self._number(self.MAX_FRAGMENTS, "Largest number of pieces per released block",
+                     integer, int(config.MAX_FRAGMENTS_PER_BLOCK),
+                     "Safety limit of the final pieces one released block may break into; "
+                     "breakages beyond it are skipped and counted (warning). Lowered "
+                     "automatically if the run would not fit in memory.", minimum=1,
+                     advanced=True)
+        self._number(self.SEED, "Random seed", integer, 1,
+                     "Integer fixing the random draws: the same inputs and seed give the same "
+                     "outputs.", minimum=0)
+        self._number(self.REPETITIONS, "Repetitions (runs)", integer, 1,
+                     "Number of runs, each with its own seed derived from SEED (the paper ran "
+                     "five). Every output carries the run number.", minimum=1, maximum=1000)
+        self.add_parameter(
+            QgsProcessingParameterString(self.DENSITY_PERCENTAGES,
+                                         self.tr("Density polygon percentages"),
+                                         defaultValue="50,80,90,96,99"),
+            "Shares (%) of the stopped blocks the density polygons hold, comma separated, "
+            "each strictly between 0 and 100. The density is computed on the DEM's cell size "
+            "with a Gaussian smoothing of {:g} cells.".format(DENSITY_BANDWIDTH_CELLS))
+
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(self.STOP_POINTS, self.tr("Stop points"),
+                                              QgsProcessing.SourceType.TypeVectorPoint),
+            "One point (with z) per final block or fragment: block_id, root_id (released "
+            "block), parent_id (-1 for released blocks), generation, source_id, run, volume_m3, "
+            "mass_kg, runout_m (horizontal, from its release point), max_energy_kj, impacts, "
+            "status (stopped, left_dem, limit).")
+        self.add_parameter(
+            QgsProcessingParameterRasterDestination(self.PASSAGE_FREQUENCY,
+                                                    self.tr("Passage frequency")),
+            "Blocks that passed over each DEM cell (each block once per cell; sum over runs).")
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(self.DENSITY_POLYGONS, self.tr("Density polygons"),
+                                              QgsProcessing.SourceType.TypeVectorPolygon),
+            "One multipolygon per percentage (fields percent, area_m2): the smallest region of "
+            "the stop-point density holding that share of the stopped blocks; nested.")
+        self.add_parameter(
+            QgsProcessingParameterRasterDestination(self.KINETIC_ENERGY,
+                                                    self.tr("Kinetic energy (kJ)")),
+            "Kinetic energy (kJ) of the blocks passing each cell; bands max, mean, p95.")
+        self.add_parameter(
+            QgsProcessingParameterRasterDestination(self.PASSING_HEIGHT,
+                                                    self.tr("Passing height (m)")),
+            "Height (m) above ground of the blocks passing each cell; bands max, mean, p95.")
+        self.add_parameter(
+            QgsProcessingParameterRasterDestination(self.REACH_PROBABILITY,
+                                                    self.tr("Reach probability")),
+            "Share (0-1) of the released blocks of which some piece reached each cell.")
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(
+                self.TRAJECTORIES, self.tr("Trajectories"),
+                QgsProcessing.SourceType.TypeVectorLine, optional=True, createByDefault=False),
+            "Optional 3D lines of every piece's path (block_id, root_id, source_id, run); only "
+            "for runs of up to {} released blocks.".format(config.MAX_TRAJECTORY_BLOCKS))
+        for key, title in self.NUMBERS:
+            self.addOutput(QgsProcessingOutputNumber(key, self.tr(title)))
+
+    # ------------------------------------------------------------------------------------
+    def _params(self, parameters, context):
+        """rockfall.Params from the parameters, validated (error names the parameter key)."""
+        values = {field: self.parameterAsDouble(parameters, key, context)
+                  for key, field in PARAM_KEYS.items()}
+        values["max_fragments"] = self.parameterAsInt(parameters, self.MAX_FRAGMENTS, context)
+        values["rolling"] = self.parameterAsBoolean(parameters, self.ROLLING, context)
+        values["fragmentation"] = self.parameterAsBoolean(parameters, self.FRAGMENTATION,
+                                                          context)
+        params = Params(**values)
+        try:
+            params.validate()
+        except ValueError as err:
+            key = next((k for k, f in PARAM_KEYS.items() if f in str(err)), "parameters")
+            raise QgsProcessingException("{}: {}".format(key, err)) from err
+        return params
+
+    def _table(self, parameters, context):
+        path = self.parameterAsFile(parameters, self.COVERAGE_TABLE, context)
+        if not path:
+            return CoverageTable.default()
+        try:
+            return CoverageTable.from_csv(path)
+        except ValueError as err:
+            raise QgsProcessingException("COVERAGE_TABLE: {}".format(err)) from err
+
+    def checkParameterValues(self, parameters, context):
+        ok, message = super().checkParameterValues(parameters, context)
+        if not ok:
+            return ok, message
+        try:
+            parse_percentages(self.parameterAsString(parameters, self.DENSITY_PERCENTAGES,
+                                                     context))
+            self._params(parameters, context)
+            self._table(parameters, context)
+        except QgsProcessingException as err:
+            return False, str(err)
+        return True, ""
+
+    # ------------------------------------------------------------------------------------
+    def processAlgorithm(self, parameters, context, feedback):
+        check_dependencies()
+        from ..rockgis_plugin import simulation_io as sio
+
+        t_start = time.perf_counter()
+        # ---- read and check everything before any work -----------------------------------
+        percentages = parse_percentages(
+            self.parameterAsString(parameters, self.DENSITY_PERCENTAGES, context))
+        params = self._params(parameters, context)
+        table = self._table(parameters, context)
+        default_class = self.parameterAsInt(parameters, self.DEFAULT_CLASS, context)
+        seed = self.parameterAsInt(parameters, self.SEED, context)
+        repetitions = self.parameterAsInt(parameters, self.REPETITIONS, context)
+
+        dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
+        if dem_layer is None:
+            raise QgsProcessingException(self.invalidRasterError(parameters, self.DEM))
+        grid = sio.read_dem(dem_layer)
+        dem_crs = QgsCoordinateReferenceSystem.fromWkt(grid.crs_wkt)
+        if not dem_crs.isValid():
+            dem_crs = dem_layer.crs()
+        coverage_layer = self.parameterAsRasterLayer(parameters, self.COVERAGE, context)
+        coverage = sio.prepare_coverage(coverage_layer, grid, table, default_class, feedback)
+
+        sources = self.parameterAsSource(parameters, self.SOURCES, context)
+        if sources is None:
+            raise QgsProcessingException(self.invalidSourceError(parameters, self.SOURCES))
+        defaults = {"n_blocks": self.parameterAsInt(parameters, self.N_BLOCKS, context),
+                    "volume": self.parameterAsDouble(parameters, self.BLOCK_VOLUME, context),
+                    "height": self.parameterAsDouble(parameters, self.RELEASE_HEIGHT, context)}
+        points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
+                                               feedback=feedback)
+        ibsd_source = self.parameterAsSource(parameters, self.IBSD, context)
+        ibsd = None
+        if ibsd_source is not None:
+            ibsd_field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
+            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+        n_per_run = int(ibsd.size if ibsd is not None else points["n_blocks"].sum())
+
+        trajectories_wanted = bool(self.parameterAsOutputLayer(parameters, self.TRAJECTORIES,
+                                                               context))
+        if trajectories_wanted and n_per_run > config.MAX_TRAJECTORY_BLOCKS:
+            raise QgsProcessingException(
+                "TRAJECTORIES: trajectory lines are recorded only for runs of up to {} "
+                "released blocks; this run releases {}. Leave TRAJECTORIES unset, or release "
+                "fewer blocks.".format(config.MAX_TRAJECTORY_BLOCKS, n_per_run))
+
+        from ..rockfall.terrain import Terrain
+
+        cold = sio.kernel_cache_is_cold()
+        sio.import_kernels()
+        if cold:
+            feedback.pushInfo("Compiling the simulation kernel, once (first run only; "
+                              "15-30 s).")
+        try:
+            terrain = Terrain.from_geotransform(grid.array, grid.geotransform,
+                                                grid.nodata_mask)
+        except ValueError as err:
+            raise QgsProcessingException("DEM: {}".format(err)) from err
+        sio.check_inside(terrain, points["x"], points["y"], points["fid"])
+
+        if used_fields:
+            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))
+        feedback.pushInfo("{} release point(s), {} block(s) per run{}, {} run(s), seed {}."
+                          .format(points["x"].size, n_per_run,
+                                  " (IBSD, {:.6g} m3)".format(ibsd.sum()) if ibsd is not None
+                                  else "", repetitions, seed))
+
+        # ---- simulate ------------------------------------------------------------------
+        runs = self._simulate(terrain, points, ibsd, params, coverage, table, default_class,
+                              seed, repetitions, trajectories_wanted, feedback)
+        if runs is None:
+            return {}
+
+        # ---- write (nothing exists under the output paths before this point) -------------
+        return self._write(parameters, context, feedback, grid, dem_crs, runs, percentages,
+                           trajectories_wanted, t_start)
+
+    # ------------------------------------------------------------------------------------
+    def _simulate(self, terrain, points, ibsd, params, coverage, table, default_class, seed,
+                  repetitions, trajectories, feedback):
+        """Run every repetition; a list of (run number, seed, releases, result), or None if
+        the user cancelled."""
+        from ..rockfall import Cancelled, Releases, simulate
+        from ..rockfall.streams import derive_seed
+
+        runs = []
+        for r in range(repetitions):
+            seed_r = derive_seed(seed, r)
+            try:
+                if ibsd is not None:
+                    releases = Releases.from_ibsd(ibsd, points["x"], points["y"],
+                                                  points["height"], seed_r, points["vx"],
+                                                  points["vy"], points["vz"],
+                                                  points["source_id"])
+                else:
+                    releases = Releases.from_sources(points["x"], points["y"], points["height"],
+                                                     points["volume"], points["n_blocks"],
+                                                     points["vx"], points["vy"], points["vz"],
+                                                     points["source_id"])
+            except ValueError as err:
+                raise QgsProcessingException("SOURCES: {}".format(err)) from err
+
+            def progress(fraction, r=r):
+                feedback.setProgress(SIMULATION_SHARE * (r + fraction) / repetitions)
+                return feedback.isCanceled()
+
+            if feedback.isCanceled():
+                return None
+            try:
+                result = simulate(terrain, releases, params, coverage=coverage, table=table,
+                                  seed=seed_r, progress=progress, trajectories=trajectories,
+                                  default_class=default_class)
+            except Cancelled:
+                feedback.pushInfo("Cancelled: nothing was written.")
+                return None
+            except ValueError as err:
+                raise QgsProcessingException(str(err)) from err
+            self._report_run(feedback, r + 1, seed_r, releases, result, repetitions)
+            runs.append((r + 1, seed_r, releases, result))
+        return runs
+
+    @staticmethod
+    def _cog(stops, releases):
+        """(x, y, distance from the release centroid) of the mass-weighted deposit (m)."""
+        keep = stops["status"] == 0
+        mass = stops["mass_kg"][keep]
+        if not mass.size or not mass.sum() > 0:
+            return None
+        cx = float(np.average(stops["x"][keep], weights=mass))
+        cy = float(np.average(stops["y"][keep], weights=mass))
+        rx = float(np.average(releases.x, weights=releases.volume))
+        ry = float(np.average(releases.y, weights=releases.volume))
+        return cx, cy, math.hypot(cx - rx, cy - ry)
+
+    def _report_run(self, feedback, run, seed_r, releases, result, repetitions):
+        s = result.summary
+        cog = self._cog(result.stops, releases)
+        cog_text = ("c.o.g. of the deposit (mass-weighted) at ({:.1f}, {:.1f}), runout "
+                    "{:.1f} m from the release centroid".format(*cog) if cog
+                    else "no block stopped on the DEM")
+        feedback.pushInfo(
+            "Run {}/{} (seed {}): {} released block(s), {} final piece(s), {} breakage(s); "
+            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}; {}; "
+            "{:.1f} s.".format(
+                run, repetitions, seed_r, s["released_blocks"], s["final_blocks"],
+                s["breakages"], s["released_volume"], s["deposited_volume"],
+                s["left_dem_volume"],
+                ", stopped by a safety limit {:.6g} m3".format(s["limit_volume"])
+                if s.get("limit_volume") else "", cog_text, s["wall_time_s"]))
+        if s.get("capped_breakages"):
+            feedback.pushWarning(
+                "Run {}: {} breakage(s) were skipped because a released block reached "
+                "MAX_FRAGMENTS ({} pieces).".format(run, s["capped_breakages"],
+                                                    s["max_fragments"]))
+        if s.get("warning"):
+            feedback.pushWarning("Run {}: {}.".format(run, s["warning"]))
+
+    # ------------------------------------------------------------------------------------
+    def _style(self, context, dest_id, qml_name, name=None):
+        """Apply resources/styles/<qml_name> when QGIS loads the output ``dest_id``."""
+        if not dest_id or not context.willLoadLayerOnCompletion(dest_id):
+            return
+        details = context.layerToLoadOnCompletionDetails(dest_id)
+        if name:
+            details.name = name
+        processor = _LoadStyle(os.path.join(_STYLES_DIR, qml_name))
+        self._post_processors.append(processor)
+        details.setPostProcessor(processor)
+
+    def _sink(self, parameters, key, context, fields, wkb, crs):
+        sink, dest_id = self.parameterAsSink(parameters, key, context, fields, wkb, crs)
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, key))
+        return sink, dest_id
+
+    def _write(self, parameters, context, feedback, grid, dem_crs, runs, percentages,
+               trajectories_wanted, t_start):
+        from ..rockgis_plugin import simulation_io as sio
+        from ..rockgis_plugin.density import density_polygons
+        from ..rockgis_plugin.raster_io import write_raster
+
+        results = {}
+        total_pieces = sum(int(res.stops["x"].size) for _r, _s, _rel, res in runs)
+        done = 0
+
+        def step(count=0):
+            nonlocal done
+            done += count
+            feedback.setProgress(SIMULATION_SHARE + (100.0 - SIMULATION_SHARE)
+                                 * min(1.0, done / max(2 * total_pieces + 5, 1)))
+
+        # stop points
+        fields = sio.stop_fields()
+        sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
+                                QgsWkbTypes.PointZ, dem_crs)
+        for run, _seed, _rel, res in runs:
+            for feature in sio.stop_features(res.stops, run, fields):
+                sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            step(int(res.stops["x"].size))
+        del sink
+        results[self.STOP_POINTS] = dest
+        self._style(context, dest, "stop_points.qml")
+
+        # rasters
+        acc = sio.RasterAccumulator(grid.array.shape)
+        for _run, _seed, rel, res in runs:
+            acc.add(res, len(rel))
+        rasters = (
+            (self.PASSAGE_FREQUENCY, [acc.passage], ["passage_frequency"], gdal.GDT_Int32, -1,
+             "passage_frequency.qml"),
+            (self.KINETIC_ENERGY, acc.bands("energy"), ["max", "mean", "p95"],
+             gdal.GDT_Float32, self.RASTER_NODATA, "kinetic_energy.qml"),
+            (self.PASSING_HEIGHT, acc.bands("height"), ["max", "mean", "p95"],
+             gdal.GDT_Float32, self.RASTER_NODATA, "passing_height.qml"),
+            (self.REACH_PROBABILITY, [acc.reach_probability()], ["reach_probability"],
+             gdal.GDT_Float32, self.RASTER_NODATA, "reach_probability.qml"),
+        )
+        for key, bands, names, dtype, nodata, qml in rasters:
+            path = self.parameterAsOutputLayer(parameters, key, context)
+            if not path:
+                continue
+            write_raster(path, bands, names, grid, nodata=nodata, dtype=dtype)
+            results[key] = path
+            self._style(context, path, qml)
+            step(1)
+
+        # density polygons of the stopped blocks of all runs
+        xs = np.concatenate([res.stops["x"][res.stops["status"] == 0] for *_x, res in runs])
+        ys = np.concatenate([res.stops["y"][res.stops["status"] == 0] for *_x, res in runs])
+        cell = max(grid.cell_w, grid.cell_h)
+        polygons = []
+        if xs.size:
+            polygons = density_polygons(xs, ys, None, grid.crs_wkt, cell,
+                                        DENSITY_BANDWIDTH_CELLS * cell, percentages)
+        else:
+            feedback.pushWarning("DENSITY_POLYGONS: no block stopped on the DEM; the layer "
+                                 "is empty.")
+        poly_fields = QgsFields()
+        poly_fields.append(QgsField("percent", QVariant.Double))
+        poly_fields.append(QgsField("area_m2", QVariant.Double))
+        sink, dest = self._sink(parameters, self.DENSITY_POLYGONS, context, poly_fields,
+                                QgsWkbTypes.MultiPolygon, dem_crs)
+        # Largest share first, so the inner polygons are drawn on top.
+        for item in sorted(polygons, key=lambda d: -d["percent"]):
+            feature = QgsFeature(poly_fields)
+            feature.setGeometry(item["geometry"])
+            feature.setAttributes([item["percent"], item["area_m2"]])
+            sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            feedback.pushInfo("Density polygon {:g} %: {:.0f} m2 (holds {:.2f} % of the "
+                              "stopped blocks).".format(item["percent"], item["area_m2"],
+                                                        item["achieved_percent"]))
+        del sink
+        results[self.DENSITY_POLYGONS] = dest
+        self._style(context, dest, "density_polygons.qml")
+
+        # trajectories
+        if trajectories_wanted:
+            tfields = sio.trajectory_fields()
+            sink, dest = self._sink(parameters, self.TRAJECTORIES, context, tfields,
+                                    QgsWkbTypes.LineStringZ, dem_crs)
+            for run, _seed, rel, res in runs:
+                for feature in sio.trajectory_features(res.trajectories, rel.source_id, run,
+                                                       tfields):
+                    sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            del sink
+            results[self.TRAJECTORIES] = dest
+
+        # numbers and the summary
+        totals = {k: 0.0 for k in ("released_blocks", "final_blocks", "released_volume",
+                                   "deposited_volume", "left_dem_volume", "breakages")}
+        for *_x, res in runs:
+            for k in totals:
+                totals[k] += res.summary[k]
+        results.update({
+            "RELEASED_BLOCKS": int(totals["released_blocks"]),
+            "FINAL_BLOCKS": int(totals["final_blocks"]),
+            "RELEASED_VOLUME": float(totals["released_volume"]),
+            "DEPOSITED_VOLUME": float(totals["deposited_volume"]),
+            "LEFT_DEM_VOLUME": float(totals["left_dem_volume"]),
+            "BREAKAGES": int(totals["breakages"]),
+        })
+        if len(runs) > 1:
+            feedback.pushInfo(
+                "All {} runs: {} released block(s), {} final piece(s), {} breakage(s); volume "
+                "released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3.".format(
+                    len(runs), results["RELEASED_BLOCKS"], results["FINAL_BLOCKS"],
+                    results["BREAKAGES"], results["RELEASED_VOLUME"],
+                    results["DEPOSITED_VOLUME"], results["LEFT_DEM_VOLUME"]))
+        feedback.pushInfo("Done in {:.1f} s.".format(time.perf_counter() - t_start))
+        feedback.setProgress(100.0)
+        return results

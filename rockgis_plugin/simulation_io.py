@@ -1,0 +1,465 @@
+"""Adapters of rockgis:simulaterockfall: QGIS inputs -> rockfall arrays, results -> outputs.
+
+Reading (every error a QgsProcessingException naming the layer, field, feature or class):
+
+* :func:`read_dem` - the DEM as a RasterGrid, checked: projected CRS in metres, north-up,
+  not all nodata;
+* :func:`read_sources` - release points transformed to the DEM's CRS, with their optional
+  fields (``n_blocks``, ``volume``, ``height``, ``vx``, ``vy``, ``vz``, matched by name without
+  regard to case) type-checked value by value;
+* :func:`read_ibsd` - the block volumes of an IBSD table or layer;
+* :func:`prepare_coverage` - the coverage raster resampled onto the DEM grid (nearest), the
+  share of DEM cells it leaves uncovered, and the class check against the table.
+
+Writing: :func:`stop_fields`, :func:`stop_features`, :func:`trajectory_fields`,
+:func:`trajectory_features`, :class:`RasterAccumulator` (merges the rasters of several runs).
+
+:func:`import_kernels` imports the numba kernels with a cache folder of their own for this
+package name (see its docstring: a numba cache written under another package name cannot be
+read back).
+"""
+
+import importlib
+import os
+import sys
+
+import numpy as np
+from qgis.core import (
+    QgsFeature,
+    QgsFeatureRequest,
+    QgsField,
+    QgsFields,
+    QgsGeometry,
+    QgsLineString,
+    QgsPoint,
+    QgsProcessingException,
+    QgsUnitTypes,
+    QgsWkbTypes,
+)
+from qgis.PyQt.QtCore import QVariant
+
+from ..rockfall import STATUS_NAMES
+from .raster_io import read_raster
+
+#: Optional fields of the release points: name -> (kind, description for messages).
+SOURCE_FIELDS = {
+    "n_blocks": ("int", "number of blocks"),
+    "volume": ("float", "block volume (m3)"),
+    "height": ("float", "release height above ground (m)"),
+    "vx": ("float", "initial velocity east (m/s)"),
+    "vy": ("float", "initial velocity north (m/s)"),
+    "vz": ("float", "initial velocity up (m/s)"),
+}
+
+#: The optional integer field of the release points that numbers them in the outputs.
+SOURCE_ID_FIELD = "source_id"
+
+_NUMERIC_TYPES = (QVariant.Int, QVariant.UInt, QVariant.LongLong, QVariant.ULongLong,
+                  QVariant.Double)
+
+#: Kernel modules of rockfall, imported by :func:`import_kernels`.
+_KERNEL_MODULES = ("rng", "terrain", "rasters", "propagate")
+
+
+def _list_ids(ids, limit=10):
+    ids = [str(i) for i in ids]
+    text = ", ".join(ids[:limit])
+    return text + (" and {} more".format(len(ids) - limit) if len(ids) > limit else "")
+
+
+# --- numba cache ------------------------------------------------------------------------------
+
+def kernel_cache_dir():
+    """Folder of the numba cache of this plugin's kernels (one per package name)."""
+    package = __name__.rsplit(".", 2)[0] or "rockgis"
+    kernel_dir = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                              "rockfall", "kernel")
+    return os.path.join(kernel_dir, "__pycache__", "pkg-" + package.replace(".", "_"))
+
+
+def kernel_cache_is_cold():
+    """True when no compiled kernel of this package name is cached yet (first run compiles)."""
+    folder = kernel_cache_dir()
+    for _root, _dirs, files in os.walk(folder):
+        if any(name.startswith("propagate.run_roots") and name.endswith(".nbi")
+               for name in files):
+            return False
+    return True
+
+
+def import_kernels():
+    """Import rockfall's numba kernels, caching them in :func:`kernel_cache_dir`.
+
+    Why: numba pickles the defining module's *name* into its cache files. The plugin's folder
+    name is not fixed (``rockgis`` under QGIS and the tests, ``rockfall`` when the model is used
+    on its own), and an in-tree cache written under one name makes loading under another fail
+    with ``ModuleNotFoundError``. numba picks a function's cache folder when the decorated
+    function is created, i.e. when its module is imported, so ``CACHE_DIR`` is set for these
+    imports only and restored at once. A workaround until rockfall handles it itself; if the
+    kernels are already imported this does nothing.
+    """
+    from numba.core import config as numba_config
+
+    package = __name__.rsplit(".", 2)[0]
+    names = ["{}.rockfall.kernel.{}".format(package, m) for m in _KERNEL_MODULES]
+    if all(name in sys.modules for name in names):
+        return
+    old = numba_config.CACHE_DIR
+    if not old:
+        numba_config.CACHE_DIR = kernel_cache_dir()
+    try:
+        for name in names:
+            importlib.import_module(name)
+    finally:
+        numba_config.CACHE_DIR = old
+
+
+# --- DEM ------------------------------------------------------------------------------------
+
+def check_dem_crs(crs, name="DEM"):
+    """Raise unless ``crs`` is a valid projected CRS in metres."""
+    hint = "reproject the DEM to a projected CRS in metres (for example a UTM zone)"
+    if crs is None or not crs.isValid():
+        raise QgsProcessingException(
+            "{} has no coordinate reference system: {}.".format(name, hint))
+    if crs.isGeographic():
+        raise QgsProcessingException("{} is in a geographic CRS ({}), in degrees: {}.".format(
+            name, crs.authid() or crs.description(), hint))
+    if crs.mapUnits() != QgsUnitTypes.DistanceMeters:
+        raise QgsProcessingException("{} is in a CRS ({}) whose units are {}, not metres: {}."
+                                     .format(name, crs.authid() or crs.description(),
+                                             QgsUnitTypes.toString(crs.mapUnits()), hint))
+
+
+def read_dem(layer, name="DEM"):
+    """The DEM layer as a RasterGrid after the checks of the simulation.
+
+    Raises QgsProcessingException for no or a geographic CRS, a rotated or not north-up grid
+    (from read_raster), a grid smaller than 2 x 2 cells, or a DEM without any data.
+    """
+    check_dem_crs(layer.crs(), name)
+    grid = read_raster(layer, band=1, name=name)
+    if grid.width < 2 or grid.height < 2:
+        raise QgsProcessingException("{} has {} x {} cells; at least 2 x 2 are needed.".format(
+            name, grid.width, grid.height))
+    if grid.nodata_mask.all():
+        raise QgsProcessingException(
+            "{}: every cell is nodata; there is no terrain to simulate on.".format(name))
+    if not grid.crs_wkt:
+        grid.crs_wkt = layer.crs().toWkt()
+    return grid
+
+
+# --- release points ---------------------------------------------------------------------------
+
+def _field_map(fields):
+    """lower-case name -> actual name, for the optional fields present."""
+    present = {}
+    for field in fields:
+        low = field.name().lower()
+        if low in SOURCE_FIELDS or low == SOURCE_ID_FIELD:
+            if low in present:
+                raise QgsProcessingException(
+                    "SOURCES has two fields named '{}' and '{}' (fields are matched without "
+                    "regard to case); rename one.".format(present[low], field.name()))
+            present[low] = field.name()
+    return present
+
+
+def _check_field_type(fields, name, layer_name):
+    field = fields.field(fields.lookupField(name))
+    if field.type() in _NUMERIC_TYPES or field.type() == QVariant.String:
+        return
+    raise QgsProcessingException(
+        "{}: field '{}' is of type {}; it must be numeric ({}).".format(
+            layer_name, name, field.typeName(),
+            SOURCE_FIELDS.get(name.lower(), ("", "an integer id"))[1]))
+
+
+def _value(raw, kind, layer_name, field, fid):
+    """A number from an attribute value, or None for NULL; errors name feature and field."""
+    if raw is None or (hasattr(raw, "isNull") and raw.isNull()):
+        return None
+    if isinstance(raw, str) and not raw.strip():
+        return None
+    try:
+        number = float(raw)
+    except (TypeError, ValueError):
+        raise QgsProcessingException(
+            "{}: field '{}' of feature {} is not a number ({!r}).".format(
+                layer_name, field, fid, raw)) from None
+    if not np.isfinite(number):
+        raise QgsProcessingException("{}: field '{}' of feature {} is not a finite number."
+                                     .format(layer_name, field, fid))
+    if kind == "int" and number != round(number):
+        raise QgsProcessingException("{}: field '{}' of feature {} must be a whole number "
+                                     "(got {:g}).".format(layer_name, field, fid, number))
+    return number
+
+
+def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedback=None):
+    """Release points of ``source`` in ``dem_crs``, with their optional fields.
+
+    ``defaults``: {"n_blocks": int, "volume": m3, "height": m} used where a field is absent
+    or NULL (vx, vy, vz default to 0). A multipoint with a single point is read as that point;
+    one with several points is an error naming the feature (each point would need its own
+    attributes). Returns a dict of arrays: x, y, fid, source_id, n_blocks, volume, height,
+    vx, vy, vz; and the names of the fields used.
+    Raises QgsProcessingException for an empty layer, features without geometry, multipoints,
+    values that are not numbers, volumes <= 0, heights < 0 and n_blocks < 1.
+    """
+    fields = source.fields()
+    present = _field_map(fields)
+    for name in present.values():
+        _check_field_type(fields, name, layer_name)
+    request = QgsFeatureRequest()
+    if source.sourceCrs().isValid():
+        request.setDestinationCrs(dem_crs, context.transformContext())
+    elif feedback is not None:
+        feedback.pushWarning("{} has no CRS; its coordinates are taken to be in the DEM's CRS."
+                             .format(layer_name))
+    out = {k: [] for k in ("x", "y", "fid", "source_id", "n_blocks", "volume", "height", "vx",
+                           "vy", "vz")}
+    no_geometry, multi = [], []
+    fill = dict(defaults)
+    fill.update(vx=0.0, vy=0.0, vz=0.0)
+    for feature in source.getFeatures(request):
+        fid = feature.id()
+        geom = feature.geometry()
+        if geom is None or geom.isNull() or geom.isEmpty():
+            no_geometry.append(fid)
+            continue
+        if QgsWkbTypes.isMultiType(geom.wkbType()):
+            points = geom.asMultiPoint()
+            if len(points) != 1:
+                multi.append(fid)
+                continue
+            point = points[0]
+        else:
+            point = geom.asPoint()
+        out["x"].append(point.x())
+        out["y"].append(point.y())
+        out["fid"].append(fid)
+        sid = fid
+        if SOURCE_ID_FIELD in present:
+            value = _value(feature[present[SOURCE_ID_FIELD]], "int", layer_name,
+                           present[SOURCE_ID_FIELD], fid)
+            sid = fid if value is None else int(value)
+        out["source_id"].append(sid)
+        for key, (kind, _text) in SOURCE_FIELDS.items():
+            value = None
+            if key in present:
+                value = _value(feature[present[key]], kind, layer_name, present[key], fid)
+            out[key].append(fill[key] if value is None else value)
+    if no_geometry:
+        raise QgsProcessingException("{}: feature(s) {} have no geometry; give every release "
+                                     "point a location or remove it.".format(
+                                         layer_name, _list_ids(no_geometry)))
+    if multi:
+        raise QgsProcessingException(
+            "{}: feature(s) {} are multipoints with several points; split them into single "
+            "points (Vector geometry > Multipart to singleparts), each with its own attributes."
+            .format(layer_name, _list_ids(multi)))
+    if not out["x"]:
+        raise QgsProcessingException("{} holds no release points.".format(layer_name))
+    arrays = {k: np.asarray(v, dtype=np.int64 if k in ("fid", "source_id", "n_blocks")
+                            else np.float64) for k, v in out.items()}
+    fid = arrays["fid"]
+    for key, test, rule in (("volume", arrays["volume"] <= 0, "must be > 0 m3"),
+                            ("height", arrays["height"] < 0, "must be >= 0 m"),
+                            ("n_blocks", arrays["n_blocks"] < 1, "must be at least 1")):
+        if test.any():
+            origin = ("field '{}'".format(present[key]) if key in present
+                      else "the default {}".format(key))
+            raise QgsProcessingException("{}: {} {} ({}); feature(s) {} have {:g}.".format(
+                layer_name, origin, rule, SOURCE_FIELDS[key][1], _list_ids(fid[test]),
+                float(arrays[key][test][0])))
+    return arrays, sorted(present.values())
+
+
+def check_inside(terrain, x, y, fid, layer_name="SOURCES"):
+    """Raise naming the features whose release point is outside the DEM or on nodata."""
+    ground = np.atleast_1d(np.asarray(terrain.height(x, y), dtype=np.float64))
+    bad = ~np.isfinite(ground)
+    if bad.any():
+        raise QgsProcessingException(
+            "{}: release point(s) of feature(s) {} lie outside the DEM or on its nodata cells "
+            "(the usable area ends half a cell inside the DEM's edge).".format(
+                layer_name, _list_ids(np.asarray(fid)[bad])))
+
+
+# --- IBSD -------------------------------------------------------------------------------------
+
+def read_ibsd(source, field, layer_name="IBSD", parameter_name="IBSD_FIELD"):
+    """Block volumes (m3) of the IBSD table or layer; errors name the feature at fault."""
+    fields = source.fields()
+    idx = fields.lookupField(field) if field else -1
+    if idx < 0:
+        # the default name matched without regard to case, as for SOURCES
+        lowered = [f.name().lower() for f in fields]
+        if field and field.lower() in lowered:
+            idx = lowered.index(field.lower())
+    if idx < 0:
+        raise QgsProcessingException("{} has no field '{}' (set {}). Its fields are: {}.".format(
+            layer_name, field, parameter_name, ", ".join(fields.names()) or "none"))
+    name = fields.at(idx).name()
+    request = QgsFeatureRequest().setFlags(QgsFeatureRequest.NoGeometry)
+    request.setSubsetOfAttributes([idx])
+    volumes, bad_fids, nulls = [], [], []
+    for feature in source.getFeatures(request):
+        value = _value(feature[idx], "float", layer_name, name, feature.id())
+        if value is None:
+            nulls.append(feature.id())
+            continue
+        if value <= 0:
+            bad_fids.append((feature.id(), value))
+        volumes.append(value)
+    if nulls:
+        raise QgsProcessingException("{}: field '{}' is empty (NULL) for feature(s) {}; every "
+                                     "block needs a volume.".format(layer_name, name,
+                                                                    _list_ids(nulls)))
+    if bad_fids:
+        raise QgsProcessingException(
+            "{}: block volumes must be > 0 m3; field '{}' of feature(s) {} holds {:g}.".format(
+                layer_name, name, _list_ids([f for f, _v in bad_fids]), bad_fids[0][1]))
+    if not volumes:
+        raise QgsProcessingException("{} holds no blocks: the block size distribution is "
+                                     "empty.".format(layer_name))
+    return np.asarray(volumes, dtype=np.float64)
+
+
+# --- coverage -----------------------------------------------------------------------------------
+
+def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COVERAGE"):
+    """Coverage classes on the DEM grid (float array, NaN where uncovered) after the checks.
+
+    The raster is resampled onto the DEM grid by nearest neighbour whatever its extent, cell
+    size or CRS (warp_to_grid). DEM cells it does not cover get ``default_class``, and a
+    warning gives their share. Classes missing from ``table`` raise QgsProcessingException with
+    the model's message (which lists them).
+    """
+    from .raster_io import warp_to_grid
+
+    if layer is None:
+        try:
+            table.index_of(default_class)
+        except ValueError as err:
+            raise QgsProcessingException("DEFAULT_CLASS: {}".format(err)) from err
+        return None
+    classes, valid = warp_to_grid(layer, grid, resample="near", name=name)
+    dem_cells = ~grid.nodata_mask
+    uncovered = dem_cells & ~valid
+    if uncovered.any():
+        share = 100.0 * uncovered.sum() / max(dem_cells.sum(), 1)
+        try:
+            table.index_of(default_class)
+        except ValueError as err:
+            raise QgsProcessingException(
+                "{}: {:.1f} % of the DEM cells lie outside the coverage or on its nodata, and "
+                "they would get DEFAULT_CLASS, but {}".format(name, share, err)) from err
+        if feedback is not None:
+            feedback.pushWarning(
+                "{}: {:.2f} % of the DEM cells ({} of {}) lie outside the coverage raster or on "
+                "its nodata; they get DEFAULT_CLASS {}.".format(
+                    name, share, int(uncovered.sum()), int(dem_cells.sum()), default_class))
+    try:
+        table.index_raster(classes, valid=valid & dem_cells, default_class=default_class)
+    except ValueError as err:
+        raise QgsProcessingException("{}: {}".format(name, err)) from err
+    classes = np.where(valid & dem_cells, classes, np.nan)
+    # Under DEM nodata no block ever moves; any known class keeps the model's check quiet.
+    classes[grid.nodata_mask] = float(table.codes[0])
+    return classes
+
+
+# --- outputs ------------------------------------------------------------------------------------
+
+#: Stop-point fields (public API, in this order): name -> QVariant type.
+STOP_FIELDS = (
+    ("block_id", QVariant.LongLong), ("root_id", QVariant.LongLong),
+    ("parent_id", QVariant.LongLong), ("generation", QVariant.Int),
+    ("source_id", QVariant.LongLong), ("run", QVariant.Int), ("volume_m3", QVariant.Double),
+    ("mass_kg", QVariant.Double), ("runout_m", QVariant.Double),
+    ("max_energy_kj", QVariant.Double), ("impacts", QVariant.Int),
+    ("status", QVariant.String),
+)
+
+
+def stop_fields():
+    fields = QgsFields()
+    for name, kind in STOP_FIELDS:
+        fields.append(QgsField(name, kind))
+    return fields
+
+
+def stop_features(stops, run, fields):
+    """QgsFeatures (PointZ at the stop) of one run's stops dict (rockfall result.stops)."""
+    status_names = list(STATUS_NAMES)
+    cols = [stops["block_id"], stops["root_id"], stops["parent_id"], stops["generation"],
+            stops["source_id"]]
+    floats = [stops["volume_m3"], stops["mass_kg"], stops["runout_m"], stops["max_energy_kj"]]
+    x, y, z = stops["x"], stops["y"], stops["z"]
+    for k in range(x.size):
+        feature = QgsFeature(fields)
+        feature.setGeometry(QgsGeometry(QgsPoint(float(x[k]), float(y[k]), float(z[k]))))
+        feature.setAttributes([int(c[k]) for c in cols] + [int(run)]
+                              + [float(c[k]) for c in floats]
+                              + [int(stops["impacts"][k]),
+                                 status_names[int(stops["status"][k])]])
+        yield feature
+
+
+def trajectory_fields():
+    fields = QgsFields()
+    for name, kind in (("block_id", QVariant.LongLong), ("root_id", QVariant.LongLong),
+                       ("source_id", QVariant.LongLong), ("run", QVariant.Int)):
+        fields.append(QgsField(name, kind))
+    return fields
+
+
+def trajectory_features(lines, source_ids, run, fields):
+    """LineStringZ features of result.trajectories: (release index, block_id, xyz)."""
+    for root, block_id, xyz in lines:
+        feature = QgsFeature(fields)
+        line = QgsLineString([QgsPoint(float(p[0]), float(p[1]), float(p[2])) for p in xyz])
+        feature.setGeometry(QgsGeometry(line))
+        feature.setAttributes([int(block_id), int(root), int(source_ids[root]), int(run)])
+        yield feature
+
+
+class RasterAccumulator:
+    """Merges the rasters of several runs.
+
+    passage: sum over runs; reach probability: blocks that reached a cell over blocks released
+    in all runs; energy and height: max over runs, mean weighted by the passages of each run,
+    p95 the largest of the runs' p95 (exact for one run, an upper bound otherwise).
+    """
+
+    def __init__(self, shape):
+        self.passage = np.zeros(shape, np.int64)
+        self.reach = np.zeros(shape, np.int64)
+        self.released = 0
+        self.values = {}
+        for q in ("energy", "height"):
+            self.values[q] = {"max": np.zeros(shape), "sum": np.zeros(shape),
+                              "p95": np.zeros(shape)}
+
+    def add(self, result, released):
+        passage = np.asarray(result.passage, dtype=np.int64)
+        self.passage += passage
+        self.reach += np.asarray(result.reach, dtype=np.int64)
+        self.released += int(released)
+        for q in ("energy", "height"):
+            acc = self.values[q]
+            np.maximum(acc["max"], getattr(result, q + "_max"), out=acc["max"])
+            acc["sum"] += getattr(result, q + "_mean") * passage
+            np.maximum(acc["p95"], getattr(result, q + "_p95"), out=acc["p95"])
+
+    def bands(self, quantity):
+        """[max, mean, p95] arrays of "energy" (kJ) or "height" (m)."""
+        acc = self.values[quantity]
+        mean = np.where(self.passage > 0, acc["sum"] / np.maximum(self.passage, 1), 0.0)
+        return [acc["max"], mean, acc["p95"]]
+
+    def reach_probability(self):
+        return self.reach / float(max(self.released, 1))
