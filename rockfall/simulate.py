@@ -139,6 +139,14 @@ def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
     results do not depend on it). trajectories: record path vertices (small runs only).
     root_ids: global ids of the released blocks (for distributed runs; default 0..n-1).
     """
+    from .kernel import call_with_cache_recovery
+    return call_with_cache_recovery(_simulate, terrain, releases, params, coverage, table,
+                                    seed, progress, threads, chunk_size, trajectories,
+                                    default_class, root_ids)
+
+
+def _simulate(terrain, releases, params, coverage, table, seed, progress, threads,
+              chunk_size, trajectories, default_class, root_ids):
     params, table, cls, ground, warning = _validate(terrain, releases, params, coverage,
                                                     table, default_class)
     if trajectories and len(releases) > config.MAX_TRAJECTORY_BLOCKS:

@@ -63,12 +63,20 @@ def _register_package():
 
 _register_package()
 
-# The harness module sits next to this file; load it by path (tests/ is not a package).
-_harness_spec = importlib.util.spec_from_file_location(
-    "qgis_process_harness", TESTS_DIR / "qgis_process_harness.py")
-qgis_process_harness = importlib.util.module_from_spec(_harness_spec)
-sys.modules["qgis_process_harness"] = qgis_process_harness
-_harness_spec.loader.exec_module(qgis_process_harness)
+
+
+def _load_helper(name):
+    """Load a helper module that sits next to this file by path (tests/ is not a package)."""
+    spec = importlib.util.spec_from_file_location(name, TESTS_DIR / (name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+qgis_process_harness = _load_helper("qgis_process_harness")
+kernel_cases = _load_helper("kernel_cases")
+oracle = _load_helper("oracle")
 
 
 def pytest_report_header(config):

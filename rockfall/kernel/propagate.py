@@ -366,6 +366,16 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     dt_fall = math.sqrt(2.0 * flight_step / g)
                     if dt > dt_fall:
                         dt = dt_fall
+                    # near the ground, shorter steps: the clearance f cannot shrink faster
+                    # than |vz| + |v_h| (|grad h| + 1), so a grazing pass over a bump within
+                    # one step is not missed (down to a tenth of the usual step)
+                    vh = math.sqrt(vx * vx + vy * vy)
+                    rate = abs(vz_t) + g * dt + vh * (math.sqrt(gx * gx + gy * gy) + 1.0)
+                    if f_lo < rate * dt:
+                        dt_near = f_lo / rate
+                        if dt_near < 0.1 * dt:
+                            dt_near = 0.1 * dt
+                        dt = dt_near
                     t_hi = t_lo + dt
                     x_hi = x + vx * t_hi
                     y_hi = y + vy * t_hi

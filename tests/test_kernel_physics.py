@@ -1,0 +1,302 @@
+"""The trajectory kernel against closed-form expectations (MODEL.md section 2, Eq. 3)."""
+import math
+
+import numpy as np
+import pytest
+
+from rockgis.rockfall import Releases, config
+from kernel_cases import bumpy_slope, exact, plane, run, slope_run, table
+
+G = config.GRAVITY
+pytestmark = pytest.mark.kernel
+
+
+def test_horizontal_throw_lands_on_the_parabola():
+    # rn = rt = 0: the block stays where it first touches the ground
+    terr = plane(rows=100, cols=100)
+    h, vx, vy = 20.0, 10.0, -3.0
+    rel = Releases([30.0], [80.0], h, 1.0, vx=vx, vy=vy)
+    res = run(terr, rel, exact(rolling=False), table(0.0, 0.0))
+    t = math.sqrt(2.0 * h / G)
+    x_exp, y_exp = 30.0 + vx * t, 80.0 + vy * t
+    dist = math.hypot(vx * t, vy * t)
+    s = res.stops
+    assert s["status"][0] == 0
+    assert abs(math.hypot(s["x"][0] - x_exp, s["y"][0] - y_exp)) / dist < 1e-6
+    assert s["runout_m"][0] == pytest.approx(dist, rel=1e-6)
+
+
+def test_landing_converges_as_the_contact_tolerance_tightens(monkeypatch):
+    terr = bumpy_slope()
+    rel = Releases([60.0], [230.0], 15.0, 1.0, vx=2.0, vy=-8.0)
+    errors = []
+    for tol in (1e-2, 1e-3, 1e-4, 1e-6):
+        monkeypatch.setattr(config, "CONTACT_TOLERANCE_M", tol)
+        res = run(terr, rel, exact(rolling=False), table(0.0, 0.0))
+        errors.append((res.stops["x"][0], res.stops["y"][0]))
+    ref = np.array(errors[-1])
+    gaps = [np.hypot(*(np.array(e) - ref)) for e in errors[:-1]]
+    assert gaps[0] >= gaps[1] >= gaps[2]
+    assert gaps[2] < 1e-3
+
+
+def _second_impact(slope, v0, rn, rt):
+    """Drop on the plane z = slope * y: the analytic second contact after Eq. 3."""
+    n = np.array([0.0, -slope, 1.0]) / math.sqrt(1.0 + slope * slope)
+    vn = v0 @ n
+    vt = v0 - vn * n
+    v1 = -rn * vn * n + rt * vt
+    # z(t) = z1 + v1z t - g t^2 / 2 = slope * (y1 + v1y t), with z1 = slope * y1
+    a, b = -0.5 * G, v1[2] - slope * v1[1]
+    t = -b / a
+    return v1, t
+
+
+@pytest.mark.parametrize("rn,rt", [(1.0, 1.0), (0.6, 0.8)])
+def test_rebound_on_a_plane_follows_eq3(rn, rt):
+    slope = 0.3
+    terr = plane(rows=400, cols=100, slope_y=slope, z0=0.0)
+    h = 5.0
+    x0, y0 = 50.0, 300.0
+    rel = Releases([x0], [y0], h, 1.0)
+    # max_impacts = 1: the piece stops (status limit) at its second contact
+    res = run(terr, rel, exact(rolling=False, max_impacts=1), table(rn, rt))
+    v_imp = math.sqrt(2.0 * G * h)
+    v1, t = _second_impact(slope, np.array([0.0, 0.0, -v_imp]), rn, rt)
+    s = res.stops
+    assert s["status"][0] == 2
+    assert s["x"][0] == pytest.approx(x0, abs=1e-9)
+    assert s["y"][0] == pytest.approx(y0 + v1[1] * t, rel=1e-5)
+    # energy at the second contact: speed after Eq. 3 plus the drop along the plane
+    speed2 = math.sqrt(v1 @ v1 + 2.0 * G * (-slope * v1[1] * t))
+    assert s["final_speed"][0] == pytest.approx(speed2, rel=1e-5)
+    if rn == rt == 1.0:
+        # reflection conserves the speed at the impact
+        assert math.sqrt(v1 @ v1) == pytest.approx(v_imp, rel=1e-12)
+
+
+def test_energy_never_increases_from_impact_to_impact():
+    terr = bumpy_slope()
+    rel = Releases([70.0], [225.0], 12.0, 2.0, vx=1.0, vy=-4.0)
+    energies = []
+    for k in range(1, 25):
+        res = run(terr, rel, exact(rolling=False, max_impacts=k), table(0.7, 0.85))
+        s = res.stops
+        if s["status"][0] != 2:
+            break
+        energies.append(0.5 * s["final_speed"][0] ** 2 + G * s["z"][0])
+    assert len(energies) > 5
+    assert np.all(np.diff(energies) <= 1e-6 * np.abs(energies[:-1]))
+
+
+@pytest.mark.parametrize("rolling", [True, False])
+def test_block_at_rest_on_a_flat_plane_stays_put(rolling):
+    terr = plane(rows=50, cols=50)
+    rel = Releases([20.3, 31.7], [12.2, 40.9], 0.0, 1.0)
+    res = run(terr, rel, exact(rolling=rolling), table(0.5, 0.5))
+    s = res.stops
+    assert np.all(s["status"] == 0)
+    assert np.allclose(s["x"], [20.3, 31.7], atol=1e-12)
+    assert np.allclose(s["y"], [12.2, 40.9], atol=1e-12)
+    assert np.all(s["runout_m"] < 1e-9)
+    assert np.all(s["impacts"] == 0)
+
+
+@pytest.mark.parametrize("direction", ["down", "up"])
+def test_sliding_distance_on_an_incline(direction):
+    theta = math.radians(12.0)
+    mu, v0 = 0.6, 12.0
+    slope = math.tan(theta)
+    terr = plane(rows=400, cols=60, cell=1.0, slope_y=slope, z0=0.0)
+    # downhill is -y (the plane rises to the north)
+    sign = -1.0 if direction == "down" else 1.0
+    vy = sign * v0 * math.cos(theta)
+    vz = sign * v0 * math.sin(theta) * 1.0
+    rel = Releases([30.0], [200.0], 0.0, 1.0, vy=vy, vz=vz)
+    res = run(terr, rel, exact(rolling=True, stop_velocity=0.01), table(0.3, 0.5, mu))
+    if direction == "down":
+        d = v0 ** 2 / (2.0 * G * (mu * math.cos(theta) - math.sin(theta)))
+    else:
+        d = v0 ** 2 / (2.0 * G * (mu * math.cos(theta) + math.sin(theta)))
+    s = res.stops
+    assert s["status"][0] == 0
+    assert s["runout_m"][0] == pytest.approx(d * math.cos(theta), rel=0.01)
+    assert s["x"][0] == pytest.approx(30.0, abs=1e-9)
+
+
+def test_mirror_and_translation():
+    terr, rel, params = slope_run(n=12, fragmentation=False)
+    base = run(terr, rel, params)
+    # translate by powers of two: the arithmetic stays exact
+    from rockgis.rockfall import Releases as R, Terrain as T
+    dx, dy = 1024.0, -2048.0
+    t2 = T(terr.dem, terr.x_min + dx, terr.y_max + dy, terr.cell_w, terr.cell_h)
+    r2 = R(rel.x + dx, rel.y + dy, rel.height, rel.volume)
+    moved = run(t2, r2, params)
+    np.testing.assert_allclose(moved.stops["x"], base.stops["x"] + dx, atol=1e-6)
+    np.testing.assert_allclose(moved.stops["y"], base.stops["y"] + dy, atol=1e-6)
+    np.testing.assert_array_equal(moved.passage, base.passage)
+    # mirror west-east
+    width = terr.cols * terr.cell_w
+    t3 = T(terr.dem[:, ::-1].copy(), terr.x_min, terr.y_max, terr.cell_w, terr.cell_h)
+    r3 = R(2 * terr.x_min + width - rel.x, rel.y, rel.height, rel.volume)
+    mirrored = run(t3, r3, params)
+    np.testing.assert_allclose(mirrored.stops["x"], 2 * terr.x_min + width - base.stops["x"],
+                               atol=1e-4)
+    np.testing.assert_allclose(mirrored.stops["y"], base.stops["y"], atol=1e-4)
+    np.testing.assert_allclose(mirrored.stops["runout_m"], base.stops["runout_m"], atol=1e-4)
+
+
+def _same(a, b):
+    assert a.stops.keys() == b.stops.keys()
+    for k in a.stops:
+        np.testing.assert_array_equal(a.stops[k], b.stops[k], err_msg=k)
+    for name in a.RASTERS:
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+@pytest.mark.parametrize("fragmentation", [False, True])
+def test_same_seed_same_result_for_any_threads_and_chunks(fragmentation):
+    terr, rel, params = slope_run(n=30, fragmentation=fragmentation, energy_threshold_kj=50.0,
+                                  survival_probability=0.3)
+    ref = run(terr, rel, params, seed=7, threads=1, chunk_size=30)
+    if fragmentation:
+        assert ref.summary["breakages"] > 0
+    _same(ref, run(terr, rel, params, seed=7, threads=2, chunk_size=30))
+    _same(ref, run(terr, rel, params, seed=7, threads=2, chunk_size=1))
+    _same(ref, run(terr, rel, params, seed=7, threads=2, chunk_size=7))
+    _same(ref, run(terr, rel, params, seed=7))
+    other = run(terr, rel, params, seed=8)
+    assert not np.array_equal(other.stops["x"][:5], ref.stops["x"][:5])
+
+
+def test_rasters_count_every_crossed_cell_once_per_block():
+    terr = plane(rows=60, cols=60)
+    # a block thrown diagonally with rn = rt = 0 lands after crossing a known set of cells
+    rel = Releases([10.2], [50.3], 5.0, 1.0, vx=8.0, vy=-6.0)
+    res = run(terr, rel, exact(rolling=False), table(0.0, 0.0))
+    s = res.stops
+    # cells of the straight ground track from release to landing (dense sampling)
+    t = np.linspace(0.0, 1.0, 200001)
+    xs = 10.2 + (s["x"][0] - 10.2) * t
+    ys = 50.3 + (s["y"][0] - 50.3) * t
+    rows, cols = terr.cell_of(xs, ys)
+    expected = np.zeros(terr.shape, np.int32)
+    expected[rows, cols] = 1
+    np.testing.assert_array_equal(res.passage, expected)
+    assert res.reach_probability.max() == 1.0
+    # the release cell holds the largest passing height
+    r0, c0 = terr.cell_of(10.2, 50.3)
+    assert res.height_max[r0, c0] == pytest.approx(5.0, abs=0.01)
+    assert res.height_max.max() == res.height_max[r0, c0]
+
+
+def test_energy_and_height_summaries_are_consistent():
+    terr, rel, params = slope_run(n=40, fragmentation=False)
+    res = run(terr, rel, params)
+    passed = res.passage > 0
+    assert passed.sum() > 100
+    for stat in ("energy", "height"):
+        mx = getattr(res, stat + "_max")
+        mean = getattr(res, stat + "_mean")
+        p95 = getattr(res, stat + "_p95")
+        assert np.all(mean[passed] <= mx[passed] * (1 + 1e-6) + 1e-6)
+        assert np.all(p95[passed] <= mx[passed] + 1e-9)
+        assert np.all(p95[passed] >= 0)
+        assert np.all(mx[~passed] == 0)
+    # one block per cell: mean == max
+    single = res.passage == 1
+    np.testing.assert_allclose(res.energy_mean[single], res.energy_max[single], rtol=1e-5,
+                               atol=1e-5)
+
+
+def test_leaving_the_dem_and_nodata_end_with_left_dem():
+    terr = plane(rows=40, cols=40, slope_y=1.0, z0=0.0)  # steep: everything runs south
+    rel = Releases([20.0, 10.0], [35.0, 35.0], 1.0, 1.0)
+    res = run(terr, rel, exact(rolling=True), table(0.5, 0.9, 0.1))
+    assert np.all(res.stops["status"] == 1)
+    assert np.all(np.isfinite(terr.height(res.stops["x"], res.stops["y"])))
+    # a nodata hole across the path
+    dem = terr.dem.copy()
+    mask = np.zeros(dem.shape, bool)
+    mask[20:23, :] = True
+    from rockgis.rockfall import Terrain
+    holed = Terrain(dem, terr.x_min, terr.y_max, 1.0, 1.0, nodata_mask=mask)
+    res = run(holed, rel, exact(rolling=True), table(0.5, 0.9, 0.1))
+    assert np.all(res.stops["status"] == 1)
+    assert np.all(res.stops["y"] > holed.y_max - 23.0)
+
+
+def test_safety_limits_end_with_limit():
+    terr = plane(rows=100, cols=100)
+    rel = Releases([50.0], [50.0], 10.0, 1.0)
+    # rn = rt = 1 on a flat plane: it bounces for ever but for the impact limit
+    res = run(terr, rel, exact(rolling=False, max_impacts=50), table(1.0, 1.0))
+    assert res.stops["status"][0] == 2
+    # it rebounds max_impacts times and stops at the next contact
+    assert res.stops["impacts"][0] == 51
+    res = run(terr, rel, exact(rolling=False, max_time_s=5.0), table(1.0, 1.0))
+    assert res.stops["status"][0] == 2
+
+
+def test_size_law_is_monotone_bounded_and_exact_at_1m3():
+    from rockgis.rockfall.kernel.propagate import size_law
+    from rockgis.rockfall.simulate import _param_vector
+    terr = plane(rows=4, cols=4)
+    from rockgis.rockfall import Params
+    prm = _param_vector(Params(), terr)
+    vols = np.logspace(-4, 5, 200)
+    for r0 in (0.2, 0.52, 0.7, 0.97, 1.0):
+        r = np.array([size_law(r0, v, prm) for v in vols])
+        assert size_law(r0, 1.0, prm) == pytest.approx(r0, abs=1e-15)
+        assert np.all(np.diff(r) >= -1e-15)
+        assert r.max() <= max(r0, config.RESTITUTION_CEILING) + 1e-15
+        assert r.min() >= r0 * (1 - config.SIZE_EFFECT) - 1e-15
+        assert r[-1] > r0 or r0 >= config.RESTITUTION_CEILING
+
+
+def test_validation_names_the_culprit():
+    from rockgis.rockfall import Params
+    terr = plane(rows=20, cols=20)
+    with pytest.raises(ValueError, match="outside the DEM"):
+        run(terr, Releases([500.0], [5.0], 1.0, 1.0), Params())
+    with pytest.raises(ValueError, match="survival_probability"):
+        run(terr, Releases([5.0], [5.0], 1.0, 1.0), Params(survival_probability=1.5))
+    with pytest.raises(ValueError, match="volume"):
+        Releases([5.0], [5.0], 1.0, -1.0)
+    with pytest.raises(ValueError, match="class"):
+        run(terr, Releases([5.0], [5.0], 1.0, 1.0), Params(),
+            coverage=np.full(terr.shape, 9))
+
+
+def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
+    import oracle
+    # both root finders near machine precision, so that only the physics is compared
+    monkeypatch.setattr(config, "CONTACT_TOLERANCE_M", 1e-11)
+    terr = bumpy_slope()
+    rng = np.random.default_rng(5)
+    n = 6
+    x = rng.uniform(50.0, 110.0, n)
+    y = terr.y_max - rng.uniform(8.0, 16.0, n)
+    rel = Releases(x, y, 6.0, 1.0)
+    params = exact(rolling=False, restitution_variation=0.15)
+    res = run(terr, rel, params, table(0.45, 0.6), seed=3)
+    for k in range(n):
+        z0 = terr.height(x[k], y[k]) + 6.0
+        ox, oy, oz, imp, status = oracle.bounce(terr, x[k], y[k], z0, 0.0, 0.0, 0.0, 0.45,
+                                                0.6, 0.15, params.stop_velocity, 3, k)
+        s = res.stops
+        assert s["status"][k] == status
+        assert s["impacts"][k] == imp
+        # the last bounces are centimetres high: rounding differences grow there
+        assert math.hypot(s["x"][k] - ox, s["y"][k] - oy) < 1e-2
+    # the first rebounds agree to a micrometre
+    early = run(terr, rel, exact(rolling=False, restitution_variation=0.15, max_impacts=2),
+                table(0.45, 0.6), seed=3)
+    for k in range(n):
+        z0 = terr.height(x[k], y[k]) + 6.0
+        ox, oy, oz, imp, status = oracle.bounce(terr, x[k], y[k], z0, 0.0, 0.0, 0.0, 0.45,
+                                                0.6, 0.15, params.stop_velocity, 3, k,
+                                                max_impacts=3)
+        if early.stops["status"][k] == 2:
+            assert math.hypot(early.stops["x"][k] - ox, early.stops["y"][k] - oy) < 1e-6
