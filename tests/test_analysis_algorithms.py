@@ -415,3 +415,62 @@ def test_qgis_process_with_defaults_only(qgis_process, deposit, fragments, tmp_p
     check_report(out["results"]["REPORT"], min_images=2)
     out = qgis_process.run("fitpowerlaw", INPUT=fragments)
     assert out["results"]["B"] > 0
+
+
+# ---------------------------------------------------------------------------------------------
+# End to end: the stop points of rockgis:simulaterockfall, judged by rockgis:depositstatistics.
+
+def slope_dem(path):
+    """A 35 % plane 300 m long running south into a gentle run-out (2 m cells, EPSG:25831)."""
+    from osgeo import gdal
+
+    rows, cols, cell = 300, 100, 2.0
+    d = (np.arange(rows) + 0.5) * cell                      # distance from the north edge (m)
+    z = np.where(d < 300.0, 600.0 - 0.7 * d, 390.0 - 0.05 * (d - 300.0))
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), cols, rows, 1, gdal.GDT_Float32)
+    ds.SetGeoTransform((400000.0, cell, 0.0, 4650600.0, 0.0, -cell))
+    ds.SetProjection(_srs(EPSG).ExportToWkt())
+    ds.GetRasterBand(1).WriteArray(np.repeat(z[:, None], cols, axis=1))
+    ds = None
+    return str(path)
+
+
+def test_simulated_stop_points_through_deposit_statistics(qgis_process, tmp_path):
+    # Through qgis_process, as a user chains the two: the simulation runs in its own process.
+    dem = slope_dem(tmp_path / "dem.tif")
+    sources = write_layer(tmp_path / "in.gpkg", "sources",
+                          points_wkt([400090.0, 400100.0, 400110.0], [4650580.0] * 3))
+    road = write_layer(tmp_path / "in.gpkg", "road",
+                       ["LINESTRING (400000 4650300, 400200 4650300)"], {"name": ["road"]},
+                       geom_type=ogr.wkbLineString)
+    sim_params = {"DEM": dem, "SOURCES": sources, "N_BLOCKS": 4, "BLOCK_VOLUME": 5.0,
+                  "REPETITIONS": 2, "SEED": 3}
+    for key, name in (("STOP_POINTS", "stops.gpkg"), ("PASSAGE_FREQUENCY", "passage.tif"),
+                      ("DENSITY_POLYGONS", "density.gpkg"), ("KINETIC_ENERGY", "energy.tif"),
+                      ("PASSING_HEIGHT", "height.tif"), ("REACH_PROBABILITY", "reach.tif")):
+        sim_params[key] = str(tmp_path / name)
+    sim = qgis_process.run("simulaterockfall", **sim_params)["results"]
+    stops = features(sim["STOP_POINTS"])
+    assert stops
+    params = deposit_params({"STOP_POINTS": sim["STOP_POINTS"], "INVENTORY": None,
+                             "REFERENCE_LINE": road, "RELEASE": sources}, tmp_path,
+                            INVENTORY=None)
+    del params["INVENTORY"], params["INVENTORY_VOLUME_FIELD"]
+    res = qgis_process.run("depositstatistics", **params)["results"]
+    runs = sorted({str(f["run"]) for f in stops})
+    assert res["RUNS"] == len(runs) == 2
+    summary = by_run(res["SUMMARY"])
+    crossed_total = 0
+    for run in runs:
+        mine = [f for f in stops if str(f["run"]) == run]
+        assert summary[run]["blocks"] == len(mine)
+        assert summary[run]["volume_m3"] == pytest.approx(sum(f["volume_m3"] for f in mine))
+        # Blocks fall south: the centre of gravity lies downslope of the sources.
+        assert summary[run]["cog_y"] < 4650580.0
+        crossing = by_run(res["CROSSINGS"])[run]
+        below = sum(1 for f in mine if f.geometry().asPoint().y() < 4650300.0)
+        assert crossing["total_crossing"] == below
+        crossed_total += below
+    # Blocks do reach the run-out beyond the toe of the slope, so the count above was tested.
+    assert crossed_total > 0
+    check_report(res["REPORT"], min_images=4)
