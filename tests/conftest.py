@@ -137,7 +137,26 @@ def qgis_app(tmp_path_factory):
     if plugins_dir not in sys.path:
         sys.path.append(plugins_dir)
     yield app
-    app.exitQgis()
+    # No app.exitQgis() here: tearing QGIS down while Python still holds layers and
+    # contexts of the tests crashes at random on 3.22 ("double free or corruption"), which
+    # would turn a green run red. The process ends in pytest_unconfigure instead.
+
+
+_EXIT_STATUS = {}
+
+
+def pytest_sessionfinish(session, exitstatus):
+    _EXIT_STATUS["status"] = int(exitstatus)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    """End the process with pytest's own exit status once everything is reported, before
+    Qt and QGIS objects are destroyed in an order that can crash the interpreter."""
+    if "status" in _EXIT_STATUS and "qgis.core" in sys.modules:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(_EXIT_STATUS["status"])
 
 
 @pytest.fixture(scope="session")

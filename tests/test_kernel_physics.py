@@ -11,6 +11,7 @@ G = config.GRAVITY
 pytestmark = pytest.mark.kernel
 
 
+@pytest.mark.nojit
 def test_horizontal_throw_lands_on_the_parabola():
     # rn = rt = 0: the block stays where it first touches the ground
     terr = plane(rows=100, cols=100)
@@ -52,6 +53,7 @@ def _second_impact(slope, v0, rn, rt):
     return v1, t
 
 
+@pytest.mark.nojit
 @pytest.mark.parametrize("rn,rt", [(1.0, 1.0), (0.6, 0.8)])
 def test_rebound_on_a_plane_follows_eq3(rn, rt):
     slope = 0.3
@@ -89,6 +91,7 @@ def test_energy_never_increases_from_impact_to_impact():
     assert np.all(np.diff(energies) <= 1e-6 * np.abs(energies[:-1]))
 
 
+@pytest.mark.nojit
 @pytest.mark.parametrize("rolling", [True, False])
 def test_block_at_rest_on_a_flat_plane_stays_put(rolling):
     terr = plane(rows=50, cols=50)
@@ -102,6 +105,7 @@ def test_block_at_rest_on_a_flat_plane_stays_put(rolling):
     assert np.all(s["impacts"] == 0)
 
 
+@pytest.mark.nojit
 @pytest.mark.parametrize("direction", ["down", "up"])
 def test_sliding_distance_on_an_incline(direction):
     theta = math.radians(12.0)
@@ -170,6 +174,7 @@ def test_same_seed_same_result_for_any_threads_and_chunks(fragmentation):
     assert not np.array_equal(other.stops["x"][:5], ref.stops["x"][:5])
 
 
+@pytest.mark.nojit
 def test_rasters_count_every_crossed_cell_once_per_block():
     terr = plane(rows=60, cols=60)
     # a block thrown diagonally with rn = rt = 0 lands after crossing a known set of cells
@@ -210,6 +215,7 @@ def test_energy_and_height_summaries_are_consistent():
                                atol=1e-5)
 
 
+@pytest.mark.nojit
 def test_leaving_the_dem_and_nodata_end_with_left_dem():
     terr = plane(rows=40, cols=40, slope_y=1.0, z0=0.0)  # steep: everything runs south
     rel = Releases([20.0, 10.0], [35.0, 35.0], 1.0, 1.0)
@@ -239,6 +245,7 @@ def test_safety_limits_end_with_limit():
     assert res.stops["status"][0] == 2
 
 
+@pytest.mark.nojit
 def test_size_law_is_monotone_bounded_and_exact_at_1m3():
     from rockgis.rockfall.kernel.propagate import size_law
     from rockgis.rockfall.simulate import _param_vector
@@ -255,6 +262,7 @@ def test_size_law_is_monotone_bounded_and_exact_at_1m3():
         assert r[-1] > r0 or r0 >= config.RESTITUTION_CEILING
 
 
+@pytest.mark.nojit
 def test_validation_names_the_culprit():
     from rockgis.rockfall import Params
     terr = plane(rows=20, cols=20)
