@@ -64,7 +64,6 @@ def _register_package():
 _register_package()
 
 
-
 def _load_helper(name):
     """Load a helper module that sits next to this file by path (tests/ is not a package)."""
     spec = importlib.util.spec_from_file_location(name, TESTS_DIR / (name + ".py"))

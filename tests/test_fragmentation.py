@@ -182,8 +182,8 @@ def test_mass_balance_whatever_the_end():
     assert len(set(s["status"].tolist())) >= 1
     assert s["volume_m3"].sum() == pytest.approx(rel.volume.sum(), rel=1e-9)
     for root in range(len(rel)):
-        assert s["volume_m3"][s["root_id"] == root].sum() == pytest.approx(rel.volume[root],
-                                                                          rel=1e-9)
+        mine = s["volume_m3"][s["root_id"] == root]
+        assert mine.sum() == pytest.approx(rel.volume[root], rel=1e-9)
     # lineage: every fragment's parent is a piece of the same released block
     frag = s["generation"] > 0
     assert np.all(s["parent_id"][frag] >= 0)
