@@ -208,7 +208,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     if trajectories:
         from .kernel import propagate as kp
         prm[kp.P_RECORD_VERTICES] = 1.0
-    geo = np.array([terrain.x_min, terrain.y_max, terrain.cell_w, terrain.cell_h])
+    geo = terrain.kernel_geometry()
     root_key = (np.arange(n, dtype=np.int64) if root_ids is None
                 else np.ascontiguousarray(np.asarray(root_ids, dtype=np.int64)))
     rz = ground + releases.height

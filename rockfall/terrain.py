@@ -19,9 +19,13 @@ class Terrain:
     x_min, y_max : float, the grid's west and north edges (m, projected CRS).
     cell_w, cell_h : float, cell width and height (m, positive).
     nodata_mask : optional 2-D bool array, True where the DEM has no data.
+    window : optional (row0, col0, x_origin, y_origin): this array is the window starting at
+        row0, col0 of a larger grid whose west and north edges are x_origin, y_origin. The
+        kernel then computes positions relative to the larger grid's origin, exactly as a
+        run on the whole grid does (used by distributed runs on windows of a large DEM).
     """
 
-    def __init__(self, dem, x_min, y_max, cell_w, cell_h, nodata_mask=None):
+    def __init__(self, dem, x_min, y_max, cell_w, cell_h, nodata_mask=None, window=None):
         dem = np.asarray(dem, dtype=np.float64)
         if dem.ndim != 2:
             raise ValueError(f"DEM: expected a 2-D array, got {dem.ndim} dimensions")
@@ -44,6 +48,15 @@ class Terrain:
         self.y_max = float(y_max)
         self.cell_w = float(cell_w)
         self.cell_h = float(cell_h)
+        if window is None:
+            window = (0, 0, self.x_min, self.y_max)
+        self.row0, self.col0 = int(window[0]), int(window[1])
+        self.x_origin, self.y_origin = float(window[2]), float(window[3])
+
+    def kernel_geometry(self):
+        """The geometry vector of the kernels: origin of the whole grid, cell size, offset."""
+        return np.array([self.x_origin, self.y_origin, self.cell_w, self.cell_h,
+                         float(self.row0), float(self.col0)])
 
     @classmethod
     def from_geotransform(cls, dem, geotransform, nodata_mask=None):
@@ -97,17 +110,19 @@ class Terrain:
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
         out = np.empty((x.size, 4))
+        g = self.kernel_geometry()
         for k in range(x.size):
-            out[k] = surface(self.dem, self.nodata, self.x_min, self.y_max, self.cell_w,
-                             self.cell_h, x.flat[k], y.flat[k])
+            out[k] = surface(self.dem, self.nodata, g[0], g[1], g[2], g[3], self.row0,
+                             self.col0, x.flat[k], y.flat[k])
         h = np.where(out[:, 3] > 0, out[:, 0], np.nan)
         return h.reshape(x.shape) if h.size > 1 else float(h[0])
 
     def normal(self, x, y):
         """Unit normal (nx, ny, nz) of the bilinear patch at (x, y); NaN outside."""
         from .kernel.terrain import surface
-        h, gx, gy, ok = surface(self.dem, self.nodata, self.x_min, self.y_max, self.cell_w,
-                                self.cell_h, float(x), float(y))
+        g = self.kernel_geometry()
+        h, gx, gy, ok = surface(self.dem, self.nodata, g[0], g[1], g[2], g[3], self.row0,
+                                self.col0, float(x), float(y))
         if ok <= 0:
             return (math.nan, math.nan, math.nan)
         norm = math.sqrt(gx * gx + gy * gy + 1.0)

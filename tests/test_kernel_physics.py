@@ -308,3 +308,21 @@ def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
                                                 max_impacts=3)
         if early.stops["status"][k] == 2:
             assert math.hypot(early.stops["x"][k] - ox, early.stops["y"][k] - oy) < 1e-6
+
+
+def test_a_window_of_the_dem_computes_what_the_whole_dem_computes():
+    from rockgis.rockfall import Terrain
+    terr, rel, params = slope_run(n=20, fragmentation=True, energy_threshold_kj=20.0,
+                                  survival_probability=0.3)
+    full = run(terr, rel, params, seed=4)
+    r0, c0 = 2, 3
+    sub = terr.dem[r0:, c0:-2]
+    win = Terrain(sub, terr.x_min + c0 * terr.cell_w, terr.y_max - r0 * terr.cell_h,
+                  terr.cell_w, terr.cell_h, window=(r0, c0, terr.x_min, terr.y_max))
+    part = run(win, rel, params, seed=4)
+    assert np.all(part.stops["status"] == full.stops["status"])
+    for k in full.stops:
+        np.testing.assert_array_equal(part.stops[k], full.stops[k], err_msg=k)
+    for name in full.RASTERS:
+        np.testing.assert_array_equal(getattr(part, name),
+                                      getattr(full, name)[r0:, c0:-2], err_msg=name)

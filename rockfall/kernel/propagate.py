@@ -90,15 +90,16 @@ def size_law(r0, volume, prm):
 
 
 @njit(cache=True)
-def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, rows, cols,
-                   rec_cell, rec_piece, rec_e, rec_h, start, cap, count, last_cell):
+def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, r0, c0, rows,
+                   cols, rec_cell, rec_piece, rec_e, rec_h, start, cap, count, last_cell):
     """Record every cell the segment (x0, y0)-(x1, y1) crosses (Amanatides-Woo grid walk), with
     the piece's energy (kJ) and passing height (m). Consecutive records of the same cell are
     merged (max). Returns (count, last_cell); writes only while count < cap."""
-    u0 = (x0 - x_min) / cw
-    v0 = (y_max - y0) / ch
-    u1 = (x1 - x_min) / cw
-    v1 = (y_max - y1) / ch
+    # grid coordinates of the window (origin of the whole grid, minus the window's offset)
+    u0 = (x0 - x_min) / cw - c0
+    v0 = (y_max - y0) / ch - r0
+    u1 = (x1 - x_min) / cw - c0
+    v1 = (y_max - y1) / ch - r0
     j = int(math.floor(u0))
     i = int(math.floor(v0))
     j_end = int(math.floor(u1))
@@ -217,10 +218,12 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     counts[r, :] = final pieces, cell records, vertices, all pieces (including broken ones),
     breakages, breakages refused by the piece cap.
     """
-    x_min = geo[0]
+    x_min = geo[0]  # origin of the whole grid (see kernel.terrain.surface)
     y_max = geo[1]
     cw = geo[2]
     ch = geo[3]
+    r0 = int(geo[4])  # the window's first row and column in the whole grid
+    c0 = int(geo[5])
     rows, cols = dem.shape
     g = prm[P_G]
     density = prm[P_DENSITY]
@@ -309,7 +312,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         since_vertex = 0.0
 
         frozen = stack[top, S_FROZEN] > 0.5
-        h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+        h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
         t_fin = 0.0
         if ok <= 0:
             # released (or born) off the usable terrain: nothing to propagate
@@ -342,8 +345,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 elif speed < vstop:
                     mode = DONE
             n_cells, last_cell = record_segment(
-                x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, rows, cols,
-                rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
+                x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
+                cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
 
         broken = False
         contact_steps = 0
@@ -351,7 +354,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             impact = False
             if mode == FLY:
                 # ---- flight: exact parabola, contact by stepping and root refinement -----
-                h0, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                h0, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                 f_lo = z - h0
                 if f_lo < 0.0:
                     f_lo = 0.0
@@ -380,7 +383,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     x_hi = x + vx * t_hi
                     y_hi = y + vy * t_hi
                     z_hi = z + vz * t_hi - 0.5 * g * t_hi * t_hi
-                    h_hi, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x_hi, y_hi)
+                    h_hi, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x_hi,
+                                               y_hi)
                     if ok <= 0:
                         # leaves the DEM (or reaches nodata) in this step: end at the last
                         # position on the terrain
@@ -406,7 +410,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             xm = x + vx * t_m
                             ym = y + vy * t_m
                             zm = z + vz * t_m - 0.5 * g * t_m * t_m
-                            hm, gxm, gym, okm = surface(dem, nodata, x_min, y_max, cw, ch,
+                            hm, gxm, gym, okm = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0,
                                                         xm, ym)
                             fm = zm - hm
                             if okm <= 0:
@@ -432,7 +436,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     e_here = 0.5 * mass * sp * sp
                     n_cells, last_cell = record_segment(
                         x_lo, y_lo, x_hi, y_hi, 1e-3 * e_here, max(f_lo, f_hi), piece,
-                        x_min, y_max, cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h,
+                        x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h,
                         cstart, ccap, n_cells, last_cell)
                     if e_here > e_max:
                         e_max = e_here
@@ -466,27 +470,27 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
                     n_cells, last_cell = record_segment(
                         x_lo, y_lo, x_new, y_new, 1e-3 * e_end, f_lo, piece, x_min, y_max,
-                        cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap,
-                        n_cells, last_cell)
+                        cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart,
+                        ccap, n_cells, last_cell)
                 x = x_new
                 y = y_new
                 z = z_new
                 if hit:
-                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                     z = h  # snap onto the surface (it was above by < tol: no energy gained)
                     impact = True
                 else:
-                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                     if ok > 0 and z < h:
                         z = h
             else:
                 # ---- contact phase: sliding / rolling along the surface -------------------
-                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, x, y)
+                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                 nrm = math.sqrt(gx * gx + gy * gy + 1.0)
                 nx = -gx / nrm
                 ny = -gy / nrm
                 nz = 1.0 / nrm
-                cidx = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
+                cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
                 mu = mu_t[cls[cidx // cols, cidx % cols]]
                 # keep the velocity in the tangent plane
                 vn = vx * nx + vy * ny + vz * nz
@@ -523,13 +527,13 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 xb = x + vx * dt
                 yb = y + vy * dt
                 zb = z + vz * dt - 0.5 * g * dt * dt
-                hb, gxb, gyb, okb = surface(dem, nodata, x_min, y_max, cw, ch, xb, yb)
+                hb, gxb, gyb, okb = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, xb, yb)
                 if okb > 0 and zb > hb + tol and speed > vstop:
                     mode = FLY
                     continue
                 x1 = x + vx * dt + 0.5 * ax * dt * dt
                 y1 = y + vy * dt + 0.5 * ay * dt * dt
-                h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, x1, y1)
+                h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x1, y1)
                 if ok1 <= 0:
                     mode = DONE
                     status = LEFT_DEM
@@ -551,7 +555,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     frac = speed * speed / denom if denom > 0.0 else 0.0
                     x1 = x + (x1 - x) * frac
                     y1 = y + (y1 - y) * frac
-                    h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, x1, y1)
+                    h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x1, y1)
                     s2 = 0.0
                     ds *= frac
                     dt *= frac
@@ -565,8 +569,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 wn = wx * nx1 + wy * ny1 + wz * nz1
                 n_cells, last_cell = record_segment(
                     x, y, x1, y1, 1e-3 * 0.5 * mass * speed * speed, 0.0, piece, x_min, y_max,
-                    cw, ch, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap,
-                    n_cells, last_cell)
+                    cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart,
+                    ccap, n_cells, last_cell)
                 path += ds
                 time += dt
                 x = x1
@@ -632,7 +636,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             e_before = 0.5 * mass * (vx * vx + vy * vy + vz * vz)  # E_k^bi (J)
             if e_before > e_max:
                 e_max = e_before
-            cidx = cell_index(x_min, y_max, cw, ch, rows, cols, x, y)
+            cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
             k_cls = cls[cidx // cols, cidx % cols]
             rn = size_law(rn_t[k_cls], vol, prm)
             rt = size_law(rt_t[k_cls], vol, prm)

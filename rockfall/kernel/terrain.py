@@ -3,27 +3,35 @@ from numba import njit
 
 
 @njit(cache=True)
-def surface(dem, nodata, x_min, y_max, cw, ch, x, y):
+def surface(dem, nodata, x0, y0, cw, ch, r0, c0, x, y):
     """Height and gradient of the bilinear patch at (x, y).
 
+    (x0, y0) is the origin of the whole grid and (r0, c0) the first row and column of the
+    window `dem` holds: positions are always taken relative to the whole grid's origin, so a
+    window computes bit for bit what the whole grid computes (a distributed run with windows
+    equals the local run).
     Returns (h, dh/dx, dh/dy, ok): ok = 1 on data, 0 outside the domain spanned by the cell
     centres, -1 on a patch with a nodata corner.
     """
     rows, cols = dem.shape
-    u = (x - x_min) / cw - 0.5
-    v = (y_max - y) / ch - 0.5
-    if not (u >= 0.0 and v >= 0.0 and u <= cols - 1.0 and v <= rows - 1.0):
+    u = (x - x0) / cw - 0.5
+    v = (y0 - y) / ch - 0.5
+    if not (u >= c0 and v >= r0 and u <= c0 + cols - 1.0 and v <= r0 + rows - 1.0):
         return 0.0, 0.0, 0.0, 0
-    j = int(u)
-    i = int(v)
+    jg = int(u)
+    ig = int(v)
+    fu = u - jg
+    fv = v - ig
+    j = jg - c0
+    i = ig - r0
     if j > cols - 2:
         j = cols - 2
+        fu = u - (c0 + j)
     if i > rows - 2:
         i = rows - 2
+        fv = v - (r0 + i)
     if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
         return 0.0, 0.0, 0.0, -1
-    fu = u - j
-    fv = v - i
     z00 = dem[i, j]
     z01 = dem[i, j + 1]
     z10 = dem[i + 1, j]
@@ -37,10 +45,10 @@ def surface(dem, nodata, x_min, y_max, cw, ch, x, y):
 
 
 @njit(cache=True)
-def cell_index(x_min, y_max, cw, ch, rows, cols, x, y):
-    """Flat index of the cell holding (x, y), clipped to the grid."""
-    j = int((x - x_min) / cw)
-    i = int((y_max - y) / ch)
+def cell_index(x0, y0, cw, ch, r0, c0, rows, cols, x, y):
+    """Flat index (in the window) of the cell holding (x, y), clipped to the window."""
+    j = int((x - x0) / cw) - c0
+    i = int((y0 - y) / ch) - r0
     if j < 0:
         j = 0
     elif j >= cols:
