@@ -1,0 +1,159 @@
+"""Write the example graphical-modeler models of RockGIS with the QGIS API (valid by construction).
+
+Run with the QGIS Python, headless::
+
+    QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/models/make_models.py
+
+Models (file -> what it does):
+
+* ``simulate_and_analyse.model3``: ``rockgis:simulaterockfall`` on a DEM and release points,
+  then the density polygons of the large blocks only (``native:extractbyexpression`` on
+  ``volume_m3 > volume_cut``, then ``rockgis:densitypolygons``), then the calibration
+  statistics of all stop points (``rockgis:depositstatistics``, blocks above ``volume_cut``
+  counted apart). Model inputs: ``dem``, ``sources``, optional ``coverage``, ``volume_cut``
+  (m3, default 0.5), ``seed``. Outputs: the stop points, the large-block density polygons,
+  the summary table and the HTML report.
+
+The plugin is loaded from this checkout under the package name ``rockgis`` (its folder name
+is not fixed), so the model's child algorithms resolve against the current code.
+"""
+
+import argparse
+import importlib.util
+import os
+import sys
+import tempfile
+
+from qgis.core import (
+    QgsApplication,
+    QgsProcessingModelAlgorithm,
+    QgsProcessingModelChildAlgorithm,
+    QgsProcessingModelChildParameterSource,
+    QgsProcessingModelOutput,
+    QgsProcessingModelParameter,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
+    QgsProcessing,
+)
+from qgis.PyQt.QtCore import QPointF
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO_ROOT = os.path.dirname(os.path.dirname(HERE))
+
+
+def _load_plugin():
+    spec = importlib.util.spec_from_file_location(
+        "rockgis", os.path.join(REPO_ROOT, "__init__.py"),
+        submodule_search_locations=[REPO_ROOT])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["rockgis"] = module
+    spec.loader.exec_module(module)
+    plugin = module.classFactory(None)
+    plugin.initProcessing()
+    return plugin
+
+
+def _param(model, definition, x, y):
+    component = QgsProcessingModelParameter(definition.name())
+    component.setPosition(QPointF(x, y))
+    model.addModelParameter(definition, component)
+
+
+def _child(alg_id, child_id, description, x, y, sources, outputs=None, static=None):
+    """A child algorithm: ``sources`` {param: QgsProcessingModelChildParameterSource},
+    ``static`` {param: value}, ``outputs`` {model output name: (child output, description)}."""
+    child = QgsProcessingModelChildAlgorithm(alg_id)
+    child.setChildId(child_id)
+    child.setDescription(description)
+    child.setPosition(QPointF(x, y))
+    for name, source in sources.items():
+        child.addParameterSources(name, [source])
+    for name, value in (static or {}).items():
+        child.addParameterSources(name, [QgsProcessingModelChildParameterSource.fromStaticValue(
+            value)])
+    model_outputs = {}
+    for k, (name, (child_output, text)) in enumerate((outputs or {}).items()):
+        out = QgsProcessingModelOutput(name, text)
+        out.setChildId(child_id)
+        out.setChildOutputName(child_output)
+        out.setPosition(QPointF(x + 200, y + 60 * (k + 1)))
+        model_outputs[name] = out
+    child.setModelOutputs(model_outputs)
+    return child
+
+
+def simulate_and_analyse():
+    model = QgsProcessingModelAlgorithm("Simulate and analyse", "RockGIS examples",
+                                        "rockgis_examples")
+    model.setHelpContent({"ALG_DESC": (
+        "Simulates a rockfall with rockgis:simulaterockfall, maps the density polygons of the "
+        "large blocks only (volume_m3 > volume_cut) and computes the calibration statistics "
+        "of the deposit with rockgis:depositstatistics.")})
+    _param(model, QgsProcessingParameterRasterLayer("dem", "DEM (projected CRS, metres)"),
+           100, 60)
+    _param(model, QgsProcessingParameterFeatureSource(
+        "sources", "Release points", [QgsProcessing.SourceType.TypeVectorPoint]), 100, 140)
+    _param(model, QgsProcessingParameterRasterLayer("coverage", "Ground cover (classes)",
+                                                    optional=True), 100, 220)
+    _param(model, QgsProcessingParameterNumber(
+        "volume_cut", "Large block volume cut (m3)", QgsProcessingParameterNumber.Type.Double,
+        0.5, minValue=0.0), 100, 300)
+    _param(model, QgsProcessingParameterNumber(
+        "seed", "Random seed", QgsProcessingParameterNumber.Type.Integer, 1, minValue=0),
+        100, 380)
+    param = QgsProcessingModelChildParameterSource.fromModelParameter
+    output = QgsProcessingModelChildParameterSource.fromChildOutput
+
+    model.addChildAlgorithm(_child(
+        "rockgis:simulaterockfall", "simulate", "Simulate rockfall", 400, 100,
+        {"DEM": param("dem"), "SOURCES": param("sources"), "COVERAGE": param("coverage"),
+         "SEED": param("seed")},
+        outputs={"stop_points": ("STOP_POINTS", "Stop points")}))
+    model.addChildAlgorithm(_child(
+        "native:extractbyexpression", "large_blocks", "Large blocks only", 400, 250,
+        {"INPUT": output("simulate", "STOP_POINTS"),
+         "EXPRESSION": QgsProcessingModelChildParameterSource.fromExpression(
+             "'\"status\" = \\'stopped\\' AND \"volume_m3\" > ' || to_string(@volume_cut)")}))
+    model.addChildAlgorithm(_child(
+        "rockgis:densitypolygons", "large_block_density", "Density polygons of large blocks",
+        400, 400, {"INPUT": output("large_blocks", "OUTPUT")},
+        outputs={"large_block_density": ("OUTPUT", "Density polygons of the large blocks")}))
+    model.addChildAlgorithm(_child(
+        "rockgis:depositstatistics", "statistics", "Deposit statistics", 700, 250,
+        {"STOP_POINTS": output("simulate", "STOP_POINTS"), "RELEASE": param("sources"),
+         "VOLUME_CUT": param("volume_cut")},
+        outputs={"summary": ("SUMMARY", "Deposit summary"),
+                 "report": ("REPORT", "Deposit report (HTML)")}))
+    model.updateDestinationParameters()
+    return model
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=HERE, help="folder to write the .model3 files to")
+    args = parser.parse_args(argv)
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    app = QgsApplication([b"make_models"], False, tempfile.mkdtemp())
+    QgsApplication.setPrefixPath("/usr", True)
+    app.initQgis()
+    plugins_dir = os.path.join(QgsApplication.pkgDataPath(), "python", "plugins")
+    if plugins_dir not in sys.path:
+        sys.path.append(plugins_dir)
+    from processing.core.Processing import Processing
+
+    Processing.initialize()
+    plugin = _load_plugin()
+    try:
+        model = simulate_and_analyse()
+        path = os.path.join(args.out, "simulate_and_analyse.model3")
+        if not model.toFile(path):
+            raise SystemExit("could not write " + path)
+        sys.stdout.write("wrote {}\n".format(path))
+    finally:
+        plugin.unload()
+        app.exitQgis()
+
+
+if __name__ == "__main__":
+    main()
