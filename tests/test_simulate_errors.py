@@ -1,0 +1,232 @@
+"""Bad inputs of rockgis:simulaterockfall: a QgsProcessingException naming the culprit, raised
+before any work, and nothing written at the output paths."""
+
+import importlib.util
+import os
+import pathlib
+
+import numpy as np
+import pytest
+from osgeo import gdal, ogr
+from qgis.core import QgsProcessingException
+
+_spec = importlib.util.spec_from_file_location(
+    "simulate_data", pathlib.Path(__file__).with_name("simulate_data.py"))
+data = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(data)
+
+
+@pytest.fixture
+def good(tmp_path):
+    """Valid parameters (3 x 2 blocks, no fragmentation) with every output in tmp_path."""
+    params = {"DEM": data.write_dem(tmp_path), "SOURCES": data.write_points(tmp_path),
+              "N_BLOCKS": 2, "FRAGMENTATION": False}
+    params.update(data.outputs(tmp_path))
+    return params
+
+
+def assert_fails(run_alg, params, *words):
+    with pytest.raises(QgsProcessingException) as info:
+        run_alg("simulaterockfall", params)
+    message = str(info.value)
+    for word in words:
+        assert word in message, (word, message)
+    for key, path in data.outputs(os.path.dirname(params["STOP_POINTS"])).items():
+        assert not os.path.exists(path), (key, message)
+    return message
+
+
+# --- DEM -----------------------------------------------------------------------------------
+
+def test_dem_geographic(run_alg, good, tmp_path):
+    good["DEM"] = data.write_raster(tmp_path / "geo.tif", data.dem_array(),
+                                    geotransform=(1.0, 0.0001, 0, 42.0, 0, -0.0001), epsg=4326)
+    assert_fails(run_alg, good, "DEM", "geographic", "reproject the DEM to a projected CRS")
+
+
+def test_dem_without_crs(run_alg, good, tmp_path):
+    good["DEM"] = data.write_raster(tmp_path / "nocrs.tif", data.dem_array(), epsg=None)
+    assert_fails(run_alg, good, "DEM", "no coordinate reference system", "reproject")
+
+
+def test_dem_rotated(run_alg, good, tmp_path):
+    good["DEM"] = data.write_raster(
+        tmp_path / "rot.tif", data.dem_array(),
+        geotransform=(data.X0, data.CELL, 0.3, data.Y0, 0.3, -data.CELL))
+    assert_fails(run_alg, good, "DEM", "rotated")
+
+
+def test_dem_not_north_up(run_alg, good, tmp_path):
+    good["DEM"] = data.write_raster(
+        tmp_path / "south.tif", data.dem_array(),
+        geotransform=(data.X0, data.CELL, 0.0, data.Y0 - 120.0, 0.0, data.CELL))
+    assert_fails(run_alg, good, "DEM", "north-up")
+
+
+def test_dem_all_nodata(run_alg, good, tmp_path):
+    good["DEM"] = data.write_raster(tmp_path / "empty.tif",
+                                    np.full((data.ROWS, data.COLS), -9999.0, np.float32),
+                                    nodata=-9999.0)
+    assert_fails(run_alg, good, "DEM", "nodata")
+
+
+# --- release points -------------------------------------------------------------------------
+
+def test_release_outside_dem(run_alg, good, tmp_path):
+    pts = data.RELEASES + [(data.X0 - 50.0, data.Y0 - 10.0), (data.X0 + 500.0, data.Y0)]
+    good["SOURCES"] = data.write_points(tmp_path, "out.gpkg", points=pts)
+    assert_fails(run_alg, good, "SOURCES", "feature(s) 4, 5", "outside the DEM")
+
+
+def test_release_on_nodata(run_alg, good, tmp_path):
+    dem = data.dem_array()
+    row, col = int(9.0 / data.CELL), int(100.0 / data.CELL)
+    dem[row - 1:row + 2, col - 1:col + 2] = -9999.0
+    good["DEM"] = data.write_raster(tmp_path / "holes.tif", dem, nodata=-9999.0)
+    assert_fails(run_alg, good, "SOURCES", "feature(s) 2", "nodata")
+
+
+def test_sources_empty(run_alg, good, tmp_path):
+    good["SOURCES"] = data.write_points(tmp_path, "none.gpkg", geometries=[])
+    assert_fails(run_alg, good, "SOURCES", "no release points")
+
+
+def test_sources_null_geometry(run_alg, good, tmp_path):
+    geoms = ["POINT ({} {})".format(*data.RELEASES[0]), None]
+    good["SOURCES"] = data.write_points(tmp_path, "null.gpkg", geometries=geoms)
+    assert_fails(run_alg, good, "SOURCES", "feature(s) 2", "no geometry")
+
+
+def test_sources_multipoint(run_alg, good, tmp_path):
+    (x1, y1), (x2, y2), _ = data.RELEASES
+    geoms = ["MULTIPOINT (({} {}))".format(x1, y1),
+             "MULTIPOINT (({} {}), ({} {}))".format(x1, y1, x2, y2)]
+    good["SOURCES"] = data.write_points(tmp_path, "multi.gpkg", geometries=geoms,
+                                        geometry_type=ogr.wkbMultiPoint)
+    assert_fails(run_alg, good, "SOURCES", "feature(s) 2", "multipoint")
+
+
+@pytest.mark.parametrize("field, ftype, values, words", [
+    ("volume", ogr.OFTString, ["1", "big", "2"], ["SOURCES", "'volume'", "feature 2",
+                                                  "not a number"]),
+    ("Volume", ogr.OFTReal, [1.0, 0.0, 2.0], ["SOURCES", "'Volume'", "> 0", "feature(s) 2"]),
+    ("HEIGHT", ogr.OFTReal, [1.0, 2.0, -3.0], ["SOURCES", "'HEIGHT'", ">= 0", "feature(s) 3"]),
+    ("n_blocks", ogr.OFTInteger, [0, 2, 2], ["SOURCES", "'n_blocks'", "at least 1",
+                                             "feature(s) 1"]),
+    ("n_blocks", ogr.OFTReal, [1.5, 2, 2], ["SOURCES", "'n_blocks'", "whole number",
+                                            "feature 1"]),
+    ("vx", ogr.OFTDate, ["2020-01-01"] * 3, ["SOURCES", "'vx'", "numeric"]),
+])
+def test_sources_bad_fields(run_alg, good, tmp_path, field, ftype, values, words):
+    good["SOURCES"] = data.write_points(tmp_path, "fields.gpkg", fields={field: (ftype, values)})
+    assert_fails(run_alg, good, *words)
+
+
+def test_negative_default_height_is_refused_by_bounds(run_alg, good):
+    good["RELEASE_HEIGHT"] = -1.0
+    assert_fails(run_alg, good, "RELEASE_HEIGHT")
+
+
+# --- IBSD -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("values, ftype, words", [
+    ([], ogr.OFTReal, ["IBSD", "no blocks", "empty"]),
+    ([1.0, 0.0, 2.0], ogr.OFTReal, ["IBSD", "> 0", "feature(s) 2"]),
+    ([1.0, 2.0, -4.0], ogr.OFTReal, ["IBSD", "> 0", "feature(s) 3", "-4"]),
+    (["1.0", "two", "3"], ogr.OFTString, ["IBSD", "'volume'", "feature 2", "not a number"]),
+    ([1.0, None], ogr.OFTReal, ["IBSD", "NULL", "feature(s) 2"]),
+])
+def test_ibsd_bad(run_alg, good, tmp_path, values, ftype, words):
+    good["IBSD"] = data.write_table(tmp_path, "ibsd.gpkg", "volume", values, ftype)
+    assert_fails(run_alg, good, *words)
+
+
+def test_ibsd_missing_field(run_alg, good, tmp_path):
+    good["IBSD"] = data.write_table(tmp_path, "ibsd.gpkg", "size", [1.0])
+    good["IBSD_FIELD"] = "volume"
+    assert_fails(run_alg, good, "IBSD", "no field 'volume'", "size")
+
+
+# --- coverage -------------------------------------------------------------------------------
+
+def test_coverage_class_missing_from_table(run_alg, good, tmp_path):
+    good["COVERAGE"] = data.write_coverage(tmp_path, classes=(7, 2))
+    assert_fails(run_alg, good, "COVERAGE", "class(es) 7", "not in the coverage table")
+
+
+def test_default_class_missing_from_table(run_alg, good):
+    good["DEFAULT_CLASS"] = 9
+    assert_fails(run_alg, good, "DEFAULT_CLASS", "9")
+
+
+def test_coverage_table_csv_error(run_alg, good, tmp_path):
+    csv = tmp_path / "table.csv"
+    csv.write_text("class,name,rn,rt,friction\n1,forest,0.2,0.4,0.6\n2,talus,zero,0.5,0.5\n")
+    good["COVERAGE_TABLE"] = str(csv)
+    assert_fails(run_alg, good, "COVERAGE_TABLE", str(csv), "line 3", "'rn'", "zero")
+
+
+def test_coverage_table_header_error(run_alg, good, tmp_path):
+    csv = tmp_path / "table.csv"
+    csv.write_text("code,name,rn,rt\n1,forest,0.2,0.4\n")
+    good["COVERAGE_TABLE"] = str(csv)
+    assert_fails(run_alg, good, "COVERAGE_TABLE", "line 1", "class")
+
+
+def test_coverage_unreadable(run_alg, good, tmp_path):
+    bad = tmp_path / "cov.tif"
+    bad.write_text("not a raster")
+    good["COVERAGE"] = str(bad)
+    with pytest.raises(QgsProcessingException) as info:
+        run_alg("simulaterockfall", good)
+    assert "COVERAGE" in str(info.value)
+
+
+# --- parameters -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("key, value", [
+    ("SURVIVAL_PROBABILITY", 1.5), ("CONE_ANGLE", 200.0), ("RESTITUTION_VARIATION", 1.0),
+    ("BREAKAGE_ENERGY_LOSS", -0.1), ("POWER_LAW_C", 0.0), ("REPETITIONS", 0),
+    ("STOP_VELOCITY", 0.0), ("MAX_FRAGMENTS", 0),
+])
+def test_parameters_out_of_range(run_alg, good, key, value):
+    good[key] = value
+    assert_fails(run_alg, good, key)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("50,abc", ["DENSITY_PERCENTAGES", "abc"]),
+    ("0,50", ["DENSITY_PERCENTAGES", "between 0 and 100", "0"]),
+    ("50,100", ["DENSITY_PERCENTAGES", "100"]),
+    ("", ["DENSITY_PERCENTAGES"]),
+])
+def test_density_percentages(run_alg, good, text, words):
+    good["DENSITY_PERCENTAGES"] = text
+    assert_fails(run_alg, good, *words)
+
+
+def test_trajectories_limit(run_alg, good, tmp_path):
+    good["N_BLOCKS"] = 400       # 3 x 400 > 1000
+    good["TRAJECTORIES"] = str(tmp_path / "traj.gpkg")
+    assert_fails(run_alg, good, "TRAJECTORIES", "1000", "1200")
+    assert not os.path.exists(tmp_path / "traj.gpkg")
+
+
+# --- through qgis_process ---------------------------------------------------------------------
+
+def test_qgis_process_errors(qgis_process, good, tmp_path):
+    geo = data.write_raster(tmp_path / "geo.tif", data.dem_array(),
+                            geotransform=(1.0, 0.0001, 0, 42.0, 0, -0.0001), epsg=4326)
+    res = qgis_process.run_raw("simulaterockfall", **dict(good, DEM=geo))
+    assert res.returncode != 0
+    assert "reproject the DEM to a projected CRS" in res.stderr
+    pts = data.write_points(tmp_path, "out.gpkg", points=[(data.X0 - 50.0, data.Y0 - 10.0)])
+    res = qgis_process.run_raw("simulaterockfall", **dict(good, SOURCES=pts))
+    assert res.returncode != 0
+    assert "SOURCES" in res.stderr and "outside the DEM" in res.stderr
+    res = qgis_process.run_raw("simulaterockfall", **dict(good, DENSITY_PERCENTAGES="50,120"))
+    assert res.returncode != 0
+    assert "DENSITY_PERCENTAGES" in res.stderr
+    for key, path in data.outputs(tmp_path).items():
+        assert not os.path.exists(path), key
+    assert gdal.Open(geo) is not None
