@@ -4,12 +4,14 @@ To add an algorithm: one import line and one entry in ``ALGORITHMS`` (the classe
 provider instantiates each).
 """
 
+from .calibrate import CalibrateAlgorithm
 from .density_polygons import DensityPolygonsAlgorithm
 from .deposit_statistics import DepositStatisticsAlgorithm
 from .fit_power_law import FitPowerLawAlgorithm
 from .simulate_rockfall import SimulateRockfallAlgorithm
 
 ALGORITHMS = [
+    CalibrateAlgorithm,
     DensityPolygonsAlgorithm,
     DepositStatisticsAlgorithm,
     FitPowerLawAlgorithm,

@@ -1,0 +1,351 @@
+"""rockgis:calibrate - parameter sweep against a field inventory of stops (paper section 4.2).
+
+Orchestration only: the simulation inputs are the parameters of rockgis:simulaterockfall
+(their definitions are cloned from that algorithm, so both offer the same keys, defaults,
+bounds and help), read with ``rockgis_plugin.simulation_io``; the sweep, the criteria and the
+combined score are ``rockfall.calibration`` (its docstring documents them); the parameter file
+and the report are ``rockgis_plugin.calibration_io``.
+"""
+
+import functools
+import json
+import time
+
+import numpy as np
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsFeature,
+    QgsFeatureSink,
+    QgsField,
+    QgsFields,
+    QgsProcessing,
+    QgsProcessingException,
+    QgsProcessingOutputNumber,
+    QgsProcessingOutputString,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterField,
+    QgsProcessingParameterFileDestination,
+    QgsProcessingParameterString,
+    QgsWkbTypes,
+)
+from qgis.PyQt.QtCore import QVariant
+
+from ..rockgis_plugin.compat import check_dependencies
+from .base import RockGISAlgorithm
+from .simulate_rockfall import PARAM_KEYS, SimulateRockfallAlgorithm
+
+#: Parameters of rockgis:simulaterockfall that rockgis:calibrate offers unchanged (cloned).
+SIMULATION_KEYS = ("DEM", "COVERAGE", "COVERAGE_TABLE", "DEFAULT_CLASS", "SOURCES", "N_BLOCKS",
+                   "BLOCK_VOLUME", "RELEASE_HEIGHT", "IBSD", "IBSD_FIELD", "ROCK_DENSITY",
+                   "RESTITUTION_VARIATION", "STOP_VELOCITY", "ROLLING", "FRAGMENTATION",
+                   "ENERGY_THRESHOLD", "SURVIVAL_PROBABILITY", "BREAKAGE_ENERGY_LOSS",
+                   "POWER_LAW_C", "POWER_LAW_B", "CONE_ANGLE", "MAX_FRAGMENTS", "SEED",
+                   "REPETITIONS")
+
+#: Runs per set by default (the paper ran five simulations of its calibrated set).
+DEFAULT_REPETITIONS = 5
+
+
+class CalibrateAlgorithm(RockGISAlgorithm):
+    ALG_ID = "calibrate"
+    ALG_NAME = "Calibrate against a field inventory"
+    GROUP_ID = "calibration"
+    GROUP = "Calibration"
+    HELP = (
+        "Runs rockgis:simulaterockfall for every parameter set of a sweep and scores each set "
+        "against a field inventory of stopping points, as the calibration of Matas et al. "
+        "(2017, section 4.2) by fixed intervals.<br>"
+        "SWEEP: ranges name:start:stop:step (stop included) or lists name=v1,v2, separated "
+        "by ';'. Names: rn[c], rt[c], friction[c] for coverage class c, or a parameter key "
+        "of this algorithm (CONE_ANGLE, ENERGY_THRESHOLD, SURVIVAL_PROBABILITY, "
+        "BREAKAGE_ENERGY_LOSS, POWER_LAW_C, POWER_LAW_B, STOP_VELOCITY, ...). Every "
+        "combination is run (a full grid). Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1.<br>"
+        "Each set runs REPETITIONS runs with the seeds rockgis:simulaterockfall uses for SEED "
+        "and REPETITIONS, the same for every set; the same seed gives the same table.<br>"
+        "Criteria (stopped blocks of all runs pooled): distance between the centres of "
+        "gravity (volume-weighted when the inventory has volumes), Kolmogorov-Smirnov "
+        "statistic of the runouts (measured from the release centroid), shares of field "
+        "stops inside the simulated 50, 80 and 95 % density polygons, relative differences "
+        "of the stop count and stopped volume per run, and the KS statistic of the block "
+        "volumes. Combined score (lower is better): the weighted mean of normalised criteria "
+        "(c.o.g. distance / field mean runout; KS as is; |share - p/100|; min(1, |relative "
+        "difference|)); weights 1, except 0.5 for each of the 80 and 95 % polygons and 0 for "
+        "the 50 % polygon. Criteria the inventory cannot support (no volumes) are left out.<br>"
+        "The sets run one after another; each run uses every core (numba threads).")
+
+    INVENTORY = "INVENTORY"
+    INVENTORY_VOLUME_FIELD = "INVENTORY_VOLUME_FIELD"
+    SWEEP = "SWEEP"
+    TABLE = "TABLE"
+    BEST = "BEST"
+    BEST_SET = "BEST_SET"
+    BEST_SCORE = "BEST_SCORE"
+    BEST_PARAMETERS = "BEST_PARAMETERS"
+    REPORT = "REPORT"
+
+    def __init__(self):
+        super().__init__()
+        self._sim = None
+
+    def _simulation(self):
+        """An initialised rockgis:simulaterockfall: the source of the shared definitions and
+        of the parameter reading (Params, coverage table)."""
+        if self._sim is None:
+            self._sim = SimulateRockfallAlgorithm()
+            self._sim.initAlgorithm()
+        return self._sim
+
+    def initAlgorithm(self, config_=None):
+        sim = self._simulation()
+        for key in SIMULATION_KEYS:
+            param = sim.parameterDefinition(key).clone()
+            if key == "REPETITIONS":
+                param.setDefaultValue(DEFAULT_REPETITIONS)
+                param.setHelp(self.tr(
+                    "Runs per parameter set, each with its own seed derived from SEED (the "
+                    "same seeds for every set). More runs make the scores steadier and the "
+                    "sweep slower (sets x runs simulations)."))
+            self.addParameter(param)
+        self.add_parameter(
+            QgsProcessingParameterFeatureSource(
+                self.INVENTORY, self.tr("Field inventory of stopping points"),
+                [QgsProcessing.SourceType.TypeVectorPoint]),
+            "Where blocks stopped in the field (points, any CRS: transformed to the DEM's). "
+            "Multipoints give one stop per part.")
+        self.add_parameter(
+            QgsProcessingParameterField(
+                self.INVENTORY_VOLUME_FIELD, self.tr("Inventory volume field (m3)"),
+                parentLayerParameterName=self.INVENTORY, optional=True,
+                type=QgsProcessingParameterField.Numeric),
+            "Optional field of INVENTORY with the block volumes (m3). With it the centres of "
+            "gravity are volume-weighted and the stopped volume and block volume distribution "
+            "are compared; without it those criteria are left out.")
+        self.add_parameter(
+            QgsProcessingParameterString(self.SWEEP, self.tr("Sweep (ranges of parameters)"),
+                                         defaultValue="rn[2]:0.27:0.47:0.1; "
+                                                      "rt[2]:0.4:0.6:0.1"),
+            "Ranges name:start:stop:step or lists name=v1,v2, separated by ';'. Names: "
+            "rn[c], rt[c], friction[c] (coverage class c) or a parameter key such as "
+            "CONE_ANGLE. Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1; CONE_ANGLE:10:40:10.")
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(self.TABLE, self.tr("Calibration table"),
+                                              QgsProcessing.SourceType.TypeVector),
+            "One row per parameter set (no geometry): set, the swept values, every criterion "
+            "(cog_distance_m, runout_ks, inside_50/80/95, count_diff, volume_diff, rbsd_ks) "
+            "and score; rank 1 is the best set.")
+        self.add_parameter(
+            QgsProcessingParameterFileDestination(
+                self.BEST_PARAMETERS, self.tr("Best parameters (JSON)"),
+                fileFilter="JSON files (*.json)", optional=True, createByDefault=False),
+            "Optional JSON object of rockgis:simulaterockfall parameter keys to the best set's "
+            "values; its COVERAGE_TABLE names a CSV written beside it (<name>_coverage.csv).")
+        self.add_parameter(
+            QgsProcessingParameterFileDestination(self.REPORT, self.tr("Calibration report"),
+                                                  fileFilter="HTML files (*.html)"),
+            "HTML report: settings, the best sets, runout distributions, a map of the field "
+            "and best-set stops with its density polygons, score against each parameter.")
+        self.addOutput(QgsProcessingOutputString(self.BEST, self.tr("Best set (JSON)")))
+        self.addOutput(QgsProcessingOutputNumber(self.BEST_SET, self.tr("Best set number")))
+        self.addOutput(QgsProcessingOutputNumber(self.BEST_SCORE, self.tr("Best score")))
+
+    # ------------------------------------------------------------------------------------
+    def _sweep(self, parameters, context, params, table):
+        from ..rockfall import calibration as cal
+
+        text = self.parameterAsString(parameters, self.SWEEP, context)
+        try:
+            axes = cal.parse_sweep(text, aliases=PARAM_KEYS)
+            sets = cal.parameter_grid(axes)
+            for values in sets:
+                cal.apply_set(axes, values, params, table)
+        except ValueError as err:
+            raise QgsProcessingException("SWEEP: {}".format(err)) from err
+        return axes, sets
+
+    def checkParameterValues(self, parameters, context):
+        ok, message = super().checkParameterValues(parameters, context)
+        if not ok:
+            return ok, message
+        sim = self._simulation()
+        try:
+            params = sim._params(parameters, context)
+            table = sim._table(parameters, context)
+            self._sweep(parameters, context, params, table)
+        except QgsProcessingException as err:
+            return False, str(err)
+        return True, ""
+
+    def processAlgorithm(self, parameters, context, feedback):
+        check_dependencies()
+        from ..rockfall import calibration as cal
+        from ..rockfall import Cancelled, Releases
+        from ..rockfall.terrain import Terrain
+        from ..rockgis_plugin import analysis_io
+        from ..rockgis_plugin import calibration_io as cio
+        from ..rockgis_plugin import simulation_io as sio
+
+        t_start = time.perf_counter()
+        sim = self._simulation()
+        # ---- read and check everything before any work -----------------------------------
+        params = sim._params(parameters, context)
+        table = sim._table(parameters, context)
+        axes, sets = self._sweep(parameters, context, params, table)
+        default_class = self.parameterAsInt(parameters, "DEFAULT_CLASS", context)
+        seed = self.parameterAsInt(parameters, "SEED", context)
+        repetitions = self.parameterAsInt(parameters, "REPETITIONS", context)
+
+        dem_layer = self.parameterAsRasterLayer(parameters, "DEM", context)
+        if dem_layer is None:
+            raise QgsProcessingException(self.invalidRasterError(parameters, "DEM"))
+        grid = sio.read_dem(dem_layer)
+        dem_crs = QgsCoordinateReferenceSystem.fromWkt(grid.crs_wkt)
+        if not dem_crs.isValid():
+            dem_crs = dem_layer.crs()
+        coverage_layer = self.parameterAsRasterLayer(parameters, "COVERAGE", context)
+        coverage = sio.prepare_coverage(coverage_layer, grid, table, default_class, feedback)
+
+        sources = self.parameterAsSource(parameters, "SOURCES", context)
+        if sources is None:
+            raise QgsProcessingException(self.invalidSourceError(parameters, "SOURCES"))
+        defaults = {"n_blocks": self.parameterAsInt(parameters, "N_BLOCKS", context),
+                    "volume": self.parameterAsDouble(parameters, "BLOCK_VOLUME", context),
+                    "height": self.parameterAsDouble(parameters, "RELEASE_HEIGHT", context)}
+        points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
+                                               feedback=feedback)
+        ibsd_source = self.parameterAsSource(parameters, "IBSD", context)
+        ibsd = None
+        if ibsd_source is not None:
+            ibsd_field = self.parameterAsString(parameters, "IBSD_FIELD", context) or "volume"
+            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+
+        inventory_source = self.parameterAsSource(parameters, self.INVENTORY, context)
+        if inventory_source is None:
+            raise QgsProcessingException(self.invalidSourceError(parameters, self.INVENTORY))
+        volume_field = self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
+        numeric = [(volume_field, self.INVENTORY_VOLUME_FIELD)] if volume_field else []
+        ix, iy, values = analysis_io.read_points(inventory_source, context, self.INVENTORY,
+                                                 numeric=numeric, crs=dem_crs,
+                                                 feedback=feedback)
+        try:
+            inventory = cal.Inventory(ix, iy, values.get(volume_field) if volume_field
+                                      else None)
+        except ValueError as err:
+            raise QgsProcessingException("INVENTORY: {}".format(err)) from err
+
+        try:
+            if ibsd is not None:
+                releases = functools.partial(
+                    Releases.from_ibsd, ibsd, points["x"], points["y"], points["height"],
+                    vx=points["vx"], vy=points["vy"], vz=points["vz"],
+                    source_id=points["source_id"])
+                releases(seed)
+            else:
+                releases = Releases.from_sources(points["x"], points["y"], points["height"],
+                                                 points["volume"], points["n_blocks"],
+                                                 points["vx"], points["vy"], points["vz"],
+                                                 points["source_id"])
+        except ValueError as err:
+            raise QgsProcessingException("SOURCES: {}".format(err)) from err
+
+        cold = sio.kernel_cache_is_cold()
+        sio.import_kernels()
+        if cold:
+            feedback.pushInfo("Compiling the simulation kernel, once (first run only; "
+                              "15-30 s).")
+        try:
+            terrain = Terrain.from_geotransform(grid.array, grid.geotransform,
+                                                grid.nodata_mask)
+        except ValueError as err:
+            raise QgsProcessingException("DEM: {}".format(err)) from err
+        sio.check_inside(terrain, points["x"], points["y"], points["fid"])
+        if used_fields:
+            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))
+        feedback.pushInfo("{} parameter set(s) x {} run(s) = {} simulations; inventory of {} "
+                          "stop(s){}.".format(len(sets), repetitions, len(sets) * repetitions,
+                                              len(inventory), " with volumes" if volume_field
+                                              else ""))
+
+        # ---- sweep ---------------------------------------------------------------------
+        def progress(fraction):
+            feedback.setProgress(95.0 * fraction)
+            return feedback.isCanceled()
+
+        try:
+            result = cal.calibrate(terrain, releases, inventory, axes, params=params,
+                                   table=table, coverage=coverage,
+                                   default_class=default_class, repetitions=repetitions,
+                                   seed=seed, progress=progress)
+        except Cancelled:
+            feedback.pushInfo("Cancelled between parameter sets: nothing was written.")
+            return {}
+        except ValueError as err:
+            raise QgsProcessingException(str(err)) from err
+
+        # ---- outputs -------------------------------------------------------------------
+        best = result.best_row
+        order = sorted(range(len(result.rows)), key=lambda i: (result.rows[i]["score"], i))
+        rank = {i: k + 1 for k, i in enumerate(order)}
+        fields = QgsFields()
+        for column in result.columns:
+            fields.append(QgsField(column, QVariant.Int if column == "set"
+                                   else QVariant.Double))
+        fields.append(QgsField("rank", QVariant.Int))
+        sink, dest = self.parameterAsSink(parameters, self.TABLE, context, fields,
+                                          QgsWkbTypes.NoGeometry, dem_crs)
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, self.TABLE))
+        for i, row in enumerate(result.rows):
+            feature = QgsFeature(fields)
+            feature.setAttributes([int(row[c]) if c == "set" else float(row[c])
+                                   for c in result.columns] + [rank[i]])
+            sink.addFeature(feature, QgsFeatureSink.FastInsert)
+        del sink
+
+        sim_values = cio.simulation_parameters(result.best_params, PARAM_KEYS, seed,
+                                               repetitions, default_class)
+        best_json = json.dumps({"set": int(best["set"]), "score": float(best["score"]),
+                                "criteria": {k: best[k] for k in result.columns
+                                             if k not in ("set", "score")},
+                                "parameters": sim_values,
+                                "coverage_table": cio.coverage_rows(result.best_table)},
+                               sort_keys=True, allow_nan=True)
+        results = {self.TABLE: dest, self.BEST: best_json, self.BEST_SET: int(best["set"]),
+                   self.BEST_SCORE: float(best["score"])}
+        best_path = self.parameterAsFileOutput(parameters, self.BEST_PARAMETERS, context)
+        if best_path:
+            cio.write_parameter_file(best_path, sim_values, result.best_table)
+            results[self.BEST_PARAMETERS] = best_path
+
+        report_path = self.parameterAsFileOutput(parameters, self.REPORT, context)
+        if report_path:
+            from ..rockgis_plugin.density import density_polygons
+
+            stops = result.best_stops
+            xs = [s["x"][s["status"] == 0] for s in stops]
+            ys = [s["y"][s["status"] == 0] for s in stops]
+            xs, ys = np.concatenate(xs), np.concatenate(ys)
+            cell = max(grid.cell_w, grid.cell_h)
+            polys = (density_polygons(xs, ys, None, grid.crs_wkt, cell,
+                                      cal.DENSITY_BANDWIDTH_CELLS * cell, [50, 80, 95])
+                     if xs.size else [])
+            settings = [["sweep", self.parameterAsString(parameters, self.SWEEP, context)],
+                        ["parameter sets", len(sets)], ["runs per set", repetitions],
+                        ["seed", seed], ["inventory stops", len(inventory)],
+                        ["inventory volumes", volume_field or "none"]]
+            rings = cio.geometry_rings([p["geometry"] for p in polys])
+            report = cio.build_report(result, inventory, result.release_xy, rings,
+                                      "RockGIS calibration", settings)
+            report.write(report_path)
+            results[self.REPORT] = report_path
+
+        for axis in result.axes:
+            feedback.pushInfo("Best {} = {:g}".format(axis.name, best[axis.column]))
+        feedback.pushInfo("Best set {} of {}: score {:.4g}; c.o.g. distance {:.2f} m, runout "
+                          "KS {:.3f}, inside 80 % {:.2f}, inside 95 % {:.2f}. Done in {:.1f} s."
+                          .format(best["set"], len(result.rows), best["score"],
+                                  best["cog_distance_m"], best["runout_ks"],
+                                  best["inside_80"], best["inside_95"],
+                                  time.perf_counter() - t_start))
+        feedback.setProgress(100.0)
+        return results
