@@ -1,5 +1,6 @@
-# RockGIS developer commands. `make test` installs what it needs (Debian/Ubuntu, as root) and
-# runs the whole test suite in a headless QGIS.
+# RockGIS developer commands. `make demo` runs the example site and draws a map; `make test`
+# installs what it needs (Debian/Ubuntu, as root) and runs the whole test suite in a headless
+# QGIS.
 
 PYTHON := /usr/bin/python3
 VERSION := $(shell sed -n 's/^version=//p' metadata.txt)
@@ -13,7 +14,7 @@ APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba pyt
 # The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.
 PYTEST := QT_QPA_PLATFORM=offscreen $(PYTHON) -m pytest --import-mode=importlib
 
-.PHONY: deps test lint package
+.PHONY: deps test demo lint package
 
 deps:
 	@missing=""; \
@@ -39,6 +40,11 @@ deps:
 
 test: deps
 	$(PYTEST) tests
+
+# The example site through qgis_process (simulation, deposit statistics) and a map, into
+# demo-output/ (see resources/demo/run_demo.py).
+demo: deps
+	QT_QPA_PLATFORM=offscreen $(PYTHON) resources/demo/run_demo.py
 
 lint:
 	flake8 --max-line-length=100 .

@@ -1,0 +1,416 @@
+"""RockGIS demo: the example site simulated and judged from the command line, and a map of it.
+
+Run by ``make demo`` (``QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/demo/run_demo.py``)
+from any clone of the repository, whatever its folder name:
+
+1. a private ``qgis_process`` environment (plugin path with a link ``rockgis`` to this
+   repository, a throw-away profile, ``qgis_process.bin plugins enable rockgis``), set up by
+   ``rockgis_plugin/qgis_process_runner.py``, the code the tests use too;
+2. ``rockgis:simulaterockfall`` on ``resources/example/vilanova_like`` with the parameters of
+   the paper's Table 1 (Matas et al. 2017): the site's coverage raster and table, its IBSD of
+   3,000 blocks (10,000 m3), fragmentation on (E_threshold 8000 kJ, P_br 0.7, c 0.02, b 1.0,
+   cone 10 deg), restitution variation 0.15, seed 1;
+3. ``rockgis:depositstatistics`` on every final piece (whatever its status: a piece that left
+   the DEM below the road has crossed it), with the forest road as reference line, the release
+   points, a volume cut of 0.5 m3 and an HTML report;
+4. ``map.png``: a hillshade of the DEM, the passage frequency, the density polygons, the stop
+   points sized by volume and the road, framed on the release area and the deposit, drawn by
+   ``rockgis_plugin.map_render.render_map`` in a headless QgsApplication;
+5. a short summary on stdout (also kept as ``summary.txt``).
+
+Everything is first written into a hidden folder next to the output folder, which replaces the
+output folder only once all is done: ``demo-output/`` (git-ignored) is complete or absent, never
+half-written. An existing output folder is replaced only if a previous demo wrote it (it holds
+the marker file ``.rockgis-demo``) or it is empty.
+
+Options: ``--ibsd-limit N`` releases only the first N IBSD blocks (the test uses it), ``--output
+DIR`` writes elsewhere than ``<repository>/demo-output``.
+
+The first run on a machine compiles the numba kernel (20-40 s on two cores); the compiled kernel
+is cached in ``rockfall/kernel/__pycache__`` and later runs start at once.
+"""
+
+import argparse
+import csv
+import importlib.util
+import math
+import os
+import pathlib
+import shutil
+import sys
+import tempfile
+import time
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
+SITE = REPO_ROOT / "resources" / "example" / "vilanova_like"
+PACKAGE_NAME = "rockgis"
+MARKER = ".rockgis-demo"
+
+#: rockgis:simulaterockfall parameters besides the inputs: the paper's Table 1.
+SIMULATION_PARAMETERS = {
+    "FRAGMENTATION": True,
+    "ENERGY_THRESHOLD": 8000.0,
+    "SURVIVAL_PROBABILITY": 0.7,
+    "POWER_LAW_C": 0.02,
+    "POWER_LAW_B": 1.0,
+    "CONE_ANGLE": 10.0,
+    "RESTITUTION_VARIATION": 0.15,
+    "SEED": 1,
+}
+
+#: The volume cut of the paper's Table 2 (m3).
+VOLUME_CUT = 0.5
+
+#: Size of map.png (px): portrait, as the slope falls to the south.
+MAP_WIDTH = 1200
+MAP_HEIGHT = 1500
+
+#: Height (mm) of the title line render_map puts above the map frame.
+TITLE_MM = 11.0
+
+#: Share of the map's width kept for the legend and the scale bar (left side).
+LEGEND_SHARE = 0.40
+
+#: Air around the framed area, as a share of its larger side.
+MAP_PADDING = 0.12
+
+#: The road is framed too when it lies closer to the deposit than this many times the framed
+#: area's larger side (else the map would be mostly empty forest).
+ROAD_FRAMING_REACH = 0.6
+
+#: Marks that the simulation compiled the numba kernel in this run.
+COMPILE_MESSAGE = "Compiling the simulation kernel"
+
+
+class DemoError(Exception):
+    """A step of the demo failed; the message says which and why."""
+
+
+def register_package():
+    """The repository as package ``rockgis`` whatever its folder is called (as conftest does):
+    the plugin uses relative imports only, so it needs a package name to be imported under."""
+    if PACKAGE_NAME in sys.modules:
+        return sys.modules[PACKAGE_NAME]
+    spec = importlib.util.spec_from_file_location(
+        PACKAGE_NAME, REPO_ROOT / "__init__.py", submodule_search_locations=[str(REPO_ROOT)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[PACKAGE_NAME] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(
+        description="Run the RockGIS example site through qgis_process and draw a map.")
+    parser.add_argument("--ibsd-limit", type=int, default=None, metavar="N",
+                        help="release only the first N blocks of the IBSD (default: all 3,000)")
+    parser.add_argument("--output", default=str(REPO_ROOT / "demo-output"), metavar="DIR",
+                        help="output folder, replaced whole at the end (default: %(default)s)")
+    args = parser.parse_args(argv)
+    if args.ibsd_limit is not None and args.ibsd_limit < 1:
+        parser.error("--ibsd-limit must be at least 1")
+    return args
+
+
+def check_output_folder(output):
+    """Refuse, before any work, to replace a folder the demo did not write."""
+    if os.path.lexists(output):
+        if not os.path.isdir(output) or os.path.islink(output):
+            raise DemoError("--output {} exists and is not a folder; choose another path."
+                            .format(output))
+        if os.listdir(output) and not os.path.exists(os.path.join(output, MARKER)):
+            raise DemoError("--output {} holds files the demo did not write (no {} marker); "
+                            "choose another folder or empty it.".format(output, MARKER))
+
+
+def publish(staging, output):
+    """Move the finished ``staging`` folder to ``output``, replacing a previous demo's."""
+    old = None
+    if os.path.lexists(output):
+        old = tempfile.mkdtemp(prefix=".{}.old.".format(os.path.basename(output)),
+                               dir=os.path.dirname(output))
+        os.rmdir(old)
+        os.replace(output, old)
+    os.replace(staging, output)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def ibsd_source(limit):
+    """The IBSD layer for qgis_process: the whole table, or its first ``limit`` features."""
+    layer = "{}|layername=ibsd".format(SITE / "ibsd.gpkg")
+    if limit is None:
+        return layer
+    # GeoPackage feature ids follow the order of the table (1, 2, ...).
+    return "{}|subset=fid <= {:d}".format(layer, limit)
+
+
+def read_table(path):
+    """Rows of a CSV written by qgis_process, as dicts of strings."""
+    with open(path, newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def count(text):
+    value = number(text)
+    return int(value) if math.isfinite(value) else 0
+
+
+def simulate(qp, out):
+    """rockgis:simulaterockfall into ``out``; (results, log lines, wall time in s)."""
+    params = dict(
+        DEM=SITE / "dem.tif",
+        COVERAGE=SITE / "coverage.tif",
+        COVERAGE_TABLE=SITE / "coverage_table.csv",
+        SOURCES="{}|layername=release_points".format(SITE / "release_points.gpkg"),
+        IBSD=ibsd_source(out["ibsd_limit"]),
+        IBSD_FIELD="volume",
+        STOP_POINTS=out["stop_points"],
+        PASSAGE_FREQUENCY=out["passage_frequency"],
+        DENSITY_POLYGONS=out["density_polygons"],
+        KINETIC_ENERGY=out["kinetic_energy"],
+        PASSING_HEIGHT=out["passing_height"],
+        REACH_PROBABILITY=out["reach_probability"],
+    )
+    params.update(SIMULATION_PARAMETERS)
+    start = time.perf_counter()
+    doc = qp.run("simulaterockfall", **params)
+    return doc["results"], doc.get("log", {}).get("info", []), time.perf_counter() - start
+
+
+def deposit_statistics(qp, out):
+    """rockgis:depositstatistics of the stop points into ``out``; its results."""
+    doc = qp.run(
+        "depositstatistics",
+        STOP_POINTS=out["stop_points"],
+        REFERENCE_LINE="{}|layername=forest_road".format(SITE / "forest_road.gpkg"),
+        RELEASE="{}|layername=release_points".format(SITE / "release_points.gpkg"),
+        VOLUME_CUT=VOLUME_CUT,
+        COG=out["cog"],
+        SUMMARY=out["summary_table"],
+        CROSSINGS=out["crossings"],
+        RUNOUT_HISTOGRAM=out["runout_histogram"],
+        VOLUME_DISTRIBUTION=out["volume_distribution"],
+        REPORT=out["report"],
+    )
+    return doc["results"]
+
+
+def _layer_rect(path):
+    from qgis.core import QgsRectangle, QgsVectorLayer
+
+    layer = QgsVectorLayer(str(path), "extent", "ogr")
+    if not layer.isValid():
+        raise DemoError("cannot read {}".format(path))
+    return QgsRectangle(layer.extent())
+
+
+def _map_item_aspect(width, height):
+    """Width / height of the map frame render_map lays out on a ``width`` x ``height`` image
+    (its page geometry: long side PAGE_LONG_SIDE_MM, margins, the title line)."""
+    from rockgis.rockgis_plugin import map_render
+
+    mm_per_px = map_render.PAGE_LONG_SIDE_MM / max(width, height)
+    frame_w = width * mm_per_px - 2 * map_render.MARGIN_MM
+    frame_h = height * mm_per_px - 2 * map_render.MARGIN_MM - TITLE_MM
+    return frame_w / frame_h
+
+
+def frame(stop_points, release, road, aspect):
+    """The map extent (xmin, ymin, xmax, ymax) of the aspect ratio ``aspect``, the distance
+    from the deposit to the road (m) and whether the road is framed.
+
+    The release area and the deposit, with some air, take the right part of the map, as the
+    legend and the scale bar fill its left side; the road's stretch below the deposit is
+    framed too when it is near enough to matter (ROAD_FRAMING_REACH).
+    """
+    from qgis.core import QgsGeometry, QgsRectangle, QgsVectorLayer
+
+    # Pieces that left the DEM lie on its edge: the deposit is the stopped ones.
+    deposit = _layer_rect("{}|subset=\"status\" = 'stopped'".format(stop_points))
+    rect = QgsRectangle(deposit)
+    rect.combineExtentWith(_layer_rect(release))
+    side = max(rect.width(), rect.height(), 50.0)
+    road_distance = math.inf
+    road_framed = False
+    road_layer = QgsVectorLayer(str(road), "road", "ogr")
+    if road_layer.isValid():
+        deposit_geometry = QgsGeometry.fromRect(deposit)
+        band = QgsRectangle(rect.xMinimum() - MAP_PADDING * side, -1e12,
+                            rect.xMaximum() + MAP_PADDING * side, 1e12)
+        for feature in road_layer.getFeatures():
+            geometry = feature.geometry()
+            distance = geometry.distance(deposit_geometry)
+            road_distance = min(road_distance, distance)
+            if distance <= ROAD_FRAMING_REACH * side:
+                # Only the road's stretch across the width of the deposit (plus air).
+                rect.combineExtentWith(geometry.clipped(band).boundingBox())
+                road_framed = True
+    pad = MAP_PADDING * max(rect.width(), rect.height(), 50.0)
+    data_w, data_h = rect.width() + 2 * pad, rect.height() + 2 * pad
+    width = max(data_h * aspect, data_w / (1.0 - LEGEND_SHARE))
+    height = width / aspect
+    centre_y = rect.center().y()
+    # The data centred in the part of the map right of the legend column.
+    right_part = (1.0 - LEGEND_SHARE) * width
+    xmax = rect.center().x() + right_part / 2.0
+    extent = (xmax - width, centre_y - height / 2.0, xmax, centre_y + height / 2.0)
+    return extent, road_distance, road_framed
+
+
+def render(out, png_path, work):
+    """map.png of the run in a headless QgsApplication of this process (profile and Qt's
+    runtime folder in ``work``); returns the application, the distance from the deposit to the
+    road (m) and whether the map shows it."""
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    profile_dir = os.path.join(work, "profile")
+    runtime = os.path.join(work, "runtime")
+    os.makedirs(runtime, mode=0o700, exist_ok=True)
+    os.environ.setdefault("XDG_RUNTIME_DIR", runtime)  # Qt insists on a private one
+    # A throw-away profile, whatever the caller's environment names (the user's stays alone).
+    os.environ["QGIS_CUSTOM_CONFIG_PATH"] = profile_dir
+    from qgis.core import QgsApplication
+
+    from rockgis.rockgis_plugin.map_render import render_map
+
+    app = QgsApplication([b"rockgis-demo"], False, str(profile_dir))
+    QgsApplication.setPrefixPath(os.environ.get("QGIS_PREFIX_PATH", "/usr"), True)
+    app.initQgis()
+    road = "{}|layername=forest_road".format(SITE / "forest_road.gpkg")
+    release = "{}|layername=release_points".format(SITE / "release_points.gpkg")
+    extent, road_distance, road_framed = frame(out["stop_points"], release, road,
+                                               _map_item_aspect(MAP_WIDTH, MAP_HEIGHT))
+    layers = {
+        "dem": SITE / "dem.tif",
+        "passage_frequency": out["passage_frequency"],
+        "density_polygons": out["density_polygons"],
+        # The pieces above the volume cut, as the paper's field inventory (Fig. 11): the many
+        # small fragments would hide the density polygons under a carpet of dots.
+        "stop_points": "{}|subset=\"volume_m3\" > {:g}".format(out["stop_points"], VOLUME_CUT),
+        "cog": out["cog"],
+    }
+    if road_framed:
+        layers["reference_line"] = road
+    render_map(png_path, layers, extent=extent, width=MAP_WIDTH, height=MAP_HEIGHT,
+               title="RockGIS demo: {} blocks released; pieces over {:g} m3 shown".format(
+                   out["released_blocks"], VOLUME_CUT))
+    # render_map writes through mkstemp (owner-only); the demo's map is for everyone to read.
+    os.chmod(png_path, 0o644)
+    return app, road_distance, road_framed
+
+
+def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
+    """The summary the demo prints, one line per item."""
+    cog_runout = math.nan
+    for row in stats_rows:
+        if row.get("kind") == "simulated":
+            cog_runout = number(row.get("cog_runout_m"))
+    crossing = next((row for row in crossing_rows if row.get("kind") == "simulated"), {})
+    lines = [
+        "RockGIS demo (example site vilanova_like, seed {})".format(SIMULATION_PARAMETERS["SEED"]),
+        "  released blocks:        {:d} ({:.6g} m3)".format(
+            int(sim["RELEASED_BLOCKS"]), sim["RELEASED_VOLUME"]),
+        "  final pieces:           {:d}".format(int(sim["FINAL_BLOCKS"])),
+        "  breakages:              {:d}".format(int(sim["BREAKAGES"])),
+        "  volume left the DEM:    {:.6g} m3".format(sim["LEFT_DEM_VOLUME"]),
+        "  c.o.g. runout:          {:.1f} m (mass-weighted deposit from the release centroid)"
+        .format(cog_runout),
+        "  road crossings:         {:d} pieces, {:d} > {:g} m3, {:.6g} m3 crossing".format(
+            count(crossing.get("total_crossing")), count(crossing.get("crossing_above_cut")),
+            VOLUME_CUT,
+            number(crossing.get("crossing_volume_m3"))),
+        "  forest road:            {:.0f} m below the deposit's edge{}".format(
+            road[0], "" if road[1] else " (too far to be on the map)"),
+        "  simulation wall time:   {:.1f} s (qgis_process run{})".format(
+            times["simulation"], ", including the one-off kernel compilation" if compiled
+            else ", kernel from the cache"),
+        "  demo wall time:         {:.1f} s".format(times["demo"]),
+        "  map:                    {}".format(paths["map"]),
+        "  report:                 {}".format(paths["report"]),
+    ]
+    return lines
+
+
+def run(argv=None):
+    start = time.perf_counter()
+    args = parse_args(argv)
+    output = os.path.abspath(args.output)
+    check_output_folder(output)
+    parent = os.path.dirname(output)
+    os.makedirs(parent, exist_ok=True)
+    register_package()
+    from rockgis.rockgis_plugin.qgis_process_runner import QgisProcess, QgisProcessError
+
+    work = tempfile.mkdtemp(prefix="rockgis_demo_")
+    # The staging folder sits next to the output so that the final rename stays on one
+    # file system (atomic).
+    staging = tempfile.mkdtemp(prefix=".{}.partial.".format(os.path.basename(output)),
+                               dir=parent)
+    os.chmod(staging, 0o755)
+    app = None
+    try:
+        out = {name: os.path.join(staging, name + ext) for name, ext in (
+            ("stop_points", ".gpkg"), ("density_polygons", ".gpkg"), ("cog", ".gpkg"),
+            ("passage_frequency", ".tif"), ("kinetic_energy", ".tif"),
+            ("passing_height", ".tif"), ("reach_probability", ".tif"),
+            ("summary_table", ".csv"), ("crossings", ".csv"), ("runout_histogram", ".csv"),
+            ("volume_distribution", ".csv"), ("report", ".html"))}
+        out["ibsd_limit"] = args.ibsd_limit
+        try:
+            qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=REPO_ROOT)
+            qp.enable()
+            sim, log, sim_time = simulate(qp, out)
+            stats = deposit_statistics(qp, out)
+        except QgisProcessError as err:
+            raise DemoError(str(err)) from err
+        missing = [key for key in ("STOP_POINTS", "PASSAGE_FREQUENCY", "DENSITY_POLYGONS")
+                   if not sim.get(key)]
+        if missing or not stats.get("REPORT"):
+            raise DemoError("qgis_process gave no {}".format(", ".join(missing or ["REPORT"])))
+        out["released_blocks"] = int(sim["RELEASED_BLOCKS"])
+        app, road_distance, road_framed = render(out, os.path.join(staging, "map.png"), work)
+        compiled = any(COMPILE_MESSAGE in line for line in log)
+        with open(os.path.join(staging, MARKER), "w", encoding="utf-8") as handle:
+            handle.write("Written by resources/demo/run_demo.py; replaced by the next run.\n")
+        paths = {"map": os.path.join(output, "map.png"),
+                 "report": os.path.join(output, "report.html")}
+        times = {"simulation": sim_time, "demo": 0.0}
+        stats_rows = read_table(out["summary_table"])
+        crossing_rows = read_table(out["crossings"])
+        times["demo"] = time.perf_counter() - start
+        lines = summary_lines(sim, stats_rows, crossing_rows, (road_distance, road_framed),
+                              times, paths, compiled)
+        with open(os.path.join(staging, "summary.txt"), "w", encoding="utf-8") as handle:
+            handle.write("\n".join(lines) + "\n")
+        publish(staging, output)
+    finally:
+        if os.path.isdir(staging):
+            shutil.rmtree(staging, ignore_errors=True)
+        shutil.rmtree(work, ignore_errors=True)
+    # The demo's own output: the summary is what a user of ``make demo`` reads.
+    sys.stdout.write("\n".join(lines) + "\n")
+    sys.stdout.flush()
+    return app
+
+
+def main(argv=None):
+    try:
+        app = run(argv)
+    except DemoError as err:
+        sys.stderr.write("demo failed: {}\n".format(err))
+        sys.stderr.flush()
+        return 1
+    if app is not None:
+        app.exitQgis()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
