@@ -14,7 +14,7 @@ APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba pyt
 # The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.
 PYTEST := QT_QPA_PLATFORM=offscreen $(PYTHON) -m pytest --import-mode=importlib
 
-.PHONY: deps test demo lint package
+.PHONY: deps test demo lint package bench
 
 deps:
 	@missing=""; \
@@ -56,3 +56,8 @@ package:
 	mkdir -p $(DIST)
 	git archive --format=zip --prefix=rockgis/ -o $(DIST)/rockgis-$(VERSION).zip HEAD
 	@echo "package: $(DIST)/rockgis-$(VERSION).zip"
+
+# Kernel speed against ../shared/bench/minimal_loop.py on the same slope, and the paper's
+# 10,000 m3 event with fragmentation: printed figures, never a pass/fail.
+bench: deps
+	$(PYTHON) bench/kernel.py

@@ -58,12 +58,13 @@ MAX_PIECES_TOTAL = 20_000_000
 ENERGY_QUANTUM_KJ = 1e-6
 HEIGHT_QUANTUM_M = 1e-6
 #: Logarithmic histogram bins for the per-cell percentiles: values below the first edge go
-#: into bin 0, the rest into bins of constant ratio. Resolution: 10**(1/BINS_PER_DECADE).
-HIST_BINS_PER_DECADE = 8
-ENERGY_HIST_MIN_KJ = 1e-3
-HEIGHT_HIST_MIN_M = 1e-2
-ENERGY_HIST_DECADES = 10
-HEIGHT_HIST_DECADES = 5
+#: into bin 0, the rest into three bins an octave (constant ratio 2^(1/3) = 1.26), up to
+#: first edge x 2^OCTAVES (about 1e-3 kJ .. 3e7 kJ; 1 cm .. 8 km). The first edges are
+#: powers of two, so that the bin of a value comes from its float exponent.
+ENERGY_HIST_MIN_KJ = 2.0 ** -10
+HEIGHT_HIST_MIN_M = 2.0 ** -7
+ENERGY_HIST_OCTAVES = 35
+HEIGHT_HIST_OCTAVES = 20
 #: The high percentile reported with max and mean.
 HIGH_PERCENTILE = 95.0
 

@@ -14,6 +14,7 @@ import time as _time
 import numpy as np
 
 from . import config
+from .accumulate import STOP_FIELDS, assemble
 from .coverage import CoverageTable
 from .params import Params
 
@@ -113,16 +114,21 @@ def _validate(terrain, releases, params, coverage, table, default_class):
         raise ValueError("releases: block(s) " + ", ".join(map(str, bad[:10]))
                          + (" and more" if bad.size > 10 else "")
                          + " are outside the DEM or on nodata")
-    total = len(releases) * params.max_fragments
-    if params.fragmentation and total > config.MAX_PIECES_TOTAL:
-        # deterministic memory guard: it depends on the inputs only
-        capped = max(1, config.MAX_PIECES_TOTAL // len(releases))
-        params = Params(**{**params.__dict__, "max_fragments": int(capped)})
-        warning = (f"max_fragments lowered to {capped} so that at most "
-                   f"{config.MAX_PIECES_TOTAL:,} pieces fit in memory")
-    else:
-        warning = None
+    params, warning = fragment_cap(params, len(releases))
     return params, table, cls, ground, warning
+
+
+def fragment_cap(params, n_released):
+    """(params, warning): max_fragments lowered where n_released x max_fragments would exceed
+    the run-wide piece budget (a deterministic memory guard: it depends on the inputs only;
+    a distributed run applies it once for the whole run, so its tasks match the local run)."""
+    total = n_released * params.max_fragments
+    if params.fragmentation and total > config.MAX_PIECES_TOTAL:
+        capped = max(1, config.MAX_PIECES_TOTAL // n_released)
+        params = Params(**{**params.__dict__, "max_fragments": int(capped)})
+        return params, (f"max_fragments lowered to {capped} so that at most "
+                        f"{config.MAX_PIECES_TOTAL:,} pieces fit in memory")
+    return params, None
 
 
 def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
@@ -156,15 +162,14 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
     import numba
 
     from .kernel.propagate import run_roots
-    from .kernel.rasters import merge_records, percentile_from_hist
+    from .kernel.rasters import merge_records
 
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
         return _run(terrain, releases, params, table, cls, ground, int(seed), progress,
-                    chunk_size, trajectories, warning, root_ids, run_roots, merge_records,
-                    percentile_from_hist)
+                    chunk_size, trajectories, warning, root_ids, run_roots, merge_records)
     finally:
         numba.set_num_threads(old_threads)
 
@@ -180,6 +185,11 @@ class _Buffers:
         self.c_off = np.concatenate(([0], np.cumsum(self.c_cap)[:-1])).astype(np.int64)
         self.v_off = np.concatenate(([0], np.cumsum(self.v_cap)[:-1])).astype(np.int64)
         np_, nc, nv = int(self.p_cap.sum()), int(self.c_cap.sum()), int(self.v_cap.sum())
+        # Each block writes the head of its own slice of these buffers, most of the rest is
+        # never touched and costs no memory, but only with ordinary pages: numpy asks for
+        # transparent huge pages on large arrays, and then the first touch of every slice
+        # zeroes and keeps 2 MB. So no huge pages for these buffers.
+        _hugepages = _madvise_hugepage(False)
         f = np.float64
         self.o = [np.empty(np_, f), np.empty(np_, f), np.empty(np_, f), np.empty(np_, f),
                   np.empty(np_, np.int64), np.empty(np_, np.int64), np.empty(np_, np.int64),
@@ -191,15 +201,20 @@ class _Buffers:
         self.vert = [np.empty(nv, f), np.empty(nv, f), np.empty(nv, f),
                      np.empty(nv, np.int64)]
         self.counts = np.zeros((n_roots, 6), dtype=np.int64)
+        _madvise_hugepage(_hugepages)
 
 
-_STOP_FIELDS = ("x", "y", "z", "volume_m3", "piece", "parent_piece", "generation", "runout_m",
-                "max_energy_kj", "impacts", "status", "birth_x", "birth_y", "birth_energy_kj",
-                "final_speed")
+def _madvise_hugepage(enabled):
+    """numpy's switch for transparent huge pages on large arrays; returns the old setting."""
+    switch = getattr(np.core.multiarray, "_set_madvise_hugepage", None)
+    return switch(enabled) if switch is not None else enabled
+
+
+_STOP_FIELDS = STOP_FIELDS
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
-         trajectories, warning, root_ids, run_roots, merge_records, percentile_from_hist):
+         trajectories, warning, root_ids, run_roots, merge_records):
     t_start = _time.perf_counter()
     n = len(releases)
     rows, cols = terrain.shape
@@ -224,8 +239,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     e_sum = np.zeros(n_cells, np.int64)
     h_sum = np.zeros(n_cells, np.int64)
     hist_row = np.full(n_cells, -1, np.int64)
-    n_e_bins = 2 + config.ENERGY_HIST_DECADES * config.HIST_BINS_PER_DECADE
-    n_h_bins = 2 + config.HEIGHT_HIST_DECADES * config.HIST_BINS_PER_DECADE
+    n_e_bins = 2 + 3 * config.ENERGY_HIST_OCTAVES
+    n_h_bins = 2 + 3 * config.HEIGHT_HIST_OCTAVES
     hist_cap = min(n_cells, 4096)
     e_hist = np.zeros((hist_cap, n_e_bins), np.int32)
     h_hist = np.zeros((hist_cap, n_h_bins), np.int32)
@@ -274,42 +289,44 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
                            _caps(over, n, 0, buf.counts[:, 2]))
             _call(run_roots, over, kernel_args, big)
             bufs.append((over, big))
-        # merge in block order
-        owner = np.zeros(n, np.int64)
-        for b_i, (ids, _) in enumerate(bufs):
-            owner[ids] = b_i
-        for b_i, (ids, b) in enumerate(bufs):
+        # Merge into the rasters. The order does not matter (integer counts and fixed-point
+        # sums, maxima, histograms), so each buffer's blocks go in one call.
+        for ids, b in bufs:
+            if ids.size == 0:
+                continue
             pieces_per_root[ids] = b.counts[ids, 3]
             breakages += int(b.counts[ids, 4].sum())
             capped += int(b.counts[ids, 5].sum())
-        for r in todo:
-            b = bufs[owner[r]][1]
-            need = int(b.counts[r, 1])
-            while True:
-                one = np.array([r], dtype=np.int64)
-                merged = merge_records(one, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
-                                       b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
-                                       hist_row, e_hist, h_hist, piece_stamp, root_stamp,
-                                       tmp_e, tmp_h, np.empty(max(need, 1), np.int64), state,
-                                       config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
-                                       config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M,
-                                       float(config.HIST_BINS_PER_DECADE))
-                if merged == 1:
-                    break
-                new_cap = min(n_cells, max(int(state[2]) + need, int(e_hist.shape[0] * 1.5)))
-                e_hist = _grow_rows(e_hist, new_cap)
-                h_hist = _grow_rows(h_hist, new_cap)
-            nf = int(b.counts[r, 0])
-            s = int(b.p_off[r])
-            order = np.argsort(b.o[4][s:s + nf], kind="stable")
+            uniq = np.empty(max(1, int(b.counts[ids, 1].max())), np.int64)
+            pos = 0
+            while pos < ids.size:
+                rest = ids[pos:]
+                pos += merge_records(rest, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
+                                     b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
+                                     hist_row, e_hist, h_hist, piece_stamp, root_stamp,
+                                     tmp_e, tmp_h, uniq, state,
+                                     config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
+                                     config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M)
+                if pos < ids.size:
+                    # the histogram table is full: grow it and go on from that block
+                    need = int(b.counts[ids[pos], 1])
+                    new_cap = min(n_cells, max(int(state[2]) + need,
+                                               int(e_hist.shape[0] * 1.5)))
+                    e_hist = _grow_rows(e_hist, new_cap)
+                    h_hist = _grow_rows(h_hist, new_cap)
+            # final pieces of these blocks (put in block, piece order at the end)
+            idx = _slices(b.p_off[ids], b.counts[ids, 0])
             for name, arr in zip(_STOP_FIELDS, b.o):
-                stop_parts[name].append(arr[s:s + nf][order])
-            stop_root.append(np.full(nf, r, np.int64))
+                stop_parts[name].append(arr[idx])
+            stop_root.append(np.repeat(ids, b.counts[ids, 0]))
             if trajectories:
-                s = int(b.v_off[r])
-                nv = int(b.counts[r, 2])
-                vert_parts.append((r, b.vert[0][s:s + nv].copy(), b.vert[1][s:s + nv].copy(),
-                                   b.vert[2][s:s + nv].copy(), b.vert[3][s:s + nv].copy()))
+                for r in ids:
+                    s0 = int(b.v_off[r])
+                    nv = int(b.counts[r, 2])
+                    vert_parts.append((r, b.vert[0][s0:s0 + nv].copy(),
+                                       b.vert[1][s0:s0 + nv].copy(),
+                                       b.vert[2][s0:s0 + nv].copy(),
+                                       b.vert[3][s0:s0 + nv].copy()))
         done += m
         elapsed = _time.perf_counter() - t_chunk
         if adaptive and compiled_probe:
@@ -320,69 +337,15 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         if progress is not None and progress(done / n):
             raise Cancelled("cancelled by the user")
 
-    result = SimulationResult()
-    stops = {name: (np.concatenate(parts) if parts else np.empty(0))
-             for name, parts in stop_parts.items()}
+    raw = {name: (np.concatenate(parts) if parts else np.empty(0))
+           for name, parts in stop_parts.items()}
     root = np.concatenate(stop_root) if stop_root else np.empty(0, np.int64)
-    piece_base = np.concatenate(([0], np.cumsum(pieces_per_root)[:-1])).astype(np.int64)
-    parent = stops.pop("parent_piece").astype(np.int64)
-    piece = stops.pop("piece").astype(np.int64)
-    stops["block_id"] = piece_base[root] + piece
-    stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
-    stops["root_id"] = root_key[root]
-    stops["source_id"] = releases.source_id[root]
-    stops["generation"] = stops["generation"].astype(np.int64)
-    stops["impacts"] = stops["impacts"].astype(np.int64)
-    stops["status"] = stops["status"].astype(np.int64)
-    stops["mass_kg"] = stops["volume_m3"] * params.rock_density
-    stops["piece"] = piece
-    stops["release_index"] = root
-    result.stops = stops
-
-    shape = terrain.shape
-    result.passage = passage.reshape(shape)
-    result.reach = reach.reshape(shape)
-    result.reach_probability = (reach / float(n)).reshape(shape)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cnt = np.maximum(passage, 1)
-        result.energy_max = e_max.astype(np.float64).reshape(shape)
-        result.energy_mean = np.where(passage > 0, e_sum * config.ENERGY_QUANTUM_KJ / cnt,
-                                      0.0).reshape(shape)
-        result.height_max = h_max.astype(np.float64).reshape(shape)
-        result.height_mean = np.where(passage > 0, h_sum * config.HEIGHT_QUANTUM_M / cnt,
-                                      0.0).reshape(shape)
-    p = np.zeros(n_cells)
-    percentile_from_hist(hist_row, e_hist, result.energy_max.ravel(), config.ENERGY_HIST_MIN_KJ,
-                         float(config.HIST_BINS_PER_DECADE), config.HIGH_PERCENTILE, p)
-    result.energy_p95 = p.reshape(shape).copy()
-    percentile_from_hist(hist_row, h_hist, result.height_max.ravel(), config.HEIGHT_HIST_MIN_M,
-                         float(config.HIST_BINS_PER_DECADE), config.HIGH_PERCENTILE, p)
-    result.height_p95 = p.reshape(shape).copy()
-    # the exact, mergeable per-cell summaries (for distributed runs)
-    result.sums = {"e_sum": e_sum.reshape(shape), "h_sum": h_sum.reshape(shape),
-                   "hist_row": hist_row.reshape(shape), "e_hist": e_hist[:state[2]],
-                   "h_hist": h_hist[:state[2]]}
-    result.pieces_per_root = pieces_per_root
-    if trajectories:
-        result.trajectories = _split_vertices(vert_parts, piece_base)
-
-    status = stops["status"]
-    vol = stops["volume_m3"]
-    result.summary = {
-        "released_blocks": n,
-        "final_blocks": int(vol.size),
-        "released_volume": float(releases.volume.sum()),
-        "deposited_volume": float(vol[status == 0].sum()),
-        "left_dem_volume": float(vol[status == 1].sum()),
-        "limit_volume": float(vol[status == 2].sum()),
-        "breakages": int(breakages),
-        "capped_breakages": int(capped),
-        "max_fragments": int(params.max_fragments),
-        "warning": warning,
-        "seed": seed,
-        "wall_time_s": _time.perf_counter() - t_start,
-    }
-    return result
+    summaries = {"passage": passage, "reach": reach, "e_max": e_max, "h_max": h_max,
+                 "e_sum": e_sum, "h_sum": h_sum, "hist_row": hist_row,
+                 "e_hist": e_hist[:state[2]], "h_hist": h_hist[:state[2]]}
+    return assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
+                    pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
+                    lines=_split_vertices(vert_parts) if trajectories else None)
 
 
 def _room_estimate(volume, params, terrain, trajectories):
@@ -415,6 +378,17 @@ def _caps(ids, n, value, need=None):
     return cap
 
 
+def _slices(starts, lengths):
+    """Indices of the concatenated slices [start, start + length)."""
+    lengths = np.asarray(lengths, np.int64)
+    total = int(lengths.sum())
+    if total == 0:
+        return np.empty(0, np.int64)
+    ends = np.cumsum(lengths)
+    idx = np.arange(total, dtype=np.int64) - np.repeat(ends - lengths, lengths)
+    return idx + np.repeat(np.asarray(starts, np.int64), lengths)
+
+
 def _grow_rows(hist, rows):
     new = np.zeros((rows, hist.shape[1]), hist.dtype)
     new[:hist.shape[0]] = hist
@@ -426,15 +400,15 @@ def _call(run_roots, todo, kernel_args, b):
               b.v_off, b.v_cap, *b.vert, b.counts)
 
 
-def _split_vertices(vert_parts, piece_base):
-    """Trajectory polylines: list of (root, block_id, xyz array) from the vertex runs."""
+def _split_vertices(vert_parts):
+    """Trajectory polylines: list of (root, piece, xyz array) from the vertex runs."""
     lines = []
     for r, xs, ys, zs, pieces in vert_parts:
         start = 0
         for k in range(xs.size + 1):
             if k == xs.size or np.isnan(xs[k]):
                 if k - start >= 2:
-                    lines.append((int(r), int(piece_base[r] + pieces[start]),
+                    lines.append((int(r), int(pieces[start]),
                                   np.column_stack((xs[start:k], ys[start:k], zs[start:k]))))
                 start = k + 1
     return lines

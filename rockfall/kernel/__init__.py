@@ -29,9 +29,11 @@ def flush_stale_caches():
 
 def call_with_cache_recovery(fn, *args, **kwargs):
     """Call fn; if a stale kernel cache from another import name breaks it, flush and retry."""
+    from numba.core.errors import TypingError
     try:
         return fn(*args, **kwargs)
-    except ModuleNotFoundError:
-        if not flush_stale_caches():
+    except (ModuleNotFoundError, TypingError) as exc:
+        # loading a callee's stale cache during typing surfaces as a TypingError
+        if "No module named" not in str(exc) or not flush_stale_caches():
             raise
         return fn(*args, **kwargs)

@@ -6,7 +6,6 @@ per-cell histograms with fixed logarithmic bins. Histograms exist only for cells
 passed (a row table indexed through `hist_row`), so memory grows with the area reached, not
 with the DEM.
 """
-import math
 
 import numpy as np
 from numba import njit
@@ -17,13 +16,30 @@ ST_ROOT_STAMP = 1    # last root stamp issued
 ST_HIST_ROWS = 2     # histogram rows in use
 
 
+# Bins: three an octave, edges vmin 2^(k/3). With vmin a power of two (config), the bin of a
+# value follows from its IEEE exponent and the top of its mantissa: no logarithm, no
+# division in the merge loop. Mantissa (52 bits) thresholds of 2^(1/3) and 2^(2/3):
+_M1 = np.int64(int((2.0 ** (1.0 / 3.0) - 1.0) * 2 ** 52))
+_M2 = np.int64(int((2.0 ** (2.0 / 3.0) - 1.0) * 2 ** 52))
+_MANT = np.int64((1 << 52) - 1)
+
+
 @njit(cache=True)
-def hist_bin(value, vmin, bins_per_decade, n_bins):
-    """Bin 0 holds [0, vmin); bin k >= 1 holds [vmin 10^((k-1)/bpd), vmin 10^(k/bpd));
-    the last bin also takes everything above."""
-    if value < vmin:
+def hist_bin(value, vmin_exp, n_bins, f_buf, i_view):
+    """Bin 0 holds [0, 2^vmin_exp); bin k >= 1 holds [vmin 2^((k-1)/3), vmin 2^(k/3)); the
+    last bin also takes everything above. f_buf / i_view: a float64 scratch cell and its
+    int64 view (the float's bits)."""
+    f_buf[0] = value
+    bits = i_view[0]
+    e = ((bits >> 52) & 2047) - 1023  # value = 1.m 2^e
+    if value <= 0.0 or e < vmin_exp:
         return 0
-    k = 1 + int(math.floor(math.log10(value / vmin) * bins_per_decade))
+    m = bits & _MANT
+    k = 1 + 3 * (e - vmin_exp)
+    if m >= _M2:
+        k += 2
+    elif m >= _M1:
+        k += 1
     if k >= n_bins:
         k = n_bins - 1
     return k
@@ -33,7 +49,7 @@ def hist_bin(value, vmin, bins_per_decade, n_bins):
 def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
                   passage, reach, e_max, e_sum, h_max, h_sum, hist_row, e_hist, h_hist,
                   piece_stamp, root_stamp, tmp_e, tmp_h, uniq, state,
-                  e_quantum, h_quantum, e_min, h_min, bins_per_decade):
+                  e_quantum, h_quantum, e_min, h_min):
     """Add the records of the blocks in `todo` (in that order) to the rasters.
 
     Each piece counts once per cell (its largest energy and height in the cell); each
@@ -41,6 +57,12 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
     is full (the caller grows it and calls again with the blocks not yet merged)."""
     n_e_bins = e_hist.shape[1]
     n_h_bins = h_hist.shape[1]
+    inv_eq = 1.0 / e_quantum
+    inv_hq = 1.0 / h_quantum
+    f_buf = np.empty(1)
+    i_view = f_buf.view(np.int64)
+    e_exp = int(np.round(np.log2(e_min)))
+    h_exp = int(np.round(np.log2(h_min)))
     for q in range(todo.size):
         r = todo[q]
         start = c_off[r]
@@ -85,22 +107,24 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
                     e_max[cell] = e
                 if hh > h_max[cell]:
                     h_max[cell] = hh
-                e_sum[cell] += np.int64(round(e / e_quantum))
-                h_sum[cell] += np.int64(round(hh / h_quantum))
+                # fixed point (values are >= 0): exact, order-independent sums
+                e_sum[cell] += np.int64(e * inv_eq + 0.5)
+                h_sum[cell] += np.int64(hh * inv_hq + 0.5)
                 row = hist_row[cell]
                 if row < 0:
                     row = state[ST_HIST_ROWS]
                     hist_row[cell] = row
                     state[ST_HIST_ROWS] += 1
-                e_hist[row, hist_bin(e, e_min, bins_per_decade, n_e_bins)] += 1
-                h_hist[row, hist_bin(hh, h_min, bins_per_decade, n_h_bins)] += 1
+                e_hist[row, hist_bin(e, e_exp, n_e_bins, f_buf, i_view)] += 1
+                h_hist[row, hist_bin(hh, h_exp, n_h_bins, f_buf, i_view)] += 1
     return todo.size
 
 
 @njit(cache=True)
-def percentile_from_hist(hist_row, hist, vmax, vmin, bins_per_decade, pct, out):
+def percentile_from_hist(hist_row, hist, vmax, vmin, pct, out):
     """The pct-th percentile per cell from its histogram, interpolated inside the bin
-    (linearly in bin 0, logarithmically above), never above the cell's maximum."""
+    (linearly in bin 0, logarithmically above), never above the cell's maximum: resolution
+    one bin, a ratio of 2^(1/3) = 1.26."""
     n_bins = hist.shape[1]
     for cell in range(hist_row.size):
         row = hist_row[cell]
@@ -122,8 +146,8 @@ def percentile_from_hist(hist_row, hist, vmax, vmin, bins_per_decade, pct, out):
                 elif b == n_bins - 1:
                     value = vmax[cell]
                 else:
-                    lo = vmin * 10.0 ** ((b - 1) / bins_per_decade)
-                    value = lo * 10.0 ** (frac / bins_per_decade)
+                    lo = vmin * 2.0 ** ((b - 1) / 3.0)
+                    value = lo * 2.0 ** (frac / 3.0)
                 break
             cum += c
         if value > vmax[cell]:

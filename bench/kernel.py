@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""Kernel benchmark: figures, never assertions.
+
+1. The yardstick: ../shared/bench/minimal_loop.py (fixed 5 ms Euler steps, pure bouncing)
+   and the RockGIS kernel on the same slope, same blocks, same threads, in this one run;
+   the kernel in the minimal loop's physics (pure bouncing, Rn 0.52, Rt 0.85, 15 %
+   perturbation) and with everything on (rolling, rasters).
+2. The paper's 10,000 m3 event: about 3,000 IBSD blocks on the 1 m example site with the
+   paper's Table 1 parameters and fragmentation, in a child process so that its peak
+   memory is its own.
+
+    /usr/bin/python3 bench/kernel.py [--blocks 20000] [--threads 2] [--shared DIR]
+
+Reported as ratios measured in this run; absolute figures depend on the machine and on
+what else runs on it.
+"""
+import argparse
+import importlib.util
+import json
+import os
+import pathlib
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def load_model():
+    """The model package under the name the tests use, wherever the checkout is."""
+    if "rockgis" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            "rockgis", ROOT / "__init__.py", submodule_search_locations=[str(ROOT)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["rockgis"] = module
+        spec.loader.exec_module(module)
+    import rockgis.rockfall as rf
+    return rf
+
+
+def minimal_loop(path, blocks, threads):
+    out = subprocess.run([sys.executable, str(path), "--blocks", str(blocks), "--threads",
+                          str(threads)], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def yardstick_slope(path):
+    spec = importlib.util.spec_from_file_location("minimal_loop", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.slope()
+
+
+def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
+    # the minimal loop puts heights at nodes (j, i) = (x, y), y growing downhill; here
+    # heights sit at cell centres, row 0 to the north: centre (i, j) at (j, -i)
+    terr = rf.Terrain(dem, -0.5, 0.5, 1.0, 1.0)
+    rng = np.random.default_rng(seed)
+    x0 = rng.uniform(100.0, 200.0, blocks)
+    y0 = rng.uniform(10.0, 30.0, blocks)
+    rel = rf.Releases(x0, -y0, 20.0, 1.0)
+    table = rf.CoverageTable([1], ["yardstick"], [0.52], [0.85], [0.4])
+    params = rf.Params(fragmentation=False, rolling=rolling, size_effect=0.0)
+    rf.simulate(terr, rf.Releases(x0[:4], -y0[:4], 20.0, 1.0), params, table=table,
+                threads=threads)  # compile / load the cache
+    t = time.perf_counter()
+    res = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
+    wall = time.perf_counter() - t
+    s = res.stops
+    return {"blocks": blocks, "threads": threads, "rolling": rolling, "wall_s": round(wall, 4),
+            "trajectories_per_s": round(blocks / wall, 1),
+            "impacts_per_s": round(float(s["impacts"].sum()) / wall, 1),
+            "mean_impacts": round(float(s["impacts"].mean()), 1),
+            "mean_runout_m": round(float((-s["y"] - y0).mean()), 2)}
+
+
+def event(threads):
+    """The 10,000 m3 event on the example site (run in a child process)."""
+    from osgeo import gdal, ogr
+    rf = load_model()
+    site = ROOT / "resources" / "example" / "vilanova_like"
+    ds = gdal.Open(str(site / "dem.tif"))
+    band = ds.GetRasterBand(1)
+    dem = band.ReadAsArray().astype(float)
+    nodata = band.GetNoDataValue()
+    mask = None if nodata is None else dem == nodata
+    terr = rf.Terrain.from_geotransform(dem, ds.GetGeoTransform(), mask)
+    cov = gdal.Open(str(site / "coverage.tif")).ReadAsArray()
+    src = ogr.Open(str(site / "release_points.gpkg"))
+    xs, ys = zip(*[(f.GetGeometryRef().GetX(), f.GetGeometryRef().GetY())
+                   for f in src.GetLayer(0)])
+    vols = np.loadtxt(site / "ibsd.csv", delimiter=",", skiprows=1, usecols=1)
+    table = rf.CoverageTable.from_csv(site / "coverage_table.csv")
+    rel = rf.Releases.from_ibsd(vols, xs, ys, 20.0, seed=1)
+    params = rf.Params()  # the paper's Table 1: 8000 kJ, P_br 0.7, c 0.02, b 1, 10 deg
+    rf.simulate(terr, rf.Releases(xs[:2], ys[:2], 20.0, 1.0), params, coverage=cov,
+                table=table, threads=threads)  # compile / load the cache
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    t = time.perf_counter()
+    res = rf.simulate(terr, rel, params, coverage=cov, table=table, seed=1, threads=threads)
+    wall = time.perf_counter() - t
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    s = res.stops
+    w = s["volume_m3"]
+    return {"ibsd_blocks": int(vols.size), "released_m3": round(float(vols.sum()), 3),
+            "final_pieces": int(w.size), "breakages": res.summary["breakages"],
+            "kernel_wall_s": round(wall, 3), "pieces_per_s": round(w.size / wall, 1),
+            "cog_runout_m": round(float((s["runout_m"] * w).sum() / w.sum()), 1),
+            "largest_piece_m3": round(float(w.max()), 2),
+            "peak_rss_mb": round(rss1 / 1024.0, 1),
+            "rss_growth_during_run_mb": round((rss1 - rss0) / 1024.0, 1),
+            "threads": threads}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--blocks", type=int, default=20000)
+    p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--shared", default=str(ROOT.parent / "shared"))
+    p.add_argument("--event-only", action="store_true", help=argparse.SUPPRESS)
+    a = p.parse_args()
+    if a.event_only:
+        print(json.dumps(event(a.threads)))
+        return
+    rf = load_model()
+    loop = pathlib.Path(a.shared) / "bench" / "minimal_loop.py"
+    print(f"RockGIS kernel benchmark ({a.blocks} blocks, {a.threads} threads)")
+    if loop.exists():
+        dem = yardstick_slope(loop)
+        ref = minimal_loop(loop, a.blocks, a.threads)
+        ours = kernel_on_slope(rf, dem, a.blocks, a.threads)
+        full = kernel_on_slope(rf, dem, a.blocks, a.threads, rolling=True)
+        print("minimal loop (5 ms Euler, yardstick):", json.dumps(ref))
+        print("RockGIS kernel, same physics:         ", json.dumps(ours))
+        print("RockGIS kernel, rolling on:           ", json.dumps(full))
+        print(f"cost per trajectory, kernel / minimal loop: "
+              f"{ref['trajectories_per_s'] / ours['trajectories_per_s']:.2f} "
+              f"(same physics), {ref['trajectories_per_s'] / full['trajectories_per_s']:.2f}"
+              f" (rolling on); target <= 3")
+    else:
+        print(f"(no {loop}: the yardstick comparison is skipped; pass --shared DIR)")
+    out = subprocess.run([sys.executable, __file__, "--event-only", "--threads",
+                          str(a.threads)], capture_output=True, text=True, check=True)
+    ev = json.loads(out.stdout.strip().splitlines()[-1])
+    print("10,000 m3 event, paper Table 1, fragmentation on:", json.dumps(ev))
+    print(f"event kernel time {ev['kernel_wall_s']} s on {a.threads} threads "
+          f"(target < 5 s; the paper: 30-40 min)")
+
+
+if __name__ == "__main__":
+    main()

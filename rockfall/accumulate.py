@@ -1,0 +1,199 @@
+"""The final assembly of a simulation from its exact, mergeable pieces.
+
+A local run (``rockfall.simulate``) and a distributed run (``rockfall.distributed``) both end
+here, so their results are computed by the same code: the raw stop records in block order,
+the pieces per released block, and the per-cell summaries that merge exactly (integer counts,
+fixed-point int64 sums, float32 maxima, per-cell histograms with fixed logarithmic bins).
+
+``RasterMerge`` adds the summaries of windows of the grid (one per distributed task) into the
+whole grid, or into one output tile, exactly: the order of the additions does not matter.
+"""
+import time as _time
+
+import numpy as np
+
+from . import config
+
+#: Raw stop fields of the kernel, in its output order (``piece`` and ``parent_piece`` are
+#: indices within the released block; block ids are assigned here).
+STOP_FIELDS = ("x", "y", "z", "volume_m3", "piece", "parent_piece", "generation", "runout_m",
+               "max_energy_kj", "impacts", "status", "birth_x", "birth_y", "birth_energy_kj",
+               "final_speed")
+
+#: The mergeable per-cell summaries, as flat arrays over a grid (e_hist / h_hist: one row per
+#: passed cell, indexed through hist_row; -1 = never passed).
+SUMMARY_FIELDS = ("passage", "reach", "e_max", "h_max", "e_sum", "h_sum", "hist_row",
+                  "e_hist", "h_hist")
+
+
+def hist_bins():
+    """(energy bins, height bins) of the per-cell histograms."""
+    return (2 + 3 * config.ENERGY_HIST_OCTAVES, 2 + 3 * config.HEIGHT_HIST_OCTAVES)
+
+
+def derived_rasters(shape, n_released, s):
+    """The published rasters of a grid (or a tile of it) from its summaries ``s`` (a dict of
+    SUMMARY_FIELDS, flat arrays over the cells of ``shape``).
+
+    Returns a dict: passage, reach (int32), reach_probability, energy_max / energy_mean /
+    energy_p95 (kJ), height_max / height_mean / height_p95 (m), all 2-D of ``shape``.
+    """
+    from .kernel.rasters import percentile_from_hist
+
+    passage = s["passage"]
+    out = {"passage": passage.reshape(shape), "reach": s["reach"].reshape(shape),
+           "reach_probability": (s["reach"] / float(n_released)).reshape(shape)}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cnt = np.maximum(passage, 1)
+        out["energy_max"] = s["e_max"].astype(np.float64).reshape(shape)
+        out["energy_mean"] = np.where(passage > 0, s["e_sum"] * config.ENERGY_QUANTUM_KJ / cnt,
+                                      0.0).reshape(shape)
+        out["height_max"] = s["h_max"].astype(np.float64).reshape(shape)
+        out["height_mean"] = np.where(passage > 0, s["h_sum"] * config.HEIGHT_QUANTUM_M / cnt,
+                                      0.0).reshape(shape)
+    p = np.zeros(passage.size)
+    percentile_from_hist(s["hist_row"], s["e_hist"], out["energy_max"].ravel(),
+                         config.ENERGY_HIST_MIN_KJ, config.HIGH_PERCENTILE, p)
+    out["energy_p95"] = p.reshape(shape).copy()
+    percentile_from_hist(s["hist_row"], s["h_hist"], out["height_max"].ravel(),
+                         config.HEIGHT_HIST_MIN_M, config.HIGH_PERCENTILE, p)
+    out["height_p95"] = p.reshape(shape).copy()
+    return out
+
+
+def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
+             pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
+             lines=None):
+    """Fill ``result`` (a SimulationResult) from the raw, mergeable pieces of a run.
+
+    shape: the grid's (rows, cols). releases: the Releases of the run (all its blocks).
+    root_key: global id of every released block (keys its random streams).
+    raw_stops: dict of STOP_FIELDS arrays, in any order (put here in released block, then
+    piece order). stop_release: index into ``releases`` of every stop record.
+    pieces_per_root: pieces (broken ones included) of every released block.
+    summaries: dict of SUMMARY_FIELDS (flat arrays over the grid; e_hist / h_hist only the
+        rows in use). lines: trajectory polylines as (release index, piece, xyz array).
+    Block ids number every piece of the run: the prefix sum of pieces_per_root in block
+    order plus the piece index, so a distributed run numbers them as the local run does.
+    """
+    n = len(releases)
+    root = np.asarray(stop_release, dtype=np.int64)
+    # (released block, piece) is unique: one deterministic order whatever the merge order
+    order = np.lexsort((np.asarray(raw_stops["piece"]), root))
+    stops = {name: np.asarray(raw_stops[name])[order] for name in STOP_FIELDS}
+    root = root[order]
+    pieces_per_root = np.asarray(pieces_per_root, dtype=np.int64)
+    piece_base = np.concatenate(([0], np.cumsum(pieces_per_root)[:-1])).astype(np.int64)
+    parent = stops.pop("parent_piece").astype(np.int64)
+    piece = stops.pop("piece").astype(np.int64)
+    stops["block_id"] = piece_base[root] + piece
+    stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
+    stops["root_id"] = np.asarray(root_key, dtype=np.int64)[root]
+    stops["source_id"] = releases.source_id[root]
+    stops["generation"] = stops["generation"].astype(np.int64)
+    stops["impacts"] = stops["impacts"].astype(np.int64)
+    stops["status"] = stops["status"].astype(np.int64)
+    stops["mass_kg"] = stops["volume_m3"] * params.rock_density
+    stops["piece"] = piece
+    stops["release_index"] = root
+    result.stops = stops
+
+    rasters = derived_rasters(shape, n, summaries)
+    for name, value in rasters.items():
+        setattr(result, name, value)
+    # the exact, mergeable per-cell summaries (for distributed runs)
+    result.sums = {"e_sum": summaries["e_sum"].reshape(shape),
+                   "h_sum": summaries["h_sum"].reshape(shape),
+                   "hist_row": summaries["hist_row"].reshape(shape),
+                   "e_hist": summaries["e_hist"], "h_hist": summaries["h_hist"]}
+    result.pieces_per_root = pieces_per_root
+    if lines is not None:
+        result.trajectories = [(int(r), int(piece_base[r] + p), xyz) for r, p, xyz in lines]
+
+    status = stops["status"]
+    vol = stops["volume_m3"]
+    result.summary = {
+        "released_blocks": n,
+        "final_blocks": int(vol.size),
+        "released_volume": float(releases.volume.sum()),
+        "deposited_volume": float(vol[status == 0].sum()),
+        "left_dem_volume": float(vol[status == 1].sum()),
+        "limit_volume": float(vol[status == 2].sum()),
+        "breakages": int(breakages),
+        "capped_breakages": int(capped),
+        "max_fragments": int(params.max_fragments),
+        "warning": warning,
+        "seed": seed,
+        "wall_time_s": _time.perf_counter() - t_start,
+    }
+    return result
+
+
+class RasterMerge:
+    """Exact sum of per-cell summaries of windows into a grid of ``shape`` whose first cell
+    is (row0, col0) of the whole grid (the whole grid itself, or one output tile).
+
+    Windows that stick out of this grid contribute their overlap only. Additions commute,
+    so tasks may be merged in the order they finish.
+    """
+
+    def __init__(self, shape, row0=0, col0=0):
+        self.shape = (int(shape[0]), int(shape[1]))
+        self.row0, self.col0 = int(row0), int(col0)
+        n_cells = self.shape[0] * self.shape[1]
+        n_e, n_h = hist_bins()
+        self.s = {"passage": np.zeros(n_cells, np.int32), "reach": np.zeros(n_cells, np.int32),
+                  "e_max": np.zeros(n_cells, np.float32), "h_max": np.zeros(n_cells, np.float32),
+                  "e_sum": np.zeros(n_cells, np.int64), "h_sum": np.zeros(n_cells, np.int64),
+                  "hist_row": np.full(n_cells, -1, np.int64),
+                  "e_hist": np.zeros((min(n_cells, 1024), n_e), np.int32),
+                  "h_hist": np.zeros((min(n_cells, 1024), n_h), np.int32)}
+        self.rows_used = 0
+
+    def add(self, row0, col0, part):
+        """Add the summaries ``part`` (SUMMARY_FIELDS; 2-D window arrays, or flat with
+        part['shape']) of the window starting at (row0, col0) of the whole grid."""
+        w_rows, w_cols = part["passage"].shape
+        # overlap of the window with this grid, in whole-grid rows and columns
+        r_a, r_b = max(row0, self.row0), min(row0 + w_rows, self.row0 + self.shape[0])
+        c_a, c_b = max(col0, self.col0), min(col0 + w_cols, self.col0 + self.shape[1])
+        if r_a >= r_b or c_a >= c_b:
+            return
+        win = (slice(r_a - row0, r_b - row0), slice(c_a - col0, c_b - col0))
+        own = (slice(r_a - self.row0, r_b - self.row0), slice(c_a - self.col0, c_b - self.col0))
+        s = {k: v.reshape(self.shape) for k, v in self.s.items()
+             if k not in ("e_hist", "h_hist")}
+        s["passage"][own] += part["passage"][win]
+        s["reach"][own] += part["reach"][win]
+        np.maximum(s["e_max"][own], part["e_max"][win], out=s["e_max"][own])
+        np.maximum(s["h_max"][own], part["h_max"][win], out=s["h_max"][own])
+        s["e_sum"][own] += part["e_sum"][win]
+        s["h_sum"][own] += part["h_sum"][win]
+        p_rows = part["hist_row"][win]
+        wr, wc = np.nonzero(p_rows >= 0)
+        if not wr.size:
+            return
+        src = p_rows[wr, wc]
+        cells = (wr + (r_a - self.row0)) * self.shape[1] + (wc + (c_a - self.col0))
+        rows = self.s["hist_row"][cells]
+        new = rows < 0
+        n_new = int(new.sum())
+        if self.rows_used + n_new > self.s["e_hist"].shape[0]:
+            cap = max(self.rows_used + n_new, int(self.s["e_hist"].shape[0] * 1.5))
+            for k in ("e_hist", "h_hist"):
+                grown = np.zeros((cap, self.s[k].shape[1]), np.int32)
+                grown[:self.rows_used] = self.s[k][:self.rows_used]
+                self.s[k] = grown
+        rows[new] = np.arange(self.rows_used, self.rows_used + n_new)
+        self.rows_used += n_new
+        self.s["hist_row"][cells] = rows
+        # one row per cell: fancy-index addition has no repeated indices
+        self.s["e_hist"][rows] += part["e_hist"][src]
+        self.s["h_hist"][rows] += part["h_hist"][src]
+
+    def summaries(self):
+        """The merged summaries (flat arrays; histogram rows in use only)."""
+        out = dict(self.s)
+        out["e_hist"] = self.s["e_hist"][:self.rows_used]
+        out["h_hist"] = self.s["h_hist"][:self.rows_used]
+        return out
