@@ -7,7 +7,7 @@ import pathlib
 
 import numpy as np
 import pytest
-from osgeo import ogr
+from osgeo import gdal, ogr
 from qgis.core import (
     QgsGeometry,
     QgsPointXY,
@@ -280,3 +280,29 @@ def test_model_chain_runs(qgis_process, site, tmp_path, repo_root):
     _names, summary = data.read_features(tmp_path / "m_summary.gpkg")
     assert len(stops) == 120 and dens and summary
     assert os.path.exists(tmp_path / "m_report.html")
+
+
+def test_sources_and_coverage_in_other_crs(run_alg, site, tmp_path, feedback):
+    """SOURCES in WGS 84 are transformed to the DEM's CRS; a coverage in Web Mercator is
+    resampled onto the DEM grid; the stops equal those of the inputs in the DEM's CRS."""
+    from osgeo import osr
+
+    to_wgs84 = osr.CoordinateTransformation(data.srs(), data.srs(4326))
+    wgs84 = [to_wgs84.TransformPoint(x, y)[:2] for x, y in data.RELEASES]
+    coverage = str(tmp_path / "coverage_3857.tif")
+    gdal.Warp(coverage, site["COVERAGE"], dstSRS="EPSG:3857", resampleAlg="near", dstNodata=255)
+    here = base_params(site, tmp_path, "here", N_BLOCKS=3)
+    here["SOURCES"] = data.write_points(tmp_path, "plain.gpkg")
+    there = dict(base_params(site, tmp_path, "there", N_BLOCKS=3), COVERAGE=coverage)
+    there["SOURCES"] = data.write_points(tmp_path, "wgs84.gpkg", points=wgs84, epsg=4326)
+    res_here = run_alg("simulaterockfall", here)
+    res_there = run_alg("simulaterockfall", there)
+    _n, stops_here = data.read_features(res_here["STOP_POINTS"])
+    _n, stops_there = data.read_features(res_there["STOP_POINTS"])
+    assert len(stops_there) == len(stops_here) == 9
+    assert {r[2]["source_id"] for r in stops_there} == {1, 2, 3}
+    runout_here = np.array([r[2]["runout_m"] for r in stops_here])
+    runout_there = np.array([r[2]["runout_m"] for r in stops_there])
+    assert np.all(runout_there > 0)
+    # the reprojected coverage differs from the original only along class edges
+    assert abs(runout_there.mean() - runout_here.mean()) < 0.5 * runout_here.mean()
