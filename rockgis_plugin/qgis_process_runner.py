@@ -91,13 +91,18 @@ def parameter_args(params):
 class QgisProcess:
     """qgis_process.bin in a private environment with the plugin on its plugin path."""
 
-    def __init__(self, workdir, plugin_source=None, plugin_name=PROVIDER, timeout=900):
+    def __init__(self, workdir, plugin_source=None, plugin_name=PROVIDER, timeout=900,
+                 plugins_dir=None):
         """``workdir``: an empty folder to own. ``plugin_source``: a folder to link as
-        ``plugins/<plugin_name>`` (None: the caller puts the plugin into ``plugins_dir``)."""
+        ``<plugins_dir>/<plugin_name>`` (None: the caller puts the plugin into
+        ``plugins_dir``). ``plugins_dir``: the plugin path, default ``<workdir>/plugins``;
+        give a fixed folder to keep the plugin's file paths the same from run to run (numba
+        keys its kernel cache on the full path of the source files)."""
         self.workdir = os.fspath(workdir)
         self.plugin_name = plugin_name
         self.timeout = timeout
-        self.plugins_dir = os.path.join(self.workdir, "plugins")
+        self.plugins_dir = (os.fspath(plugins_dir) if plugins_dir is not None
+                            else os.path.join(self.workdir, "plugins"))
         self.home = os.path.join(self.workdir, "home")
         self.profile = os.path.join(self.workdir, "profile")
         runtime = os.path.join(self.workdir, "runtime")
@@ -106,8 +111,11 @@ class QgisProcess:
         os.chmod(runtime, 0o700)  # Qt insists on a private XDG_RUNTIME_DIR
         if plugin_source is not None:
             link = os.path.join(self.plugins_dir, plugin_name)
+            target = os.fspath(plugin_source)
+            if os.path.islink(link) and os.readlink(link) != target:
+                os.remove(link)   # a fixed plugin path once linked to another checkout
             if not os.path.lexists(link):
-                os.symlink(os.fspath(plugin_source), link)
+                os.symlink(target, link)
         self.env = dict(os.environ)
         self.env.update(
             QT_QPA_PLATFORM="offscreen",

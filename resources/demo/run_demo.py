@@ -26,12 +26,16 @@ the marker file ``.rockgis-demo``) or it is empty.
 Options: ``--ibsd-limit N`` releases only the first N IBSD blocks (the test uses it), ``--output
 DIR`` writes elsewhere than ``<repository>/demo-output``.
 
-The first run on a machine compiles the numba kernel (20-40 s on two cores); the compiled kernel
-is cached in ``rockfall/kernel/__pycache__`` and later runs start at once.
+The first run of a clone compiles the numba kernel (20-40 s on two cores); the compiled kernel is
+cached in ``rockfall/kernel/__pycache__`` and later runs start at once. The cache is found again
+only if the kernel's source files keep their path, link included, so the plugin link lives in a
+fixed folder of the system's temporary directory (see :func:`plugin_path`); everything else of
+the qgis_process environment (profile, home) is made anew for every run.
 """
 
 import argparse
 import csv
+import hashlib
 import importlib.util
 import math
 import os
@@ -97,6 +101,24 @@ def register_package():
     sys.modules[PACKAGE_NAME] = module
     spec.loader.exec_module(module)
     return module
+
+
+def plugin_path(work):
+    """The folder qgis_process finds the plugin link in: the same for every run of this
+    clone, so the numba kernel compiled by the first run is found again (numba keys its cache
+    on the full path of the kernel's source files, link included). A folder of the system's
+    temporary directory named after the clone; a fresh one in ``work`` if that folder is not
+    a plain folder of ours."""
+    digest = hashlib.sha1(str(REPO_ROOT).encode("utf-8")).hexdigest()[:16]
+    folder = os.path.join(tempfile.gettempdir(), "rockgis-demo-plugins-" + digest)
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+        info = os.lstat(folder)
+    except OSError:
+        return os.path.join(work, "plugins")
+    if os.path.islink(folder) or not os.path.isdir(folder) or info.st_uid != os.getuid():
+        return os.path.join(work, "plugins")
+    return folder
 
 
 def parse_args(argv):
@@ -330,7 +352,7 @@ def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
             road[0], "" if road[1] else " (too far to be on the map)"),
         "  simulation wall time:   {:.1f} s (qgis_process run{})".format(
             times["simulation"], ", including the one-off kernel compilation" if compiled
-            else ", kernel from the cache"),
+            else ""),
         "  demo wall time:         {:.1f} s".format(times["demo"]),
         "  map:                    {}".format(paths["map"]),
         "  report:                 {}".format(paths["report"]),
@@ -364,7 +386,8 @@ def run(argv=None):
             ("volume_distribution", ".csv"), ("report", ".html"))}
         out["ibsd_limit"] = args.ibsd_limit
         try:
-            qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=REPO_ROOT)
+            qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=REPO_ROOT,
+                             plugins_dir=plugin_path(work))
             qp.enable()
             sim, log, sim_time = simulate(qp, out)
             stats = deposit_statistics(qp, out)
