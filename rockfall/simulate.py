@@ -145,10 +145,8 @@ def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
     results do not depend on it). trajectories: record path vertices (small runs only).
     root_ids: global ids of the released blocks (for distributed runs; default 0..n-1).
     """
-    from .kernel import call_with_cache_recovery
-    return call_with_cache_recovery(_simulate, terrain, releases, params, coverage, table,
-                                    seed, progress, threads, chunk_size, trajectories,
-                                    default_class, root_ids)
+    return _simulate(terrain, releases, params, coverage, table, seed, progress, threads,
+                     chunk_size, trajectories, default_class, root_ids)
 
 
 def _simulate(terrain, releases, params, coverage, table, seed, progress, threads,

@@ -102,10 +102,6 @@ class Terrain:
 
     def height(self, x, y):
         """Bilinear height at (x, y) (scalars or arrays); NaN outside the domain or on nodata."""
-        from .kernel import call_with_cache_recovery
-        return call_with_cache_recovery(self._height, x, y)
-
-    def _height(self, x, y):
         from .kernel.terrain import surface
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))

@@ -18,11 +18,6 @@ Writing: :func:`stop_fields`, :func:`stop_features`, :func:`trajectory_fields`,
 package name (see its docstring: a numba cache written under another package name cannot be
 read back).
 """
-
-import importlib
-import os
-import sys
-
 import numpy as np
 from qgis.core import (
     QgsFeature,
@@ -57,9 +52,6 @@ SOURCE_ID_FIELD = "source_id"
 _NUMERIC_TYPES = (QVariant.Int, QVariant.UInt, QVariant.LongLong, QVariant.ULongLong,
                   QVariant.Double)
 
-#: Kernel modules of rockfall, imported by :func:`import_kernels`.
-_KERNEL_MODULES = ("rng", "terrain", "rasters", "propagate")
-
 
 def _list_ids(ids, limit=10):
     ids = [str(i) for i in ids]
@@ -71,47 +63,20 @@ def _list_ids(ids, limit=10):
 
 def kernel_cache_dir():
     """Folder of the numba cache of this plugin's kernels (one per package name)."""
-    package = __name__.rsplit(".", 2)[0] or "rockgis"
-    kernel_dir = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                              "rockfall", "kernel")
-    return os.path.join(kernel_dir, "__pycache__", "pkg-" + package.replace(".", "_"))
+    from ..rockfall import kernel
+    return kernel.cache_dir()
 
 
 def kernel_cache_is_cold():
     """True when no compiled kernel of this package name is cached yet (first run compiles)."""
-    folder = kernel_cache_dir()
-    for _root, _dirs, files in os.walk(folder):
-        if any(name.startswith("propagate.run_roots") and name.endswith(".nbi")
-               for name in files):
-            return False
-    return True
+    from ..rockfall import kernel
+    return kernel.cache_is_cold()
 
 
 def import_kernels():
-    """Import rockfall's numba kernels, caching them in :func:`kernel_cache_dir`.
-
-    Why: numba pickles the defining module's *name* into its cache files. The plugin's folder
-    name is not fixed (``rockgis`` under QGIS and the tests, ``rockfall`` when the model is used
-    on its own), and an in-tree cache written under one name makes loading under another fail
-    with ``ModuleNotFoundError``. numba picks a function's cache folder when the decorated
-    function is created, i.e. when its module is imported, so ``CACHE_DIR`` is set for these
-    imports only and restored at once. A workaround until rockfall handles it itself; if the
-    kernels are already imported this does nothing.
-    """
-    from numba.core import config as numba_config
-
-    package = __name__.rsplit(".", 2)[0]
-    names = ["{}.rockfall.kernel.{}".format(package, m) for m in _KERNEL_MODULES]
-    if all(name in sys.modules for name in names):
-        return
-    old = numba_config.CACHE_DIR
-    if not old:
-        numba_config.CACHE_DIR = kernel_cache_dir()
-    try:
-        for name in names:
-            importlib.import_module(name)
-    finally:
-        numba_config.CACHE_DIR = old
+    """Import rockfall's numba kernels (each package name has its own numba cache: see
+    rockfall/kernel/__init__.py)."""
+    from ..rockfall import kernel  # noqa: F401  (importing it loads the kernels)
 
 
 # --- DEM ------------------------------------------------------------------------------------

@@ -1,39 +1,52 @@
-"""Private numba kernels: arrays and scalars in, arrays out. Import only from rockfall's
-entry points (numba is imported lazily, never when QGIS loads the plugin)."""
+"""Private numba kernels: arrays and scalars in, arrays out. Imported only from rockfall's
+entry points (numba is imported lazily, never when QGIS loads the plugin).
+
+numba's on-disk cache records the name of the module the code was compiled under; loading it
+under another name fails (ModuleNotFoundError while typing). This package is imported as
+``<plugin folder>.rockfall`` inside QGIS (the folder name is not fixed), as ``rockgis.rockfall``
+by the tests and as plain ``rockfall`` on Dask workers, so each package name gets a cache
+folder of its own: the kernels are imported here, once, with numba's CACHE_DIR pointing at
+``__pycache__/pkg-<package>`` (under NUMBA_CACHE_DIR when the user set one).
+"""
 import importlib
+import os
 import sys
 
-_MODULES = ("rng", "terrain", "propagate", "rasters")
+_MODULES = ("rng", "terrain", "rasters", "propagate")
 
 
-def flush_stale_caches():
-    """Drop the on-disk numba caches of the kernels.
-
-    numba's cache records the module name the code was compiled under; when the same files
-    are later imported under another package name (the plugin folder's name is not fixed),
-    loading that cache fails with ModuleNotFoundError. Flushing makes numba compile afresh
-    under the current name. Returns True when something was flushed.
-    """
-    from numba.core.registry import CPUDispatcher
-    flushed = False
-    for name in _MODULES:
-        mod = sys.modules.get(f"{__name__}.{name}") or importlib.import_module(
-            f".{name}", __name__)
-        for obj in vars(mod).values():
-            cache = getattr(obj, "_cache", None) if isinstance(obj, CPUDispatcher) else None
-            if cache is not None:
-                cache.flush()
-                flushed = True
-    return flushed
+def cache_dir():
+    """The numba cache folder of the kernels under the current package name."""
+    from numba.core import config as numba_config
+    package = __name__.rsplit(".", 1)[0].replace(".", "_")
+    base = numba_config.CACHE_DIR or os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "__pycache__")
+    return os.path.join(base, "pkg-" + package)
 
 
-def call_with_cache_recovery(fn, *args, **kwargs):
-    """Call fn; if a stale kernel cache from another import name breaks it, flush and retry."""
-    from numba.core.errors import TypingError
+def cache_is_cold():
+    """True when the main kernel has no compiled code cached yet (the next run compiles)."""
+    for _root, _dirs, files in os.walk(cache_dir()):
+        if any(f.startswith("propagate.run_roots") and f.endswith(".nbi") for f in files):
+            return False
+    return True
+
+
+def _import_kernels():
+    from numba.core import config as numba_config
+    names = [f"{__name__}.{m}" for m in _MODULES]
+    if all(n in sys.modules for n in names):
+        return
+    folder = cache_dir()
+    old = numba_config.CACHE_DIR
+    # numba picks a function's cache folder when the decorator runs (at module import), so
+    # the setting is needed for these imports only
+    numba_config.CACHE_DIR = folder
     try:
-        return fn(*args, **kwargs)
-    except (ModuleNotFoundError, TypingError) as exc:
-        # loading a callee's stale cache during typing surfaces as a TypingError
-        if "No module named" not in str(exc) or not flush_stale_caches():
-            raise
-        return fn(*args, **kwargs)
+        for n in names:
+            importlib.import_module(n)
+    finally:
+        numba_config.CACHE_DIR = old
+
+
+_import_kernels()
