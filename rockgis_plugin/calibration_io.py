@@ -166,12 +166,20 @@ def build_report(result, inventory, release_xy, polygons, title, settings):
     sim_cog = best_cog(result, "sim_cog")
     if sim_cog is not None:
         cogs["best set"] = sim_cog
-    report.figure(lambda fig: plot_deposit_map(fig, {"field": (inventory.x, inventory.y),
-                                                     "best set": (sx, sy)},
-                                               {"best set": polygons}, cogs,
-                                               release=release_xy),
-                  "Stop points of the field and of the best set (all runs), the best set's "
-                  "density polygons and the centres of gravity", size=(7.0, 7.0))
+
+    def deposit_map(fig):
+        plot_deposit_map(fig, {"field": (inventory.x, inventory.y), "best set": (sx, sy)},
+                         {"best set": polygons}, cogs, release=release_xy)
+        ax = fig.axes[0]
+        # a field inventory is small: its stops drawn as markers, not as a point cloud
+        ax.plot(inventory.x, inventory.y, "o", color="black", markerfacecolor="yellow",
+                markersize=5, linestyle="none", label="field stops")
+        ax.ticklabel_format(useOffset=False, style="plain")
+        ax.legend(fontsize="small")
+
+    report.figure(deposit_map, "Stop points of the field and of the best set (all runs), the "
+                  "best set's 50/80/95 % density polygons and the centres of gravity",
+                  size=(7.0, 7.0))
     report.figure(lambda fig: plot_score_by_parameter(fig, result),
                   "Combined score of every set against each swept parameter",
                   size=(3.2 * max(1, len(result.axes)), 3.6))

@@ -103,6 +103,21 @@ def test_runner_hook_gives_the_serial_table():
     assert _table(hooked) == _table(serial)
 
 
+def test_progress_per_set_and_cancel_between_sets():
+    from rockgis.rockfall import Cancelled
+
+    seen = []
+
+    def progress(fraction):
+        seen.append(fraction)
+        return len(seen) == 2          # cancel after the second set
+
+    with pytest.raises(Cancelled):
+        cal.calibrate(terrain(), releases(5), field_inventory(), "rn[1]:0.1:0.5:0.1",
+                      params=params(), table=table(), progress=progress)
+    assert seen == [0.2, 0.4]
+
+
 def test_a_set_rerun_with_its_seeds_gives_the_scored_stops():
     """The sets use derive_seed(seed, r), the seeds of rockgis:simulaterockfall's runs."""
     inv = field_inventory()
