@@ -550,8 +550,11 @@ Right:
 - **The parameters that matter.** For these small, low-energy blocks that bounce little and
   mostly roll and slide, the runout is set by the tangential restitution rt and the rolling
   friction: the score has a clear minimum in friction (0.25-0.30) and a shallow one in rt
-  (0.80-0.90). The normal restitution rn hardly changes the score (flat profile): **rn is not
-  identified** by these data, and its calibrated value is no better than its neighbours.
+  (0.80-0.90). rt and friction are not independent: the best sets lie along a ridge where a
+  higher rt goes with a higher friction (see the table of the best sets), since both set how
+  fast a rolling block loses speed. The normal restitution rn hardly changes the score (flat
+  profile): **rn is not identified** by these data, and its calibrated value is no better
+  than its neighbours.
 
 Wrong:
 
