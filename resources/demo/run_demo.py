@@ -346,8 +346,7 @@ def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
         .format(cog_runout),
         "  road crossings:         {:d} pieces, {:d} > {:g} m3, {:.6g} m3 crossing".format(
             count(crossing.get("total_crossing")), count(crossing.get("crossing_above_cut")),
-            VOLUME_CUT,
-            number(crossing.get("crossing_volume_m3"))),
+            VOLUME_CUT, number(crossing.get("crossing_volume_m3"))),
         "  forest road:            {:.0f} m below the deposit's edge{}".format(
             road[0], "" if road[1] else " (too far to be on the map)"),
         "  simulation wall time:   {:.1f} s (qgis_process run{})".format(
@@ -404,10 +403,9 @@ def run(argv=None):
             handle.write("Written by resources/demo/run_demo.py; replaced by the next run.\n")
         paths = {"map": os.path.join(output, "map.png"),
                  "report": os.path.join(output, "report.html")}
-        times = {"simulation": sim_time, "demo": 0.0}
         stats_rows = read_table(out["summary_table"])
         crossing_rows = read_table(out["crossings"])
-        times["demo"] = time.perf_counter() - start
+        times = {"simulation": sim_time, "demo": time.perf_counter() - start}
         lines = summary_lines(sim, stats_rows, crossing_rows, (road_distance, road_framed),
                               times, paths, compiled)
         with open(os.path.join(staging, "summary.txt"), "w", encoding="utf-8") as handle:
