@@ -67,8 +67,11 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
         r = todo[q]
         start = c_off[r]
         n = counts[r, 1]
-        # the worst case for this block: every record a new histogram row
-        if state[ST_HIST_ROWS] + n > e_hist.shape[0]:
+        # the worst case for this block: every record a new histogram row, but never more
+        # rows than cells (else a block with more records than the grid has cells, many
+        # pieces over a small grid or window, would be refused forever)
+        worst = min(n, hist_row.size - state[ST_HIST_ROWS])
+        if state[ST_HIST_ROWS] + worst > e_hist.shape[0]:
             return q
         state[ST_ROOT_STAMP] += 1
         rstamp = state[ST_ROOT_STAMP]
