@@ -36,6 +36,7 @@ from qgis.core import (
     QgsProcessingParameterBoolean,
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterEnum,
     QgsProcessingParameterField,
     QgsProcessingParameterFile,
     QgsProcessingParameterNumber,
@@ -161,7 +162,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     SEED = "SEED"
     REPETITIONS = "REPETITIONS"
     DENSITY_PERCENTAGES = "DENSITY_PERCENTAGES"
-    # (a later issue adds the Advanced ENGINE and DASK_SCHEDULER parameters)
+    ENGINE = "ENGINE"
+    DASK_SCHEDULER = "DASK_SCHEDULER"
+    ENGINES = ("local", "dask")
 
     STOP_POINTS = "STOP_POINTS"
     PASSAGE_FREQUENCY = "PASSAGE_FREQUENCY"
@@ -309,6 +312,23 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "Shares (%) of the stopped blocks the density polygons hold, comma separated, "
             "each strictly between 0 and 100. The density is computed on the DEM's cell size "
             "with a Gaussian smoothing of {:g} cells.".format(DENSITY_BANDWIDTH_CELLS))
+        self.add_parameter(
+            QgsProcessingParameterEnum(self.ENGINE, self.tr("Engine"),
+                                       options=[self.tr("local (this computer's threads)"),
+                                                self.tr("dask (a dask.distributed cluster)")],
+                                       defaultValue=0),
+            "Where the blocks are simulated: 0 local (numba threads of this computer), or 1 "
+            "dask: the released blocks are split into tasks run on a dask.distributed cluster "
+            "(needs python3-distributed or 'pip install distributed'). The same seed gives "
+            "exactly the same outputs with either engine.", advanced=True)
+        self.add_parameter(
+            QgsProcessingParameterString(self.DASK_SCHEDULER,
+                                         self.tr("Dask scheduler address"), defaultValue="",
+                                         optional=True),
+            "Address of the Dask scheduler (such as tcp://10.0.0.5:8786) when ENGINE is dask; "
+            "empty starts a local cluster of one worker process per CPU core for this run. "
+            "Workers need Python with numpy and numba of this computer's versions; the "
+            "RockGIS model code is sent to them with the tasks.", advanced=True)
 
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.STOP_POINTS, self.tr("Stop points"),
@@ -390,6 +410,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     def processAlgorithm(self, parameters, context, feedback):
         check_dependencies()
         from ..rockgis_plugin import simulation_io as sio
+
+        self._engine = (self.parameterAsEnum(parameters, self.ENGINE, context),
+                        (self.parameterAsString(parameters, self.DASK_SCHEDULER, context)
+                         or "").strip())
+        if self._engine[0] == 1:
+            from ..rockfall.distributed import import_distributed
+            try:
+                import_distributed()
+            except ImportError as err:
+                raise QgsProcessingException("ENGINE dask: {}".format(err)) from err
 
         t_start = time.perf_counter()
         # ---- read and check everything before any work -----------------------------------
@@ -473,6 +503,30 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         from ..rockfall import Cancelled, Releases, simulate
         from ..rockfall.streams import derive_seed
 
+        engine, scheduler = getattr(self, "_engine", (0, ""))
+        closers = []
+        if engine == 1:
+            from ..rockfall import distributed as dist
+            try:
+                client, closers = dist.connect(scheduler or None)
+            except (OSError, ValueError) as err:
+                raise QgsProcessingException("DASK_SCHEDULER: cannot connect to '{}': {}"
+                                             .format(scheduler, err)) from err
+            feedback.pushInfo("Dask: {} worker thread(s) at {}.".format(
+                sum(client.nthreads().values()), scheduler or "a local cluster"))
+
+            def simulate(*args, **kwargs):  # noqa: F811 (the dask engine, same signature)
+                return dist.simulate_distributed(*args, client=client, **kwargs)
+        try:
+            return self._runs(simulate, Cancelled, Releases, derive_seed, points, ibsd,
+                              terrain, params, coverage, table, default_class, seed,
+                              repetitions, trajectories, feedback)
+        finally:
+            for thing in closers:
+                thing.close()
+
+    def _runs(self, simulate, Cancelled, Releases, derive_seed, points, ibsd, terrain, params,
+              coverage, table, default_class, seed, repetitions, trajectories, feedback):
         runs = []
         for r in range(repetitions):
             seed_r = derive_seed(seed, r)
