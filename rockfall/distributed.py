@@ -1,0 +1,568 @@
+"""Distributed runs on dask.distributed: the released blocks split into tasks, the results
+merged exactly, so that a run gives, for the same seed, the local run's result (every stop
+record, every raster value) for any number of workers or tasks.
+
+    from rockfall.distributed import simulate_distributed, ArrayReader
+    result = simulate_distributed(terrain, releases, params, seed=1,
+                                  scheduler="tcp://host:8786")   # None: a LocalCluster
+
+Why it is exact: every random draw is addressed by (seed, global block id, piece, impact,
+purpose), so a block computes the same path in any task; a task passes the global ids of its
+blocks (``simulate(..., root_ids=...)``); the per-cell summaries are integers, fixed-point
+sums, float32 maxima and fixed-bin histograms, merged by ``rockfall.accumulate.RasterMerge``;
+stops are put in global (block, piece) order and numbered by ``rockfall.accumulate.assemble``,
+the code the local run ends with.
+
+Windows: with ``max_runout_m`` a task reads only the part of the DEM its blocks can reach
+(the bounding box of its release points plus that halo) through a *reader* (``ArrayReader``
+for arrays in memory; ``rockgis_plugin.gdal_window.GdalWindowReader`` for a raster file the
+workers can read), so a worker's memory is bounded by its window. A block that ends on the
+window's edge where the window is not the DEM's edge may have been cut: the task runs again
+on a window with twice the halo (up to ``max_halo_m``, by default up to the whole DEM), and
+blocks still cut are reported (``summary['window_edge_blocks']``, ``result.window_edge_roots``).
+Results are then identical to the local run whenever no block is reported.
+
+Code on the workers: nothing needs installing there but Python, numpy, numba (and GDAL for the
+GDAL reader): the ``rockfall`` package and the reader's module travel with the tasks as a zip
+archive (see ``rockfall.remote``). The workers' versions are checked against the client's.
+
+dask.distributed is imported only here, lazily; the local engine never needs it.
+"""
+import hashlib
+import inspect
+import io
+import math
+import os
+import sys
+import time as _time
+import uuid
+import zipfile
+from dataclasses import asdict
+
+import numpy as np
+
+from .accumulate import STOP_FIELDS, RasterMerge, assemble, derived_rasters
+from .coverage import CoverageTable
+from .params import Params
+from .simulate import Cancelled, SimulationResult, fragment_cap
+
+#: Released blocks per task when neither ``tasks`` nor ``blocks_per_task`` is given: a few
+#: tasks per worker thread, so a lost worker costs little and the load stays balanced.
+TASKS_PER_THREAD = 4
+
+#: Seconds between checks for cancellation while tasks run.
+POLL_S = 0.1
+
+#: A stop within this many cells of an inner window side may have been cut by the window
+#: (a block ends at its last position on the terrain, within one flight or contact step,
+#: i.e. half a cell, of the usable domain, which is half a cell inside the raster's edge).
+EDGE_CELLS = 2
+
+#: The module versions a worker must share with the client (major.minor), and why: numpy and
+#: numba compile and round the kernels; a different version may change the last bits.
+CHECKED_MODULES = ("numpy", "numba")
+
+_INSTALL_HINT = ("dask.distributed is needed for distributed runs (ENGINE dask): install "
+                 "python3-distributed (Debian/Ubuntu: sudo apt-get install python3-distributed) "
+                 "or 'pip install distributed' for the Python that runs RockGIS. The local "
+                 "engine does not need it.")
+
+
+def import_distributed():
+    """The ``distributed`` module, or ImportError with the install hint."""
+    try:
+        import distributed
+    except ImportError as err:
+        raise ImportError(_INSTALL_HINT) from err
+    return distributed
+
+
+# ---------------------------------------------------------------------------------------------
+# readers: where a task gets its window of the DEM (and of the coverage classes)
+
+class ArrayReader:
+    """Windows of a DEM (and coverage class codes) held in memory.
+
+    dem: 2-D float array; nodata: bool mask (True = no data) or None; coverage: class codes on
+    the DEM grid or None; geotransform: GDAL-style (x_min, cw, 0, y_max, 0, -ch).
+    On a cluster the arrays are scattered to every worker once; for DEMs larger than a
+    worker's memory use a file reader (rockgis_plugin.gdal_window.GdalWindowReader).
+    """
+
+    REQUIRES = ()
+
+    def __init__(self, dem, geotransform, nodata=None, coverage=None):
+        self.dem = np.asarray(dem, dtype=np.float64)
+        self.nodata = None if nodata is None else np.asarray(nodata, dtype=bool)
+        self.coverage = None if coverage is None else np.asarray(coverage)
+        self.geotransform = tuple(float(v) for v in geotransform)
+
+    @classmethod
+    def from_terrain(cls, terrain, coverage=None):
+        if terrain.row0 or terrain.col0 or (terrain.x_origin, terrain.y_origin) != (
+                terrain.x_min, terrain.y_max):
+            raise ValueError("terrain: distributed runs need the whole grid, not a window")
+        if coverage is not None and np.shape(coverage) != terrain.shape:
+            raise ValueError(f"coverage raster: shape {np.shape(coverage)} differs from the "
+                             f"DEM's {terrain.shape}; resample it onto the DEM grid first")
+        return cls(terrain.dem, terrain.geotransform, terrain.nodata.astype(bool), coverage)
+
+    def remote_kwargs(self):
+        return {"dem": self.dem, "geotransform": self.geotransform, "nodata": self.nodata,
+                "coverage": self.coverage}
+
+    def grid(self):
+        """(rows, cols, x_min, y_max, cell_w, cell_h)."""
+        x0, cw, _a, y0, _b, ch = self.geotransform
+        return self.dem.shape[0], self.dem.shape[1], x0, y0, cw, -ch
+
+    def read(self, row0, col0, rows, cols):
+        """(dem, nodata mask, coverage codes or None, coverage valid mask or None)."""
+        win = (slice(row0, row0 + rows), slice(col0, col0 + cols))
+        nodata = None if self.nodata is None else self.nodata[win].copy()
+        cov = None if self.coverage is None else self.coverage[win].copy()
+        return self.dem[win].copy(), nodata, cov, None
+
+
+def _reader_target(reader):
+    """(package, module, class) of a reader's class as the workers import it, and the source
+    file to ship when it lives outside the rockfall package."""
+    cls = type(reader)
+    path = os.path.abspath(inspect.getsourcefile(cls))
+    here = os.path.dirname(os.path.abspath(__file__))
+    if os.path.dirname(path) == here:
+        return ("rockfall", os.path.splitext(os.path.basename(path))[0], cls.__name__), None
+    return ("extra", os.path.splitext(os.path.basename(path))[0], cls.__name__), path
+
+
+# ---------------------------------------------------------------------------------------------
+# the code archive
+
+def code_archive(extra_files=()):
+    """(digest, zip bytes) of the rockfall package (its .py files) and ``extra_files``
+    (stored under extra/). The digest names the code version on the workers."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    entries = []
+    for folder, dirs, files in os.walk(here):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(files):
+            if name.endswith(".py"):
+                full = os.path.join(folder, name)
+                rel = os.path.relpath(full, os.path.dirname(here)).replace(os.sep, "/")
+                # stored under the name "rockfall/" whatever this package is called here
+                rel = "rockfall/" + rel.split("/", 1)[1]
+                entries.append((rel, full))
+    for full in extra_files:
+        entries.append(("extra/" + os.path.basename(full), full))
+    digest = hashlib.sha256()
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+        for rel, full in entries:
+            with open(full, "rb") as handle:
+                data = handle.read()
+            digest.update(rel.encode() + b"\0" + data + b"\0")
+            # fixed timestamps: the same code gives the same archive
+            info = zipfile.ZipInfo(rel, date_time=(2017, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            zf.writestr(info, data)
+    return digest.hexdigest(), buf.getvalue()
+
+
+def _remote():
+    """The by-value worker entry module (rockfall.remote), registered with cloudpickle."""
+    import cloudpickle
+
+    from . import remote
+    if remote.__name__ not in cloudpickle.list_registry_pickle_by_value():
+        cloudpickle.register_pickle_by_value(remote)
+    return remote
+
+
+def check_worker_versions(client, requires=()):
+    """Compare the workers' numpy and numba (major.minor) with this process's; ValueError
+    naming the worker and module when one is missing or differs."""
+    remote = _remote()
+    names = tuple(CHECKED_MODULES) + tuple(requires)
+    mine = remote.versions(CHECKED_MODULES)
+    found = client.run(remote.versions, names)
+    problems = []
+    for worker, theirs in sorted(found.items()):
+        for name in names:
+            if theirs.get(name) is None:
+                problems.append(f"{worker}: {name} is missing")
+            elif name in mine and _minor(theirs[name]) != _minor(mine[name]):
+                problems.append(f"{worker}: {name} {theirs[name]} (here {mine[name]})")
+    if problems:
+        raise ValueError("Dask workers: " + "; ".join(problems) + ". Install the same numpy "
+                         "and numba on the workers (and GDAL for raster files).")
+    return found
+
+
+def _minor(version):
+    return ".".join(str(version).split(".")[:2])
+
+
+# ---------------------------------------------------------------------------------------------
+# the task (runs on a worker, in the shipped code)
+
+def window_for(x, y, halo_m, grid):
+    """(row0, col0, rows, cols): the cells holding the points (x, y) plus ``halo_m`` metres,
+    clipped to the grid; the whole grid when halo_m is None."""
+    rows, cols, x0, y0, cw, ch = grid
+    if halo_m is None:
+        return 0, 0, rows, cols
+    col = np.floor((np.asarray(x) - x0) / cw).astype(np.int64)
+    row = np.floor((y0 - np.asarray(y)) / ch).astype(np.int64)
+    hc = int(math.ceil(halo_m / cw)) + 1
+    hr = int(math.ceil(halo_m / ch)) + 1
+    r_a, r_b = max(0, int(row.min()) - hr), min(rows, int(row.max()) + hr + 1)
+    c_a, c_b = max(0, int(col.min()) - hc), min(cols, int(col.max()) + hc + 1)
+    return r_a, c_a, max(2, r_b - r_a), max(2, c_b - c_a)
+
+
+def edge_roots(stops, window, grid):
+    """Global ids of released blocks with a piece that left the DEM on an inner side of the
+    window (so a larger window might have let it go on)."""
+    rows, cols, x0, y0, cw, ch = grid
+    r0, c0, wr, wc = window
+    left = stops["status"] == 1
+    if not left.any():
+        return np.empty(0, np.int64)
+    col = np.floor((stops["x"][left] - x0) / cw)
+    row = np.floor((y0 - stops["y"][left]) / ch)
+    cut = np.zeros(col.size, bool)
+    if r0 > 0:
+        cut |= row <= r0 + EDGE_CELLS - 1
+    if r0 + wr < rows:
+        cut |= row >= r0 + wr - EDGE_CELLS
+    if c0 > 0:
+        cut |= col <= c0 + EDGE_CELLS - 1
+    if c0 + wc < cols:
+        cut |= col >= c0 + wc - EDGE_CELLS
+    return np.unique(stops["root_id"][left][cut])
+
+
+def run_task(resolve, task):
+    """One task: simulate its released blocks on their window, growing the window while
+    blocks end on its inner edge. Returns plain data (numpy arrays, numbers)."""
+    from .simulate import simulate
+    from .releases import Releases
+    from .terrain import Terrain
+
+    t0 = _time.perf_counter()
+    reader = resolve(*task["reader"])(**task["reader_kwargs"])
+    grid = reader.grid()
+    rel = task["releases"]
+    releases = Releases(rel["x"], rel["y"], rel["height"], rel["volume"], rel["vx"], rel["vy"],
+                        rel["vz"], rel["source_id"])
+    params = Params(**task["params"])
+    table = CoverageTable(**task["table"])
+    halo = task["halo_m"]
+    reruns = 0
+    while True:
+        window = window_for(releases.x, releases.y, halo, grid)
+        r0, c0, wr, wc = window
+        dem, nodata, cov, cov_valid = reader.read(r0, c0, wr, wc)
+        if cov is not None and cov_valid is not None:
+            cov = np.where(cov_valid, cov, task["default_class"])
+        x0, cw, y0, ch = grid[2], grid[4], grid[3], grid[5]
+        terrain = Terrain(dem, x0 + c0 * cw, y0 - r0 * ch, cw, ch, nodata,
+                          window=(r0, c0, x0, y0))
+        res = simulate(terrain, releases, params, coverage=cov, table=table,
+                       seed=task["seed"], threads=task["threads"],
+                       trajectories=task["trajectories"],
+                       default_class=task["default_class"], root_ids=task["root_ids"])
+        cut = edge_roots(res.stops, window, grid)
+        whole = window == (0, 0, grid[0], grid[1])
+        limit = task["max_halo_m"]
+        if not cut.size or whole or halo is None or (limit is not None and halo >= limit):
+            break
+        halo = 2.0 * halo if limit is None else min(2.0 * halo, limit)
+        reruns += 1
+    st = res.stops
+    base = st["block_id"] - st["piece"]
+    raw = {name: st[name] for name in STOP_FIELDS if name in st}
+    raw["parent_piece"] = np.where(st["parent_id"] < 0, -1, st["parent_id"] - base)
+    lines = None
+    if task["trajectories"]:
+        local_base = np.concatenate(([0], np.cumsum(res.pieces_per_root)[:-1]))
+        lines = [(int(task["root_ids"][r]), int(b - local_base[r]), xyz)
+                 for r, b, xyz in res.trajectories]
+    return {
+        "index": task["index"], "window": window, "reruns": reruns, "cut_roots": cut,
+        "stops": raw, "root": np.asarray(st["root_id"], np.int64),
+        "root_ids": np.asarray(task["root_ids"], np.int64),
+        "pieces_per_root": res.pieces_per_root,
+        "summaries": {"passage": res.passage, "reach": res.reach,
+                      "e_max": res.energy_max.astype(np.float32),
+                      "h_max": res.height_max.astype(np.float32),
+                      "e_sum": res.sums["e_sum"], "h_sum": res.sums["h_sum"],
+                      "hist_row": res.sums["hist_row"], "e_hist": res.sums["e_hist"],
+                      "h_hist": res.sums["h_hist"]},
+        "breakages": res.summary["breakages"], "capped": res.summary["capped_breakages"],
+        "lines": lines, "seconds": _time.perf_counter() - t0,
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# the client side
+
+def plan_tasks(releases, grid, n_tasks, halo_m):
+    """Lists of global block indices, one per task. With a halo, blocks are grouped by
+    their position (bins of the halo's size, row by row), so a task's window stays small;
+    the result does not depend on the split."""
+    n = len(releases)
+    n_tasks = max(1, min(int(n_tasks), n))
+    if halo_m is None:
+        order = np.arange(n)
+    else:
+        rows, cols, x0, y0, cw, ch = grid
+        size = max(float(halo_m), cw, ch)
+        bx = np.floor((releases.x - x0) / size).astype(np.int64)
+        by = np.floor((y0 - releases.y) / size).astype(np.int64)
+        order = np.lexsort((np.arange(n), bx, by))
+    return [np.sort(part) for part in np.array_split(order, n_tasks) if part.size]
+
+
+def _client(distributed, client, scheduler, n_workers, threads_per_worker):
+    """(client, things to close): the given client, one to ``scheduler``, or a LocalCluster."""
+    if client is not None:
+        return client, []
+    if scheduler:
+        c = distributed.Client(scheduler)
+        return c, [c]
+    _fix_spawn_executable()
+    cluster = distributed.LocalCluster(n_workers=n_workers, threads_per_worker=threads_per_worker,
+                                       processes=True, dashboard_address=":0")
+    c = distributed.Client(cluster)
+    return c, [c, cluster]
+
+
+def connect(scheduler=None, n_workers=None):
+    """(client, things to close when done): a Client of the scheduler at ``scheduler``, or of
+    a LocalCluster of ``n_workers`` single-threaded processes (default: one per core)."""
+    return _client(import_distributed(), None, scheduler, n_workers, 1)
+
+
+def _fix_spawn_executable():
+    """Inside QGIS sys.executable is the QGIS binary, which multiprocessing would start as a
+    worker; point it at the Python interpreter that runs this code."""
+    import multiprocessing
+    import shutil
+
+    exe = os.path.basename(sys.executable or "")
+    if exe.startswith("python"):
+        return
+    version = "python%d.%d" % sys.version_info[:2]
+    candidate = os.path.join(sys.exec_prefix, "bin", version)
+    if not os.path.exists(candidate):
+        candidate = shutil.which(version) or shutil.which("python3")
+    if candidate:
+        multiprocessing.set_executable(candidate)
+
+
+def simulate_distributed(source, releases, params=None, coverage=None, table=None, seed=1,
+                         client=None, scheduler=None, n_workers=None, tasks=None,
+                         blocks_per_task=None, max_runout_m=None, max_halo_m=None,
+                         threads=1, progress=None, trajectories=False, default_class=None,
+                         tile_size=None, tile_writer=None, check_versions=True):
+    """Simulate on a dask.distributed cluster; the same result as ``rockfall.simulate`` for
+    the same seed (every stop record and raster value), for any number of workers or tasks.
+
+    source: a rockfall.Terrain (with ``coverage`` codes on its grid, or None) or a reader
+        (ArrayReader, rockgis_plugin.gdal_window.GdalWindowReader: grid(), read()).
+    client: a distributed.Client; else ``scheduler`` (address such as tcp://host:8786); else
+        a LocalCluster of ``n_workers`` processes (default: the CPU count) is started and
+        closed again.
+    tasks / blocks_per_task: how the released blocks are split (default: TASKS_PER_THREAD
+        tasks per worker thread). max_runout_m: halo (m) around a task's release points that
+        its window covers (None: every task reads the whole DEM). max_halo_m: largest halo the
+        window may grow to when blocks reach its edge (None: up to the whole DEM).
+    threads: numba threads per task (default 1: Dask runs the tasks in parallel).
+    progress: callable(fraction) after every finished task; True cancels the run (pending
+        tasks are cancelled, Cancelled is raised).
+    tile_size, tile_writer: for grids too large for memory, rasters are written tile by
+        tile: tile_writer(row0, col0, rasters) is called with the derived rasters of every
+        tile of tile_size x tile_size cells as soon as no task can touch it any more (needs
+        max_runout_m; the window growth is then capped at max_halo_m, default 2 x
+        max_runout_m); the result then has no raster attributes.
+    summary (beyond the local run's): engine, tasks, workers, window_edge_blocks (released
+    blocks cut by their final window; 0 means the result equals the local run), window_reruns.
+    """
+    distributed = import_distributed()
+    t_start = _time.perf_counter()
+    if params is None:
+        params = Params()
+    params.validate()
+    if table is None:
+        table = CoverageTable.default()
+    if len(releases) == 0:
+        raise ValueError("releases: there are no blocks to release")
+    if max_runout_m is not None and not (max_runout_m > 0):
+        raise ValueError(f"max_runout_m: must be > 0 m, got {max_runout_m}")
+    tiled = tile_writer is not None
+    if tiled:
+        if max_runout_m is None or not tile_size:
+            raise ValueError("tile_writer: needs max_runout_m and tile_size")
+        if max_halo_m is None:
+            max_halo_m = 2.0 * max_runout_m
+    reader = source if hasattr(source, "read") else ArrayReader.from_terrain(source, coverage)
+    grid = reader.grid()
+    shape = (int(grid[0]), int(grid[1]))
+    if default_class is None:
+        default_class = int(table.codes[0])
+    # the run-wide memory guard, once for all blocks (as the local run applies it)
+    params, warning = fragment_cap(params, len(releases))
+
+    target, extra = _reader_target(reader)
+    code = code_archive([extra] if extra else [])
+    remote = _remote()
+    cl, to_close = _client(distributed, client, scheduler, n_workers, 1)
+    try:
+        if check_versions:
+            check_worker_versions(cl, getattr(reader, "REQUIRES", ()))
+        n_threads = max(1, sum(cl.nthreads().values()))
+        if blocks_per_task:
+            n_tasks = math.ceil(len(releases) / int(blocks_per_task))
+        else:
+            n_tasks = tasks or TASKS_PER_THREAD * n_threads
+        plan = plan_tasks(releases, grid, n_tasks, max_runout_m)
+        kwargs = reader.remote_kwargs()
+        if isinstance(reader, ArrayReader):
+            # arrays once to every worker (replicas survive the loss of a worker)
+            kwargs = cl.scatter([kwargs], broadcast=True, hash=False)[0]
+        base = {"reader": target, "reader_kwargs": kwargs, "params": asdict(params),
+                "table": {"codes": table.codes, "names": table.names, "rn": table.rn,
+                          "rt": table.rt, "friction": table.friction},
+                "seed": int(seed), "threads": threads, "trajectories": bool(trajectories),
+                "default_class": default_class, "halo_m": max_runout_m,
+                "max_halo_m": max_halo_m}
+        futures = []
+        windows = []
+        for k, ids in enumerate(plan):
+            task = dict(base, index=k, root_ids=ids, releases={
+                name: getattr(releases, name)[ids]
+                for name in ("x", "y", "height", "volume", "vx", "vy", "vz", "source_id")})
+            windows.append(window_for(releases.x[ids], releases.y[ids],
+                                      max_halo_m if tiled else max_runout_m, grid))
+            futures.append(cl.submit(remote.call, code, ("rockfall", "distributed", "run_task"),
+                                     task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}"))
+        merged = _Merge(shape, len(releases), tile_size if tiled else None, tile_writer,
+                        windows)
+        try:
+            _collect(distributed, futures, merged, progress)
+        except BaseException:
+            cl.cancel(futures)
+            raise
+        n_workers_seen = len(cl.nthreads())
+    finally:
+        for thing in to_close:
+            thing.close()
+    result = merged.result(releases, params, warning, seed, t_start)
+    result.summary.update({"engine": "dask", "tasks": len(plan), "workers": n_workers_seen,
+                           "window_edge_blocks": int(merged.cut.size),
+                           "window_reruns": merged.reruns})
+    result.window_edge_roots = merged.cut
+    return result
+
+
+def _collect(distributed, futures, merged, progress):
+    """Merge the task results as they finish; between them, ask ``progress`` (every
+    POLL_S seconds) whether to cancel."""
+    done = 0
+    ready = distributed.as_completed(futures)
+    while not ready.is_empty():
+        batch = ready.next_batch(block=False)
+        for fut in batch:
+            merged.add(fut.result())
+            fut.release()
+            done += 1
+        if progress is not None and progress(done / len(futures)):
+            raise Cancelled("cancelled by the user")
+        if not batch:
+            _time.sleep(POLL_S)
+
+
+class _Merge:
+    """The client's running merge of task results (rasters whole or by tiles, stops)."""
+
+    def __init__(self, shape, n_released, tile_size, writer, windows):
+        self.shape = shape
+        self.n = n_released
+        self.stops = []
+        self.pieces = np.zeros(n_released, np.int64)
+        self.breakages = 0
+        self.capped = 0
+        self.reruns = 0
+        self.cut = np.empty(0, np.int64)
+        self.lines = []
+        self.writer = writer
+        if tile_size is None:
+            self.whole = RasterMerge(shape)
+            return
+        self.whole = None
+        self.tile = int(tile_size)
+        self.tiles = {}
+        self.pending = {}
+        self.task_tiles = []
+        for r0, c0, wr, wc in windows:
+            keys = [(tr, tc) for tr in range(r0 // self.tile, (r0 + wr - 1) // self.tile + 1)
+                    for tc in range(c0 // self.tile, (c0 + wc - 1) // self.tile + 1)]
+            self.task_tiles.append(keys)
+            for key in keys:
+                self.pending[key] = self.pending.get(key, 0) + 1
+        # tiles no task touches are empty: write them at once
+        for tr in range(math.ceil(shape[0] / self.tile)):
+            for tc in range(math.ceil(shape[1] / self.tile)):
+                if (tr, tc) not in self.pending:
+                    self._write(tr, tc, self._tile_merge(tr, tc))
+
+    def _tile_merge(self, tr, tc):
+        r0, c0 = tr * self.tile, tc * self.tile
+        return RasterMerge((min(self.tile, self.shape[0] - r0),
+                            min(self.tile, self.shape[1] - c0)), r0, c0)
+
+    def _write(self, tr, tc, acc):
+        self.writer(acc.row0, acc.col0, derived_rasters(acc.shape, self.n, acc.summaries()))
+
+    def add(self, part):
+        r0, c0 = part["window"][:2]
+        if self.whole is not None:
+            self.whole.add(r0, c0, part["summaries"])
+        else:
+            for key in self.task_tiles[part["index"]]:
+                if key not in self.tiles:
+                    self.tiles[key] = self._tile_merge(*key)
+                self.tiles[key].add(r0, c0, part["summaries"])
+                self.pending[key] -= 1
+                if self.pending[key] == 0:
+                    self._write(key[0], key[1], self.tiles.pop(key))
+        self.stops.append((part["root"], part["stops"]))
+        self.pieces[part["root_ids"]] = part["pieces_per_root"]
+        self.breakages += int(part["breakages"])
+        self.capped += int(part["capped"])
+        self.reruns += int(part["reruns"])
+        self.cut = np.union1d(self.cut, part["cut_roots"])
+        if part["lines"]:
+            self.lines.extend(part["lines"])
+
+    def result(self, releases, params, warning, seed, t_start):
+        root = np.concatenate([r for r, _s in self.stops])
+        raw = {name: np.concatenate([s[name] for _r, s in self.stops]) for name in STOP_FIELDS}
+        if self.whole is not None:
+            summaries = self.whole.summaries()
+        else:
+            # rasters went to the tile writer: assemble on an empty 1 x 1 stand-in
+            one = RasterMerge((1, 1))
+            summaries = one.summaries()
+        shape = self.shape if self.whole is not None else (1, 1)
+        result = assemble(SimulationResult(), shape, releases, params,
+                          np.arange(len(releases), dtype=np.int64), raw, root, self.pieces,
+                          summaries, self.breakages, self.capped, warning, seed, t_start,
+                          lines=sorted(self.lines, key=lambda t: t[0])
+                          if self.lines else None)
+        if self.whole is None:
+            for name in SimulationResult.RASTERS + ("reach",):
+                setattr(result, name, None)
+            result.sums = None
+        return result

@@ -1,0 +1,167 @@
+"""Distributed runs on dask.distributed LocalClusters: the same result as the local run, for
+1, 2 and 3 workers, on DEM windows read from a GeoTIFF and written by tiles, and when a
+worker process is killed mid-run."""
+import os
+import signal
+
+import numpy as np
+import pytest
+from osgeo import gdal
+
+from kernel_cases import run, slope_run
+
+distributed = pytest.importorskip("distributed")
+
+from rockgis.rockfall.distributed import simulate_distributed  # noqa: E402
+from rockgis.rockgis_plugin.gdal_window import GdalWindowReader  # noqa: E402
+
+RASTERS = ("passage", "reach", "reach_probability", "energy_max", "energy_mean", "energy_p95",
+           "height_max", "height_mean", "height_p95")
+SUMMARY = ("released_blocks", "final_blocks", "released_volume", "deposited_volume",
+           "left_dem_volume", "limit_volume", "breakages", "capped_breakages", "max_fragments")
+
+
+@pytest.fixture(scope="module")
+def case():
+    """Blocks that break (a low threshold) and some that leave the DEM's south edge."""
+    terr, rel, params = slope_run(n=24, fragmentation=True, energy_threshold_kj=40.0,
+                                  survival_probability=0.5, max_fragments=40)
+    return terr, rel, params, run(terr, rel, params, seed=7)
+
+
+def assert_same(local, other):
+    assert set(local.stops) <= set(other.stops)
+    for key in local.stops:
+        np.testing.assert_array_equal(other.stops[key], local.stops[key], err_msg=key)
+    for name in RASTERS:
+        np.testing.assert_array_equal(getattr(other, name), getattr(local, name), err_msg=name)
+    for key in SUMMARY:
+        assert other.summary[key] == local.summary[key], key
+
+
+@pytest.fixture(scope="module")
+def clusters():
+    """One LocalCluster per worker count, closed at the end of the module."""
+    made = {}
+
+    def get(n):
+        if n not in made:
+            cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
+                                               processes=True, dashboard_address=":0")
+            made[n] = (cluster, distributed.Client(cluster))
+        return made[n][1]
+
+    yield get
+    for cluster, client in made.values():
+        client.close()
+        cluster.close()
+
+
+@pytest.mark.parametrize("workers, tasks", [(1, 1), (2, 5), (3, 7)])
+def test_dask_equals_local(case, clusters, workers, tasks):
+    terr, rel, params, local = case
+    res = simulate_distributed(terr, rel, params, seed=7, client=clusters(workers), tasks=tasks)
+    assert res.summary["workers"] == workers and res.summary["tasks"] == tasks
+    assert_same(local, res)
+
+
+def test_a_different_seed_differs(case, clusters):
+    """The comparison can fail: another seed gives other stops."""
+    terr, rel, params, local = case
+    res = simulate_distributed(terr, rel, params, seed=8, client=clusters(2), tasks=3)
+    assert not np.array_equal(res.stops["x"], local.stops["x"])
+
+
+def _geotiff(path, terr):
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), terr.cols, terr.rows, 1,
+                                              gdal.GDT_Float64)
+    ds.SetGeoTransform(terr.geotransform)
+    ds.GetRasterBand(1).WriteArray(terr.dem)
+    ds.FlushCache()
+    ds = None
+
+
+def test_windows_from_a_geotiff_and_tiles_reproduce_the_untiled_run(case, clusters, tmp_path):
+    """Tasks read windows (release extent + a halo too small for some blocks, so windows
+    grow) from a GeoTIFF; rasters come back tile by tile; together they are the local run."""
+    terr, rel, params, local = case
+    path = tmp_path / "dem.tif"
+    _geotiff(path, terr)
+    tiles = {}
+
+    def writer(row0, col0, rasters):
+        assert (row0, col0) not in tiles
+        tiles[(row0, col0)] = rasters
+
+    res = simulate_distributed(GdalWindowReader(path), rel, params, seed=7, client=clusters(2),
+                               tasks=6, max_runout_m=6.0, max_halo_m=480.0, tile_size=32,
+                               tile_writer=writer)
+    for key in local.stops:
+        np.testing.assert_array_equal(res.stops[key], local.stops[key], err_msg=key)
+    assert res.summary["window_edge_blocks"] == 0
+    assert res.summary["window_reruns"] > 0      # some windows were too small and grew
+    assert res.passage is None                   # rasters went to the writer only
+    assert len(tiles) == 4 * 3                   # 120 x 80 cells in tiles of 32
+    for name in RASTERS:
+        whole = np.zeros(local.passage.shape)
+        for (r0, c0), rasters in tiles.items():
+            block = rasters[name]
+            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
+
+
+def test_windows_that_may_not_grow_report_the_cut_blocks(case, clusters):
+    terr, rel, params, local = case
+    res = simulate_distributed(terr, rel, params, seed=7, client=clusters(2), tasks=4,
+                               max_runout_m=4.0, max_halo_m=4.0)
+    assert res.summary["window_edge_blocks"] > 0
+    assert res.summary["window_edge_blocks"] == res.window_edge_roots.size
+    cut = np.isin(local.stops["root_id"], res.window_edge_roots)
+    # the blocks that were not cut are exactly the local run's
+    keep = ~np.isin(res.stops["root_id"], res.window_edge_roots)
+    np.testing.assert_array_equal(res.stops["x"][keep], local.stops["x"][~cut])
+
+
+def test_a_worker_killed_mid_run_changes_nothing():
+    # enough work (40 tasks of 1000 blocks) that the run is still going when a task is done
+    terr, rel, params = slope_run(n=40000, fragmentation=False)
+    local = run(terr, rel, params, seed=7)
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0")
+    client = distributed.Client(cluster)
+    killed = []
+
+    def progress(fraction):
+        if fraction > 0 and not killed:
+            # one finished task: kill a worker process while the others are queued
+            nanny = next(iter(cluster.workers.values()))
+            pid = nanny.process.pid
+            os.kill(pid, signal.SIGKILL)
+            killed.append((pid, fraction))
+        return False
+
+    try:
+        res = simulate_distributed(terr, rel, params, seed=7, client=client, tasks=40,
+                                   progress=progress)
+    finally:
+        client.close()
+        cluster.close()
+    assert killed and killed[0][1] < 1.0
+    assert_same(local, res)
+
+
+def test_cancel_through_progress(case, clusters):
+    from rockgis.rockfall import Cancelled
+    terr, rel, params, _local = case
+    with pytest.raises(Cancelled):
+        simulate_distributed(terr, rel, params, seed=7, client=clusters(1), tasks=4,
+                             progress=lambda fraction: True)
+
+
+def test_missing_dask_is_a_clear_message(monkeypatch):
+    import sys
+
+    from rockgis.rockfall import distributed as dist
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(ImportError, match="python3-distributed"):
+        dist.import_distributed()
