@@ -18,6 +18,7 @@ from qgis.PyQt.QtCore import QVariant
 
 from ..rockgis_plugin.analysis_io import read_points, require_projected
 from ..rockgis_plugin.density import density_polygons
+from ..rockgis_plugin.outputs import check_destinations
 from .base import RockGISAlgorithm
 
 
@@ -95,6 +96,16 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             "One multipolygon per percentage: percent (requested share), points_pct (share "
             "actually enclosed, at least the requested one), area_m2.")
 
+    def checkParameterValues(self, parameters, context):
+        ok, message = super().checkParameterValues(parameters, context)
+        if not ok:
+            return ok, message
+        try:
+            parse_percentages(self.parameterAsString(parameters, self.PERCENTAGES, context))
+        except QgsProcessingException as err:
+            return False, str(err)
+        return True, ""
+
     def processAlgorithm(self, parameters, context, feedback):
         source = self.parameterAsSource(parameters, self.INPUT, context)
         if source is None:
@@ -116,6 +127,17 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             raise QgsProcessingException(
                 "INPUT: the weight field '{}' sums to zero.".format(weight_field))
 
+        check_destinations(self, parameters, context, [self.OUTPUT])
+
+        feedback.pushInfo("{} points, grid cells of {:g} m, bandwidth {:g} m.".format(
+            x.size, cell, bandwidth))
+        # Traced before the output exists, so a cancelled run leaves no half-written layer.
+        polygons = density_polygons(x, y, weights, source.sourceCrs().toWkt(), cell, bandwidth,
+                                    percentages, feedback=feedback)
+        if feedback.isCanceled():
+            feedback.pushInfo("Cancelled: nothing was written.")
+            return {}
+
         fields = QgsFields()
         fields.append(QgsField("percent", QVariant.Double))
         fields.append(QgsField("points_pct", QVariant.Double))
@@ -125,10 +147,6 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         if sink is None:
             raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
 
-        feedback.pushInfo("{} points, grid cells of {:g} m, bandwidth {:g} m.".format(
-            x.size, cell, bandwidth))
-        polygons = density_polygons(x, y, weights, source.sourceCrs().toWkt(), cell, bandwidth,
-                                    percentages, feedback=feedback)
         # Largest share first: in the default rendering the inner polygons are drawn on top.
         for item in sorted(polygons, key=lambda d: -d["percent"]):
             feature = QgsFeature(fields)

@@ -32,6 +32,7 @@ from ..rockgis_plugin.analysis_io import (
     require_projected,
 )
 from ..rockgis_plugin.density import density_polygons
+from ..rockgis_plugin.outputs import check_destinations
 from ..rockgis_plugin.report import (
     HtmlReport,
     plot_crossings,
@@ -301,7 +302,8 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                 "REFERENCE_LINE needs RELEASE: a block's path to the line is taken from the "
                 "release centroid to its stop point.")
 
-        # Read everything first: every input error surfaces before any output is written.
+        # Every destination writable, and every input read, before any output is written.
+        check_destinations(self, parameters, context, list(TABLES), [self.REPORT])
         numeric = [(volume_field, self.VOLUME_FIELD)]
         if runout_field:
             numeric.append((runout_field, self.RUNOUT_FIELD))

@@ -20,6 +20,7 @@ from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall.powerlaw import cumulative_frequency, fit_power_law
 from ..rockgis_plugin.analysis_io import no_crs, read_values
+from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from ..rockgis_plugin.report import HtmlReport, plot_power_law_fits
 from .base import RockGISAlgorithm
 
@@ -124,6 +125,8 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
                 batches.append((label, volumes[labels == label]))
         batches.append((ALL_GROUPS, volumes))
 
+        check_destinations(self, parameters, context, [self.OUTPUT], [self.REPORT])
+
         fields = QgsFields()
         for name, kind in (("group", QVariant.String), ("n", QVariant.Int),
                            ("n_points", QVariant.Int), ("c", QVariant.Double),
@@ -167,6 +170,11 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
         # Close the table (a GeoPackage commits when its writer goes) before the report.
         has_table = sink is not None
         del sink
+        if feedback.isCanceled():
+            # the table holds only the groups fitted so far: remove it (whole or not at all)
+            remove_outputs([dest_id] if has_table else [], context)
+            feedback.pushInfo("Cancelled: nothing was written.")
+            return {}
 
         nan = float("nan")
         results = {

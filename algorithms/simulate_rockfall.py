@@ -14,7 +14,9 @@ Choices documented here (and in the help):
   (RELEASED_BLOCKS, ...) are totals over all runs, matching the stop-point layer.
 * DENSITY_POLYGONS: shares of the stopped blocks (status stopped) of all runs together, on a
   grid of the DEM's cell size smoothed with a Gaussian of DENSITY_BANDWIDTH_CELLS cells.
-* Nothing is written before every run has finished: a cancelled run leaves no output at all.
+* Nothing is written before every run has finished and the density polygons are traced; every
+  output path is checked for writing before the simulation starts. A run cancelled while
+  writing removes what it had written: a cancelled run leaves no output at all.
 """
 
 import math
@@ -51,6 +53,7 @@ from ..rockfall import config
 from ..rockfall.coverage import CoverageTable
 from ..rockfall.params import Params
 from ..rockgis_plugin.compat import check_dependencies
+from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from .base import RockGISAlgorithm
 
 _STYLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -59,8 +62,12 @@ _STYLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__fil
 #: Smoothing of the density polygons, in DEM cells (5 m on a 2 m DEM).
 DENSITY_BANDWIDTH_CELLS = 2.5
 
-#: Share of the progress bar given to the simulation; the rest is writing the outputs.
+#: Shares of the progress bar: the simulation, then the density polygons, then the writing.
 SIMULATION_SHARE = 85.0
+DENSITY_SHARE = 5.0
+
+#: Stop points written between two progress reports (and cancel checks).
+WRITE_BATCH = 256
 
 #: Parameter key -> field of rockfall.Params (errors of Params.validate name the key).
 PARAM_KEYS = {
@@ -94,6 +101,20 @@ def parse_percentages(text):
             "DENSITY_PERCENTAGES must lie strictly between 0 and 100; {:g} does not (got '{}')."
             .format(bad[0], text))
     return sorted(set(values))
+
+
+class _StageFeedback:
+    """The part of a feedback a stage uses (isCanceled, setProgress), with the stage's 0-100 %
+    mapped onto [start, start + share] of the whole progress bar."""
+
+    def __init__(self, feedback, start, share):
+        self.feedback, self.start, self.share = feedback, start, share
+
+    def isCanceled(self):
+        return self.feedback.isCanceled()
+
+    def setProgress(self, percent):
+        self.feedback.setProgress(self.start + self.share * min(max(percent, 0.0), 100.0) / 100.0)
 
 
 class _LoadStyle(QgsProcessingLayerPostProcessorInterface):
@@ -463,6 +484,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 "TRAJECTORIES: trajectory lines are recorded only for runs of up to {} "
                 "released blocks; this run releases {}. Leave TRAJECTORIES unset, or release "
                 "fewer blocks.".format(config.MAX_TRAJECTORY_BLOCKS, n_per_run))
+        # every output path must be writable before the simulation starts
+        check_destinations(self, parameters, context,
+                           [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
+                            self.KINETIC_ENERGY, self.PASSING_HEIGHT, self.REACH_PROBABILITY]
+                           + ([self.TRAJECTORIES] if trajectories_wanted else []))
 
         from ..rockfall.terrain import Terrain
 
@@ -619,31 +645,73 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
     def _write(self, parameters, context, feedback, grid, dem_crs, runs, percentages,
                trajectories_wanted, t_start):
-        from ..rockgis_plugin import simulation_io as sio
+        """Trace the density polygons, then write every output. Cancelled (or failed) while
+        writing: what was written is removed, so the outputs exist whole or not at all."""
         from ..rockgis_plugin.density import density_polygons
+
+        # density polygons of the stopped blocks of all runs (before anything is written)
+        xs = np.concatenate([res.stops["x"][res.stops["status"] == 0] for *_x, res in runs])
+        ys = np.concatenate([res.stops["y"][res.stops["status"] == 0] for *_x, res in runs])
+        cell = max(grid.cell_w, grid.cell_h)
+        polygons = []
+        if xs.size:
+            polygons = density_polygons(xs, ys, None, grid.crs_wkt, cell,
+                                        DENSITY_BANDWIDTH_CELLS * cell, percentages,
+                                        feedback=_StageFeedback(feedback, SIMULATION_SHARE,
+                                                                DENSITY_SHARE))
+        if feedback.isCanceled():
+            feedback.pushInfo("Cancelled: nothing was written.")
+            return {}
+        written = []
+        try:
+            results = self._write_outputs(parameters, context, feedback, grid, dem_crs, runs,
+                                          polygons, xs.size, trajectories_wanted, written)
+        except BaseException:
+            remove_outputs(written, context)
+            raise
+        if results is None:
+            remove_outputs(written, context)
+            feedback.pushInfo("Cancelled while writing: the outputs written so far were "
+                              "removed; nothing was written.")
+            return {}
+        return self._numbers(feedback, runs, results, t_start)
+
+    def _write_outputs(self, parameters, context, feedback, grid, dem_crs, runs, polygons,
+                       n_stopped, trajectories_wanted, written):
+        """Write the outputs, appending each destination to ``written`` as it is created;
+        None when the user cancels (checked every WRITE_BATCH stop points and between
+        outputs)."""
+        from ..rockgis_plugin import simulation_io as sio
         from ..rockgis_plugin.raster_io import write_raster
 
         results = {}
         total_pieces = sum(int(res.stops["x"].size) for _r, _s, _rel, res in runs)
         done = 0
+        write_start = SIMULATION_SHARE + DENSITY_SHARE
 
         def step(count=0):
             nonlocal done
             done += count
-            feedback.setProgress(SIMULATION_SHARE + (100.0 - SIMULATION_SHARE)
+            feedback.setProgress(write_start + (100.0 - write_start)
                                  * min(1.0, done / max(2 * total_pieces + 5, 1)))
+            return feedback.isCanceled()
 
         # stop points
         fields = sio.stop_fields()
         sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
                                 QgsWkbTypes.PointZ, dem_crs)
+        written.append(dest)
         for run, _seed, _rel, res in runs:
-            for feature in sio.stop_features(res.stops, run, fields):
+            for k, feature in enumerate(sio.stop_features(res.stops, run, fields), start=1):
                 sink.addFeature(feature, QgsFeatureSink.FastInsert)
-            step(int(res.stops["x"].size))
+                if k % WRITE_BATCH == 0 and step(WRITE_BATCH):
+                    del sink
+                    return None
+            step(int(res.stops["x"].size) % WRITE_BATCH)
         del sink
         results[self.STOP_POINTS] = dest
-        self._style(context, dest, "stop_points.qml")
+        if step():
+            return None
 
         # rasters
         acc = sio.RasterAccumulator(grid.array.shape)
@@ -663,20 +731,14 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             path = self.parameterAsOutputLayer(parameters, key, context)
             if not path:
                 continue
+            written.append(path)
             write_raster(path, bands, names, grid, nodata=nodata, dtype=dtype)
             results[key] = path
-            self._style(context, path, qml)
-            step(1)
+            if step(1):
+                return None
 
-        # density polygons of the stopped blocks of all runs
-        xs = np.concatenate([res.stops["x"][res.stops["status"] == 0] for *_x, res in runs])
-        ys = np.concatenate([res.stops["y"][res.stops["status"] == 0] for *_x, res in runs])
-        cell = max(grid.cell_w, grid.cell_h)
-        polygons = []
-        if xs.size:
-            polygons = density_polygons(xs, ys, None, grid.crs_wkt, cell,
-                                        DENSITY_BANDWIDTH_CELLS * cell, percentages)
-        else:
+        # density polygons (traced before writing started)
+        if not n_stopped:
             feedback.pushWarning("DENSITY_POLYGONS: no block stopped on the DEM; the layer "
                                  "is empty.")
         poly_fields = QgsFields()
@@ -684,6 +746,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         poly_fields.append(QgsField("area_m2", QVariant.Double))
         sink, dest = self._sink(parameters, self.DENSITY_POLYGONS, context, poly_fields,
                                 QgsWkbTypes.MultiPolygon, dem_crs)
+        written.append(dest)
         # Largest share first, so the inner polygons are drawn on top.
         for item in sorted(polygons, key=lambda d: -d["percent"]):
             feature = QgsFeature(poly_fields)
@@ -695,20 +758,39 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                                         item["achieved_percent"]))
         del sink
         results[self.DENSITY_POLYGONS] = dest
-        self._style(context, dest, "density_polygons.qml")
+        if step(1):
+            return None
 
         # trajectories
         if trajectories_wanted:
             tfields = sio.trajectory_fields()
             sink, dest = self._sink(parameters, self.TRAJECTORIES, context, tfields,
                                     QgsWkbTypes.LineStringZ, dem_crs)
+            written.append(dest)
             for run, _seed, rel, res in runs:
                 for feature in sio.trajectory_features(res.trajectories, rel.source_id, run,
                                                        tfields):
                     sink.addFeature(feature, QgsFeatureSink.FastInsert)
+                if feedback.isCanceled():
+                    del sink
+                    return None
             del sink
             results[self.TRAJECTORIES] = dest
+            if step():
+                return None
 
+        # styles only for outputs that are there to stay
+        for key, qml in ((self.STOP_POINTS, "stop_points.qml"),
+                         (self.PASSAGE_FREQUENCY, "passage_frequency.qml"),
+                         (self.KINETIC_ENERGY, "kinetic_energy.qml"),
+                         (self.PASSING_HEIGHT, "passing_height.qml"),
+                         (self.REACH_PROBABILITY, "reach_probability.qml"),
+                         (self.DENSITY_POLYGONS, "density_polygons.qml")):
+            if key in results:
+                self._style(context, results[key], qml)
+        return results
+
+    def _numbers(self, feedback, runs, results, t_start):
         # numbers and the summary
         totals = {k: 0.0 for k in ("released_blocks", "final_blocks", "released_volume",
                                    "deposited_volume", "left_dem_volume", "breakages")}

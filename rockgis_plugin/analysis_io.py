@@ -11,6 +11,7 @@ from qgis.core import (
     QgsFeatureRequest,
     QgsGeometry,
     QgsProcessingException,
+    QgsUnitTypes,
     QgsWkbTypes,
 )
 
@@ -27,6 +28,12 @@ def require_projected(crs, layer_name):
             "{} is in a geographic CRS ({}), in degrees. Distances and areas are computed in "
             "metres: reproject the layer to a projected CRS (for example a UTM zone) first."
             .format(layer_name, crs.authid() or crs.description()))
+    if crs.mapUnits() in (QgsUnitTypes.DistanceDegrees, QgsUnitTypes.DistanceUnknownUnit):
+        # e.g. a GeoPackage layer without SRS, which QGIS reads as "Undefined geographic SRS"
+        raise QgsProcessingException(
+            "{} has an undefined CRS ({}) whose units are not metres. Distances and areas "
+            "are computed in metres: assign the layer its projected CRS (for example a UTM "
+            "zone).".format(layer_name, crs.description() or "no name"))
 
 
 def field_index(source, field, layer_name, parameter_name):

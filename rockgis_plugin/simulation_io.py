@@ -314,6 +314,13 @@ def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COV
     classes, valid = warp_to_grid(layer, grid, resample="near", name=name)
     dem_cells = ~grid.nodata_mask
     uncovered = dem_cells & ~valid
+    if uncovered.all():
+        # Almost surely a mistake (another site, or a CRS assigned wrongly), not a choice.
+        raise QgsProcessingException(
+            "{} does not overlap the DEM (or holds only nodata over it): no DEM cell gets a "
+            "class from it. Check its extent and CRS ({}), or leave {} empty to use "
+            "DEFAULT_CLASS everywhere.".format(
+                name, layer.crs().authid() or layer.crs().description() or "none", name))
     if uncovered.any():
         share = 100.0 * uncovered.sum() / max(dem_cells.sum(), 1)
         try:

@@ -1,0 +1,108 @@
+"""Output destinations of the algorithms: checked before any work, removed after a cancel.
+
+:func:`check_destinations` is called at the start of processAlgorithm, so that an output path
+that cannot be written (a folder that is a file, a folder without write permission, a
+read-only file system, ``/proc``) is refused with a message naming the output before the
+simulation or analysis runs, and before any other output is created. The check creates and
+removes a hidden probe file in the destination folder: permissions alone do not tell (root may
+write anywhere the file system allows, and some file systems refuse everyone).
+
+:func:`remove_outputs` deletes what a cancelled run had already written, so that a cancelled
+run leaves no output at all (outputs are written whole or not at all).
+"""
+
+import os
+import re
+import tempfile
+
+from qgis.core import QgsProcessingException
+
+#: Destinations that are not plain files (provider URIs, memory layers) are not probed.
+_URI_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9_+-]+:(?![\\/])")
+
+
+def file_path(destination):
+    """The file path of a destination string, or None for memory layers and provider URIs.
+
+    ``/path/out.gpkg|layername=stops`` gives ``/path/out.gpkg``.
+    """
+    if not destination:
+        return None
+    text = str(destination)
+    if _URI_PREFIX.match(text):
+        return None
+    return text.split("|", 1)[0]
+
+
+def check_destination(destination, key, creates_folders=False):
+    """Raise QgsProcessingException naming ``key`` unless a file can be created at
+    ``destination``. ``creates_folders``: the writer creates missing folders itself (raster
+    and report writers do; vector sinks do not)."""
+    path = file_path(destination)
+    if path is None:
+        return
+    path = os.path.abspath(path)
+    hint = "choose another output path for {}".format(key)
+    if os.path.isdir(path):
+        raise QgsProcessingException("{}: '{}' is a folder, not a file name; {}.".format(
+            key, path, hint))
+    folder = os.path.dirname(path)
+    existing = folder
+    while not os.path.exists(existing):
+        parent = os.path.dirname(existing)
+        if parent == existing:
+            break
+        existing = parent
+    if not os.path.isdir(existing):
+        raise QgsProcessingException(
+            "{}: cannot write '{}': '{}' is a file, not a folder; {}.".format(
+                key, path, existing, hint))
+    if existing != folder and not creates_folders:
+        raise QgsProcessingException(
+            "{}: cannot write '{}': the folder '{}' does not exist; create it or {}.".format(
+                key, path, folder, hint))
+    try:
+        handle, probe = tempfile.mkstemp(prefix=".rockgis-write-test-", dir=existing)
+    except OSError as exc:
+        raise QgsProcessingException(
+            "{}: cannot write '{}': the folder '{}' is not writable ({}); {}.".format(
+                key, path, existing, exc.strerror or exc, hint)) from exc
+    os.close(handle)
+    os.remove(probe)
+
+
+def check_destinations(alg, parameters, context, keys, file_keys=()):
+    """check_destination for the sink / raster destination parameters ``keys`` and the file
+    destination parameters ``file_keys`` of ``alg`` that are set."""
+    for key in keys:
+        if parameters.get(key) is None:
+            continue
+        definition = alg.parameterDefinition(key)
+        creates = definition is not None and definition.type() == "rasterDestination"
+        check_destination(alg.parameterAsOutputLayer(parameters, key, context), key, creates)
+    for key in file_keys:
+        if parameters.get(key) is None:
+            continue
+        check_destination(alg.parameterAsFileOutput(parameters, key, context), key, True)
+
+
+def remove_outputs(destinations, context=None):
+    """Delete the outputs of a cancelled run: files (with GeoPackage / SQLite side files)
+    and temporary layers. Entries that are gone already are skipped."""
+    for dest in destinations:
+        if not dest:
+            continue
+        if context is not None:
+            store = context.temporaryLayerStore()
+            if store.mapLayer(dest) is not None:
+                store.removeMapLayer(dest)
+            loads = context.layersToLoadOnCompletion()
+            if dest in loads:
+                del loads[dest]
+                context.setLayersToLoadOnCompletion(loads)
+        path = file_path(dest)
+        if path is None:
+            continue
+        for name in (path, path + "-wal", path + "-shm", path + "-journal", path + ".aux.xml"):
+            if os.path.isfile(name):
+                os.remove(name)
