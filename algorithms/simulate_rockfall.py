@@ -81,7 +81,14 @@ PARAM_KEYS = {
     "POWER_LAW_B": "power_law_b",
     "CONE_ANGLE": "cone_angle_deg",
     "MAX_FRAGMENTS": "max_fragments",
+    "SIZE_EFFECT": "size_effect",
+    "MAX_IMPACTS": "max_impacts",
+    "MAX_TIME": "max_time_s",
+    "MAX_PATH": "max_path_m",
 }
+
+#: Parameters that are integers in rockfall.Params.
+INTEGER_PARAMS = ("max_fragments", "max_impacts")
 
 
 def parse_percentages(text):
@@ -180,6 +187,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     POWER_LAW_B = "POWER_LAW_B"
     CONE_ANGLE = "CONE_ANGLE"
     MAX_FRAGMENTS = "MAX_FRAGMENTS"
+    SIZE_EFFECT = "SIZE_EFFECT"
+    MAX_IMPACTS = "MAX_IMPACTS"
+    MAX_TIME = "MAX_TIME"
+    MAX_PATH = "MAX_PATH"
     SEED = "SEED"
     REPETITIONS = "REPETITIONS"
     DENSITY_PERCENTAGES = "DENSITY_PERCENTAGES"
@@ -308,7 +319,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                      "c of Eqs. 5-6 (> 0): fragment volumes V = (c / R)^(1/b); the smallest "
                      "fragment is c^(1/b) (paper: 0.02).", minimum=1e-9, advanced=True)
         self._number(self.POWER_LAW_B, "Fragment power law b", double, 1.0,
-                     "b of Eqs. 5-6 (> 0); a larger b gives more fragments (paper: 1.0).",
+                     "b of Eqs. 5-6 (> 0) (paper: 1.0). With c fixed, the number of fragments "
+                     "per breakage peaks near b = 0.6 and falls for larger b (docs/model.md).",
                      minimum=1e-6, advanced=True)
         self._number(self.CONE_ANGLE, "Fragment cone angle (degrees, full apex)", double, 10.0,
                      "FULL apex angle theta (degrees, 0-180) of the cone around the rebound "
@@ -320,6 +332,24 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                      "breakages beyond it are skipped and counted (warning). Lowered "
                      "automatically if the run would not fit in memory.", minimum=1,
                      advanced=True)
+        self._number(self.SIZE_EFFECT, "Restitution size effect (fraction)", double,
+                     float(config.SIZE_EFFECT),
+                     "How much rn and rt grow with block size (the paper states the effect, "
+                     "not the law): r(V) = r0 (1 + s tanh(log10(V / 1 m3) / 2)), equal to the "
+                     "table at 1 m3, within r0 (1 +- s), never above 0.98. 0 switches it off.",
+                     minimum=0.0, maximum=0.99, advanced=True)
+        self._number(self.MAX_IMPACTS, "Safety limit: impacts per piece", integer,
+                     int(config.MAX_IMPACTS),
+                     "A piece that has hit the ground this many times ends with status limit "
+                     "(never an endless run).", minimum=1, advanced=True)
+        self._number(self.MAX_TIME, "Safety limit: travel time per piece (s)", double,
+                     float(config.MAX_TIME_S),
+                     "A piece still moving after this much simulated time (s, its ancestors' "
+                     "included) ends with status limit.", minimum=0.001, advanced=True)
+        self._number(self.MAX_PATH, "Safety limit: path length per piece (m)", double,
+                     float(config.MAX_PATH_M),
+                     "A piece that has travelled this far (m along its path, its ancestors' "
+                     "included) ends with status limit.", minimum=0.001, advanced=True)
         self._number(self.SEED, "Random seed", integer, 1,
                      "Integer fixing the random draws: the same inputs and seed give the same "
                      "outputs.", minimum=0)
@@ -391,9 +421,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     # ------------------------------------------------------------------------------------
     def _params(self, parameters, context):
         """rockfall.Params from the parameters, validated (error names the parameter key)."""
-        values = {field: self.parameterAsDouble(parameters, key, context)
+        values = {field: (self.parameterAsInt if field in INTEGER_PARAMS
+                          else self.parameterAsDouble)(parameters, key, context)
                   for key, field in PARAM_KEYS.items()}
-        values["max_fragments"] = self.parameterAsInt(parameters, self.MAX_FRAGMENTS, context)
         values["rolling"] = self.parameterAsBoolean(parameters, self.ROLLING, context)
         values["fragmentation"] = self.parameterAsBoolean(parameters, self.FRAGMENTATION,
                                                           context)
