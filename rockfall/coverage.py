@@ -45,7 +45,7 @@ class CoverageTable:
     def default(cls):
         """The paper's Table 1, with rolling friction beyond the paper."""
         return cls([1, 2, 3], ["forest", "talus deposit", "bare rock"],
-                   [0.20, 0.37, 0.52], [0.40, 0.50, 0.70], [0.65, 0.55, 0.40])
+                   [0.20, 0.37, 0.52], [0.40, 0.50, 0.70], [0.45, 0.40, 0.35])
 
     @classmethod
     def from_csv(cls, path):

@@ -34,8 +34,8 @@ Terrain (down-slope distance s from the northern edge, in m; z in m a.s.l.)
     * roughness: two Gaussian-filtered white-noise fields (seeded), a coarse one (sigma 15 m,
       ``ROUGH_COARSE_M`` standard deviation) everywhere and a fine one (sigma 3 m) whose
       amplitude depends on the land cover (cliff 0.6 m, talus 0.4 m, forest 0.25 m);
-    * the forest road: a 5 m wide flat bench whose centre line runs across the slope at
-      s = 520 m + 0.06 (x - 375000 m) (a 1-2 % grade), blended into the slope over 3.5 m on
+    * the forest road: a 2 m wide flat track whose centre line runs across the slope at
+      s = 335 m + 0.06 (x - 375000 m) (a 1-2 % grade), blended into the slope over 2 m on
       each side: a slight terrace, cut above and filled below;
     * a gentle closed depression: a Gaussian hollow ``DEPRESSION_DEPTH_M`` deep (sigma 22 m)
       at x = 375040 m, s = 720 m, in the flat lower part where rolling blocks end.
@@ -104,8 +104,8 @@ SCAR_SETBACK_M = 6.0
 VALLEY_RISE_M = 10.0
 ROUGH_COARSE_M = 1.0
 ROUGH_FINE_M = {3: 0.6, 2: 0.4, 1: 0.25}
-ROAD_S0_M, ROAD_GRADE = 520.0, 0.06
-ROAD_HALF_WIDTH_M, ROAD_BLEND_M = 2.5, 3.5
+ROAD_S0_M, ROAD_GRADE = 335.0, 0.06
+ROAD_HALF_WIDTH_M, ROAD_BLEND_M = 1.0, 2.0
 DEPRESSION_X, DEPRESSION_S = 375040.0, 720.0
 DEPRESSION_DEPTH_M, DEPRESSION_SIGMA_M = 6.0, 22.0
 
@@ -118,9 +118,9 @@ IBSD_VMIN, IBSD_VMAX, IBSD_ALPHA = 0.5, 60.0, 1.15
 
 #: class, name, rn, rt (paper Table 1), friction (rolling, beyond the paper)
 COVERAGE_TABLE = (
-    (1, "forest", 0.20, 0.40, 0.65),
-    (2, "talus deposit", 0.37, 0.50, 0.55),
-    (3, "bare rock", 0.52, 0.70, 0.40),
+    (1, "forest", 0.20, 0.40, 0.45),
+    (2, "talus deposit", 0.37, 0.50, 0.40),
+    (3, "bare rock", 0.52, 0.70, 0.35),
 )
 
 
