@@ -245,13 +245,14 @@ def _map_item_aspect(width, height):
     return frame_w / frame_h
 
 
-def frame(stop_points, release, road, aspect):
+def frame(stop_points, release, road, aspect, dem_extent=None):
     """The map extent (xmin, ymin, xmax, ymax) of the aspect ratio ``aspect``, the distance
     from the deposit to the road (m) and whether the road is framed.
 
     The release area and the deposit, with some air, take the right part of the map, as the
     legend and the scale bar fill its left side; the road's stretch below the deposit is
-    framed too when it is near enough to matter (ROAD_FRAMING_REACH).
+    framed too when it is near enough to matter (ROAD_FRAMING_REACH). ``dem_extent``
+    (xmin, ymin, xmax, ymax): the frame is moved inside it where the data allows.
     """
     from qgis.core import QgsGeometry, QgsRectangle, QgsVectorLayer
 
@@ -283,8 +284,30 @@ def frame(stop_points, release, road, aspect):
     # The data centred in the part of the map right of the legend column.
     right_part = (1.0 - LEGEND_SHARE) * width
     xmax = rect.center().x() + right_part / 2.0
-    extent = (xmax - width, centre_y - height / 2.0, xmax, centre_y + height / 2.0)
+    ymax = centre_y + height / 2.0
+    if dem_extent is not None:
+        # Slide the frame towards the inside of the DEM (no blank margins beyond its edges),
+        # as far as the data stays in view right of the legend column.
+        xmax += _slide(xmax - width, xmax, dem_extent[0], dem_extent[2],
+                       rect.xMaximum() - xmax, rect.xMinimum() - (xmax - right_part))
+        ymax += _slide(ymax - height, ymax, dem_extent[1], dem_extent[3],
+                       rect.yMaximum() - ymax, rect.yMinimum() - (ymax - height))
+    extent = (xmax - width, ymax - height, xmax, ymax)
     return extent, road_distance, road_framed
+
+
+def _slide(low, high, dem_low, dem_high, least, most):
+    """Shift of the frame [low, high] along one axis that brings it inside [dem_low, dem_high]
+    where it can, within [least, most] (the shifts that keep the data in view)."""
+    if high - low >= dem_high - dem_low:
+        wanted = (dem_low + dem_high) / 2.0 - (low + high) / 2.0
+    elif low < dem_low:
+        wanted = dem_low - low
+    elif high > dem_high:
+        wanted = dem_high - high
+    else:
+        wanted = 0.0
+    return min(max(wanted, least), most) if least <= most else 0.0
 
 
 def render(out, png_path, work):
@@ -298,7 +321,7 @@ def render(out, png_path, work):
     os.environ.setdefault("XDG_RUNTIME_DIR", runtime)  # Qt insists on a private one
     # A throw-away profile, whatever the caller's environment names (the user's stays alone).
     os.environ["QGIS_CUSTOM_CONFIG_PATH"] = profile_dir
-    from qgis.core import QgsApplication
+    from qgis.core import QgsApplication, QgsRasterLayer
 
     from rockgis.rockgis_plugin.map_render import render_map
 
@@ -307,8 +330,11 @@ def render(out, png_path, work):
     app.initQgis()
     road = "{}|layername=forest_road".format(SITE / "forest_road.gpkg")
     release = "{}|layername=release_points".format(SITE / "release_points.gpkg")
+    dem = QgsRasterLayer(str(SITE / "dem.tif"), "dem", "gdal")
+    dem_extent = dem.extent().toRectF().getCoords() if dem.isValid() else None
     extent, road_distance, road_framed = frame(out["stop_points"], release, road,
-                                               _map_item_aspect(MAP_WIDTH, MAP_HEIGHT))
+                                               _map_item_aspect(MAP_WIDTH, MAP_HEIGHT),
+                                               dem_extent)
     layers = {
         "dem": SITE / "dem.tif",
         "passage_frequency": out["passage_frequency"],
