@@ -11,7 +11,6 @@ measured in a child process. Limits: impacts, simulated time and path length sto
 status `limit`, so a block that would bounce for ever still ends.
 """
 
-import functools
 import importlib.util
 import os
 import pathlib
@@ -267,13 +266,10 @@ def test_safety_limit_stops_an_endless_bounce(limits, vx):
         assert stops["runout_m"][0] <= limits["max_path_m"] + 2.0
 
 
-def test_safety_limit_reported_by_the_algorithm(run_alg, tmp_path, feedback, monkeypatch):
+def test_safety_limit_reported_by_the_algorithm(run_alg, tmp_path, feedback):
     """A limit hit in a real run: status `limit` in the stop points and a volume in the run's
-    summary."""
-    from rockgis.algorithms import simulate_rockfall as sr
-
-    monkeypatch.setattr(sr, "Params", functools.partial(Params, max_impacts=2))
-    res = run_alg("simulaterockfall", sim_params(tmp_path, n_blocks=5))
+    summary (MAX_IMPACTS, an Advanced parameter)."""
+    res = run_alg("simulaterockfall", dict(sim_params(tmp_path, n_blocks=5), MAX_IMPACTS=2))
     _names, stops = data.read_features(res["STOP_POINTS"])
     assert "limit" in {a["status"] for _f, _w, a in stops}
     assert any("stopped by a safety limit" in m for m in feedback.infos), feedback.infos

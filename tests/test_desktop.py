@@ -32,7 +32,7 @@ SITE = REPO_ROOT / "resources" / "example" / "vilanova_like"
 PROFILE = "test"
 CANARY = "desktop_canary"
 #: The whole QGIS session (start, numba compilation, run, screenshots, exit) must end in this.
-SESSION_TIMEOUT_S = 170
+SESSION_TIMEOUT_S = 420  # a hang guard: the first run compiles the kernel for the installed copy
 #: Dialog parameters beyond the site's layers: enough blocks for several progress steps.
 RUN_PARAMS = {"N_BLOCKS": 30, "SEED": 7}
 
