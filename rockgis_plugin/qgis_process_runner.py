@@ -19,10 +19,12 @@ qgis_process 3.22 prints warnings (Qt, Python deprecations) on stderr and occasi
 stdout; :func:`parse_json` finds the JSON document in stdout whatever surrounds it.
 """
 
+import hashlib
 import json
 import os
 import shutil
 import subprocess
+import tempfile
 from collections import namedtuple
 
 QGIS_PROCESS = shutil.which("qgis_process.bin") or "/usr/bin/qgis_process.bin"
@@ -43,6 +45,26 @@ class QgisProcessError(RuntimeError):
         super().__init__(
             "qgis_process.bin {} exited with {}\n--- stdout ---\n{}\n--- stderr ---\n{}".format(
                 " ".join(self.args_), self.returncode, self.stdout, self.stderr))
+
+
+def stable_plugins_dir(repo_root, fallback):
+    """A plugin folder that is the same for every run from this clone of the repository.
+
+    numba keys its cache on the full path of the kernel's source files (the plugin link
+    included): with the same folder every time, the kernel compiled by the first run is found
+    again by the next qgis_process runs, tests and demo alike. A folder of the system's
+    temporary directory named after the clone; ``fallback`` if that is not a plain folder of
+    ours."""
+    digest = hashlib.sha1(os.fspath(repo_root).encode("utf-8")).hexdigest()[:16]
+    folder = os.path.join(tempfile.gettempdir(), "rockgis-plugins-" + digest)
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+        info = os.lstat(folder)
+    except OSError:
+        return os.fspath(fallback)
+    if os.path.islink(folder) or not os.path.isdir(folder) or info.st_uid != os.getuid():
+        return os.fspath(fallback)
+    return folder
 
 
 def parse_json(text):

@@ -221,7 +221,11 @@ def run_alg(registry, processing_context, feedback):
 @pytest.fixture(scope="session")
 def qgis_process(tmp_path_factory):
     """qgis_process.bin with the repository as plugin ``rockgis``, enabled, own profile."""
+    from rockgis.rockgis_plugin.qgis_process_runner import stable_plugins_dir
+
+    work = tmp_path_factory.mktemp("qgis_process")
+    # the same plugin folder for every session of this clone: the kernel compiles once
     harness = qgis_process_harness.QgisProcess(
-        tmp_path_factory.mktemp("qgis_process"), plugin_source=REPO_ROOT)
+        work, plugin_source=REPO_ROOT, plugins_dir=stable_plugins_dir(REPO_ROOT, work / "plugins"))
     harness.enable()
     return harness

@@ -35,7 +35,6 @@ the qgis_process environment (profile, home) is made anew for every run.
 
 import argparse
 import csv
-import hashlib
 import importlib.util
 import math
 import os
@@ -104,21 +103,10 @@ def register_package():
 
 
 def plugin_path(work):
-    """The folder qgis_process finds the plugin link in: the same for every run of this
-    clone, so the numba kernel compiled by the first run is found again (numba keys its cache
-    on the full path of the kernel's source files, link included). A folder of the system's
-    temporary directory named after the clone; a fresh one in ``work`` if that folder is not
-    a plain folder of ours."""
-    digest = hashlib.sha1(str(REPO_ROOT).encode("utf-8")).hexdigest()[:16]
-    folder = os.path.join(tempfile.gettempdir(), "rockgis-demo-plugins-" + digest)
-    try:
-        os.makedirs(folder, mode=0o700, exist_ok=True)
-        info = os.lstat(folder)
-    except OSError:
-        return os.path.join(work, "plugins")
-    if os.path.islink(folder) or not os.path.isdir(folder) or info.st_uid != os.getuid():
-        return os.path.join(work, "plugins")
-    return folder
+    """The plugin folder of the demo's qgis_process runs: the same for every run of this
+    clone (see stable_plugins_dir), so the kernel compiled once is reused."""
+    from rockgis.rockgis_plugin.qgis_process_runner import stable_plugins_dir
+    return stable_plugins_dir(REPO_ROOT, os.path.join(work, "plugins"))
 
 
 def parse_args(argv):

@@ -25,11 +25,17 @@ def cache_dir():
 
 
 def cache_is_cold():
-    """True when the main kernel has no compiled code cached yet (the next run compiles)."""
-    for _root, _dirs, files in os.walk(cache_dir()):
-        if any(f.startswith("propagate.run_roots") and f.endswith(".nbi") for f in files):
-            return False
-    return True
+    """True when the main kernel has no compiled code cached for these very source files
+    (the next run compiles). numba keeps one cache folder per source path; its index is
+    looked up there."""
+    from . import propagate
+    cache = getattr(propagate.run_roots, "_cache", None)
+    folder = getattr(cache, "_cache_path", None) or cache_dir()
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return True
+    return not any(f.startswith("propagate.run_roots") and f.endswith(".nbi") for f in names)
 
 
 def _import_kernels():
