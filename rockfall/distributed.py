@@ -350,9 +350,12 @@ def _fix_spawn_executable():
     import multiprocessing
     import shutil
 
-    exe = os.path.basename(sys.executable or "")
-    if exe.startswith("python"):
+    exe = sys.executable or ""
+    inside = os.path.realpath(exe).startswith(os.path.realpath(sys.exec_prefix) + os.sep)
+    if os.path.basename(exe).startswith("python") and inside:
         return
+    # QGIS's embedded Python may also report a "python3" found on PATH (a pyenv shim, say),
+    # which is another interpreter without the QGIS bindings: use this one's own binary
     version = "python%d.%d" % sys.version_info[:2]
     candidate = os.path.join(sys.exec_prefix, "bin", version)
     if not os.path.exists(candidate):

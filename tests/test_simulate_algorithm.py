@@ -306,3 +306,18 @@ def test_sources_and_coverage_in_other_crs(run_alg, site, tmp_path, feedback):
     assert np.all(runout_there > 0)
     # the reprojected coverage differs from the original only along class edges
     assert abs(runout_there.mean() - runout_here.mean()) < 0.5 * runout_here.mean()
+
+
+@pytest.mark.slow
+def test_dask_engine_through_qgis_process_equals_the_local_run(
+        qgis_process, run_alg, site, tmp_path):
+    """ENGINE=1 (a LocalCluster started inside qgis_process, whose workers must get the
+    Python with the bindings, not the first python3 on PATH) gives the local outputs."""
+    params = base_params(site, tmp_path, "dask", **FRAGMENTING)
+    params["SOURCES"] = data.write_points(tmp_path, "plain_dask.gpkg")
+    out = qgis_process.run("simulaterockfall", ENGINE=1, **params)["results"]
+    local = base_params(site, tmp_path, "local", **FRAGMENTING)
+    local["SOURCES"] = params["SOURCES"]
+    same = run_alg("simulaterockfall", local)
+    assert int(out["BREAKAGES"]) > 0
+    assert_same_outputs(out, same)
