@@ -65,6 +65,9 @@ ENERGY_HIST_MIN_KJ = 2.0 ** -10
 HEIGHT_HIST_MIN_M = 2.0 ** -7
 ENERGY_HIST_OCTAVES = 35
 HEIGHT_HIST_OCTAVES = 20
+#: The raster merge runs on every thread; thread t owns every t-th band of this many grid
+#: rows (bands interleave, so that the work is shared evenly along a slope).
+MERGE_BAND_ROWS = 16
 #: The high percentile reported with max and mean.
 HIGH_PERCENTILE = 95.0
 

@@ -160,14 +160,14 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
     import numba
 
     from .kernel.propagate import run_roots
-    from .kernel.rasters import merge_records
+    from .kernel.rasters import merge_parallel
 
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
         return _run(terrain, releases, params, table, cls, ground, int(seed), progress,
-                    chunk_size, trajectories, warning, root_ids, run_roots, merge_records)
+                    chunk_size, trajectories, warning, root_ids, run_roots, merge_parallel)
     finally:
         numba.set_num_threads(old_threads)
 
@@ -212,7 +212,7 @@ _STOP_FIELDS = STOP_FIELDS
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
-         trajectories, warning, root_ids, run_roots, merge_records):
+         trajectories, warning, root_ids, run_roots, merge_parallel):
     t_start = _time.perf_counter()
     n = len(releases)
     rows, cols = terrain.shape
@@ -239,14 +239,16 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     hist_row = np.full(n_cells, -1, np.int64)
     n_e_bins = 2 + 3 * config.ENERGY_HIST_OCTAVES
     n_h_bins = 2 + 3 * config.HEIGHT_HIST_OCTAVES
+    # the merge runs on every thread, each owning every n-th band of MERGE_BAND_ROWS rows
+    owners = max(1, int(numba_threads()))
     hist_cap = min(n_cells, 4096)
-    e_hist = np.zeros((hist_cap, n_e_bins), np.int32)
-    h_hist = np.zeros((hist_cap, n_h_bins), np.int32)
+    e_hist = np.zeros((owners, hist_cap, n_e_bins), np.int32)
+    h_hist = np.zeros((owners, hist_cap, n_h_bins), np.int32)
     piece_stamp = np.zeros(n_cells, np.int64)
     root_stamp = np.zeros(n_cells, np.int64)
     tmp_e = np.zeros(n_cells, np.float32)
     tmp_h = np.zeros(n_cells, np.float32)
-    state = np.zeros(3, np.int64)
+    state = np.zeros((owners, 3), np.int64)
 
     stop_parts = {name: [] for name in _STOP_FIELDS}
     stop_root = []
@@ -295,23 +297,24 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             pieces_per_root[ids] = b.counts[ids, 3]
             breakages += int(b.counts[ids, 4].sum())
             capped += int(b.counts[ids, 5].sum())
-            uniq = np.empty(max(1, int(b.counts[ids, 1].max())), np.int64)
-            pos = 0
-            while pos < ids.size:
-                rest = ids[pos:]
-                pos += merge_records(rest, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
-                                     b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
-                                     hist_row, e_hist, h_hist, piece_stamp, root_stamp,
-                                     tmp_e, tmp_h, uniq, state,
-                                     config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
-                                     config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M)
-                if pos < ids.size:
-                    # the histogram table is full: grow it and go on from that block
-                    need = int(b.counts[ids[pos], 1])
-                    new_cap = min(n_cells, max(int(state[2]) + need,
-                                               int(e_hist.shape[0] * 1.5)))
-                    e_hist = _grow_rows(e_hist, new_cap)
-                    h_hist = _grow_rows(h_hist, new_cap)
+            uniq = np.empty((owners, max(1, int(b.counts[ids, 1].max()))), np.int64)
+            first = np.zeros(owners, np.int64)
+            while True:
+                merge_parallel(ids, first, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
+                               b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
+                               hist_row, e_hist, h_hist, piece_stamp, root_stamp,
+                               tmp_e, tmp_h, uniq, state,
+                               config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
+                               config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M,
+                               config.MERGE_BAND_ROWS, cols)
+                if np.all(first >= ids.size):
+                    break
+                # an owner's histogram table is full: grow them all, go on where each stopped
+                need = int(b.counts[ids[first.min()], 1])
+                new_cap = min(n_cells, max(int(state[:, 2].max()) + need,
+                                           int(e_hist.shape[1] * 1.5)))
+                e_hist = _grow_rows(e_hist, new_cap)
+                h_hist = _grow_rows(h_hist, new_cap)
             # final pieces of these blocks (put in block, piece order at the end)
             idx = _slices(b.p_off[ids], b.counts[ids, 0])
             for name, arr in zip(_STOP_FIELDS, b.o):
@@ -338,9 +341,15 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     raw = {name: (np.concatenate(parts) if parts else np.empty(0))
            for name, parts in stop_parts.items()}
     root = np.concatenate(stop_root) if stop_root else np.empty(0, np.int64)
+    # one histogram table in cell order, whatever the number of owners
+    passed = np.flatnonzero(hist_row >= 0)
+    owner_of = (passed // cols // config.MERGE_BAND_ROWS) % owners
+    canonical = np.full(n_cells, -1, np.int64)
+    canonical[passed] = np.arange(passed.size)
     summaries = {"passage": passage, "reach": reach, "e_max": e_max, "h_max": h_max,
-                 "e_sum": e_sum, "h_sum": h_sum, "hist_row": hist_row,
-                 "e_hist": e_hist[:state[2]], "h_hist": h_hist[:state[2]]}
+                 "e_sum": e_sum, "h_sum": h_sum, "hist_row": canonical,
+                 "e_hist": e_hist[owner_of, hist_row[passed]],
+                 "h_hist": h_hist[owner_of, hist_row[passed]]}
     return assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
                     pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
                     lines=_split_vertices(vert_parts) if trajectories else None)
@@ -388,9 +397,15 @@ def _slices(starts, lengths):
 
 
 def _grow_rows(hist, rows):
-    new = np.zeros((rows, hist.shape[1]), hist.dtype)
-    new[:hist.shape[0]] = hist
+    """The owners' histogram tables (owners, rows, bins) with room for `rows` rows each."""
+    new = np.zeros((hist.shape[0], rows, hist.shape[2]), hist.dtype)
+    new[:, :hist.shape[1]] = hist
     return new
+
+
+def numba_threads():
+    import numba
+    return numba.get_num_threads()
 
 
 def _call(run_roots, todo, kernel_args, b):

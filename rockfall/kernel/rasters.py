@@ -8,7 +8,7 @@ with the DEM.
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 # state vector slots
 ST_PIECE_STAMP = 0   # last piece stamp issued
@@ -49,12 +49,15 @@ def hist_bin(value, vmin_exp, n_bins, f_buf, i_view):
 def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
                   passage, reach, e_max, e_sum, h_max, h_sum, hist_row, e_hist, h_hist,
                   piece_stamp, root_stamp, tmp_e, tmp_h, uniq, state,
-                  e_quantum, h_quantum, e_min, h_min):
-    """Add the records of the blocks in `todo` (in that order) to the rasters.
+                  e_quantum, h_quantum, e_min, h_min, owner=0, n_owners=1, band=1, cols=1):
+    """Add the records of the blocks in `todo` (in that order) to the rasters, for the cells
+    this owner has: bands of `band` grid rows dealt out in turn to `n_owners` owners, so that
+    owners never write the same cell (see merge_parallel).
 
     Each piece counts once per cell (its largest energy and height in the cell); each
-    released block counts once per cell in `reach`. Returns False when the histogram table
-    is full (the caller grows it and calls again with the blocks not yet merged)."""
+    released block counts once per cell in `reach`. Returns how many blocks of `todo` were
+    merged: fewer when this owner's histogram table is full (the caller grows it and calls
+    again with the blocks not yet merged)."""
     n_e_bins = e_hist.shape[1]
     n_h_bins = h_hist.shape[1]
     inv_eq = 1.0 / e_quantum
@@ -84,6 +87,9 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
             n_uniq = 0
             while k < n and rec_piece[start + k] == piece:
                 cell = rec_cell[start + k]
+                if n_owners > 1 and ((cell // cols) // band) % n_owners != owner:
+                    k += 1
+                    continue
                 e = rec_e[start + k]
                 hh = rec_h[start + k]
                 if piece_stamp[cell] != pstamp:
@@ -156,3 +162,25 @@ def percentile_from_hist(hist_row, hist, vmax, vmin, pct, out):
         if value > vmax[cell]:
             value = vmax[cell]
         out[cell] = value
+
+
+@njit(parallel=True, nogil=True, cache=True)
+def merge_parallel(todo, first, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
+                   passage, reach, e_max, e_sum, h_max, h_sum, hist_row, e_hist, h_hist,
+                   piece_stamp, root_stamp, tmp_e, tmp_h, uniq, state,
+                   e_quantum, h_quantum, e_min, h_min, band, cols):
+    """merge_records in parallel: owner t (one per thread) takes the cells of every t-th
+    band of grid rows, with its own histogram table e_hist[t], h_hist[t], scratch uniq[t]
+    and state[t]. first[t]: blocks of `todo` owner t has merged so far (updated); the
+    caller grows the tables of all owners and calls again until every owner is done.
+    Which owner adds a value changes nothing in the result (integer counts, fixed-point
+    sums, maxima, histograms)."""
+    n_owners = state.shape[0]
+    for t in prange(n_owners):
+        if first[t] < todo.size:
+            first[t] += merge_records(todo[first[t]:], c_off, counts, rec_cell, rec_piece,
+                                      rec_e, rec_h, passage, reach, e_max, e_sum, h_max,
+                                      h_sum, hist_row, e_hist[t], h_hist[t], piece_stamp,
+                                      root_stamp, tmp_e, tmp_h, uniq[t], state[t],
+                                      e_quantum, h_quantum, e_min, h_min, t, n_owners,
+                                      band, cols)
