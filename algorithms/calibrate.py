@@ -180,7 +180,6 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         check_dependencies()
         from ..rockfall import calibration as cal
         from ..rockfall import Cancelled, Releases
-        from ..rockfall.terrain import Terrain
         from ..rockgis_plugin import analysis_io
         from ..rockgis_plugin import calibration_io as cio
         from ..rockgis_plugin import simulation_io as sio
@@ -248,17 +247,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         except ValueError as err:
             raise QgsProcessingException("SOURCES: {}".format(err)) from err
 
-        cold = sio.kernel_cache_is_cold()
-        sio.import_kernels()
-        if cold:
-            feedback.pushInfo("Compiling the simulation kernel, once (first run only; "
-                              "15-30 s).")
-        try:
-            terrain = Terrain.from_geotransform(grid.array, grid.geotransform,
-                                                grid.nodata_mask)
-        except ValueError as err:
-            raise QgsProcessingException("DEM: {}".format(err)) from err
-        sio.check_inside(terrain, points["x"], points["y"], points["fid"])
+        terrain = sio.prepare_terrain(grid, points, feedback)
         if used_fields:
             feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))
         feedback.pushInfo("{} parameter set(s) x {} run(s) = {} simulations; inventory of {} "

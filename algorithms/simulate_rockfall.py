@@ -520,19 +520,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                             self.KINETIC_ENERGY, self.PASSING_HEIGHT, self.REACH_PROBABILITY]
                            + ([self.TRAJECTORIES] if trajectories_wanted else []))
 
-        from ..rockfall.terrain import Terrain
-
-        cold = sio.kernel_cache_is_cold()
-        sio.import_kernels()
-        if cold:
-            feedback.pushInfo("Compiling the simulation kernel, once (first run only; "
-                              "15-30 s).")
-        try:
-            terrain = Terrain.from_geotransform(grid.array, grid.geotransform,
-                                                grid.nodata_mask)
-        except ValueError as err:
-            raise QgsProcessingException("DEM: {}".format(err)) from err
-        sio.check_inside(terrain, points["x"], points["y"], points["fid"])
+        terrain = sio.prepare_terrain(grid, points, feedback)
 
         if used_fields:
             feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))

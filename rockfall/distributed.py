@@ -44,7 +44,7 @@ import numpy as np
 from .accumulate import STOP_FIELDS, RasterMerge, assemble, derived_rasters
 from .coverage import CoverageTable
 from .params import Params
-from .simulate import Cancelled, SimulationResult, fragment_cap
+from .simulate import Cancelled, SimulationResult, check_inputs, fragment_cap
 
 #: Released blocks per task when neither ``tasks`` nor ``blocks_per_task`` is given: a few
 #: tasks per worker thread, so a lost worker costs little and the load stays balanced.
@@ -394,13 +394,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     """
     distributed = import_distributed()
     t_start = _time.perf_counter()
-    if params is None:
-        params = Params()
-    params.validate()
-    if table is None:
-        table = CoverageTable.default()
-    if len(releases) == 0:
-        raise ValueError("releases: there are no blocks to release")
+    params, table = check_inputs(releases, params, table)
     if max_runout_m is not None and not (max_runout_m > 0):
         raise ValueError(f"max_runout_m: must be > 0 m, got {max_runout_m}")
     tiled = tile_writer is not None

@@ -90,7 +90,8 @@ def _param_vector(params, terrain):
     return prm
 
 
-def _validate(terrain, releases, params, coverage, table, default_class):
+def check_inputs(releases, params, table):
+    """(params, table) with their defaults, validated; ValueError naming the culprit."""
     if params is None:
         params = Params()
     params.validate()
@@ -98,6 +99,11 @@ def _validate(terrain, releases, params, coverage, table, default_class):
         table = CoverageTable.default()
     if len(releases) == 0:
         raise ValueError("releases: there are no blocks to release")
+    return params, table
+
+
+def _validate(terrain, releases, params, coverage, table, default_class):
+    params, table = check_inputs(releases, params, table)
     if coverage is None:
         if default_class is None:
             default_class = int(table.codes[0])

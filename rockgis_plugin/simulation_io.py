@@ -242,6 +242,23 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
     return arrays, sorted(present.values())
 
 
+def prepare_terrain(grid, points, feedback):
+    """The rockfall.Terrain of a DEM RasterGrid, with the kernels loaded (saying when the
+    first run compiles them) and the release points checked to lie on it."""
+    from ..rockfall.terrain import Terrain
+
+    cold = kernel_cache_is_cold()
+    import_kernels()
+    if cold:
+        feedback.pushInfo("Compiling the simulation kernel, once (first run only; 15-30 s).")
+    try:
+        terrain = Terrain.from_geotransform(grid.array, grid.geotransform, grid.nodata_mask)
+    except ValueError as err:
+        raise QgsProcessingException("DEM: {}".format(err)) from err
+    check_inside(terrain, points["x"], points["y"], points["fid"])
+    return terrain
+
+
 def check_inside(terrain, x, y, fid, layer_name="SOURCES"):
     """Raise naming the features whose release point is outside the DEM or on nodata."""
     ground = np.atleast_1d(np.asarray(terrain.height(x, y), dtype=np.float64))
