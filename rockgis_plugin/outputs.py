@@ -15,7 +15,7 @@ import os
 import re
 import tempfile
 
-from qgis.core import QgsProcessingException
+from qgis.core import QgsProcessing, QgsProcessingException, QgsProcessingOutputLayerDefinition
 
 #: Destinations that are not plain files (provider URIs, memory layers) are not probed.
 _URI_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9_+-]+:(?![\\/])")
@@ -71,19 +71,37 @@ def check_destination(destination, key, creates_folders=False):
     os.remove(probe)
 
 
+def _given_destination(parameters, key, context):
+    """The destination as the user gave it, without resolving it.
+
+    parameterAsOutputLayer must not be called for the check: for a temporary output it
+    makes up a new file name each time and registers it for loading, so the dialog would
+    wait for layers that are never written."""
+    value = parameters.get(key)
+    if isinstance(value, QgsProcessingOutputLayerDefinition):
+        value = value.sink.valueAsString(context.expressionContext(), "")[0]
+    if value is None:
+        return None
+    text = str(value)
+    if not text or text == QgsProcessing.TEMPORARY_OUTPUT or text.startswith("memory:"):
+        return None  # a temporary output: Processing's own temporary folder
+    return text
+
+
 def check_destinations(alg, parameters, context, keys, file_keys=()):
     """check_destination for the sink / raster destination parameters ``keys`` and the file
-    destination parameters ``file_keys`` of ``alg`` that are set."""
+    destination parameters ``file_keys`` of ``alg`` that are set to a file."""
     for key in keys:
-        if parameters.get(key) is None:
+        destination = _given_destination(parameters, key, context)
+        if destination is None:
             continue
         definition = alg.parameterDefinition(key)
         creates = definition is not None and definition.type() == "rasterDestination"
-        check_destination(alg.parameterAsOutputLayer(parameters, key, context), key, creates)
+        check_destination(destination, key, creates)
     for key in file_keys:
-        if parameters.get(key) is None:
-            continue
-        check_destination(alg.parameterAsFileOutput(parameters, key, context), key, True)
+        destination = _given_destination(parameters, key, context)
+        if destination is not None:
+            check_destination(destination, key, True)
 
 
 def remove_outputs(destinations, context=None):

@@ -321,3 +321,24 @@ def test_dask_engine_through_qgis_process_equals_the_local_run(
     same = run_alg("simulaterockfall", local)
     assert int(out["BREAKAGES"]) > 0
     assert_same_outputs(out, same)
+
+
+def test_temporary_outputs_are_the_layers_loaded(run_alg, site, tmp_path):
+    """Temporary outputs (what the dialog uses by default): the layers registered for
+    loading are exactly the ones written, so the dialog loads them all (checking the output
+    paths before the run must not make up other temporary names)."""
+    from qgis.core import QgsProcessingContext, QgsProcessingOutputLayerDefinition, QgsProject
+
+    params = base_params(site, tmp_path)
+    for key in ("STOP_POINTS", "PASSAGE_FREQUENCY", "DENSITY_POLYGONS", "KINETIC_ENERGY",
+                "PASSING_HEIGHT", "REACH_PROBABILITY"):
+        # as the dialog passes them: temporary, to be loaded into the project
+        params[key] = QgsProcessingOutputLayerDefinition("TEMPORARY_OUTPUT",
+                                                         QgsProject.instance())
+    context = QgsProcessingContext()
+    context.setProject(QgsProject.instance())
+    res = run_alg("simulaterockfall", params, context=context)
+    loads = set(context.layersToLoadOnCompletion().keys())
+    written = {res[k] for k in ("STOP_POINTS", "PASSAGE_FREQUENCY", "DENSITY_POLYGONS",
+                                "KINETIC_ENERGY", "PASSING_HEIGHT", "REACH_PROBABILITY")}
+    assert loads == written
