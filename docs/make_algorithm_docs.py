@@ -78,8 +78,8 @@ def render(algorithms):
                 "yes" if p.flags() & advanced else "", _cell(_text(p.help()))))
         out += ["", "### Outputs", "", "| Key | Description | Type | Help |", "|---|---|---|---|"]
         for p in outputs:
-            out.append("| `{}` | {} | {} | {} |".format(p.name(), _cell(p.description()),
-                                                       p.type(), _cell(_text(p.help()))))
+            out.append("| `{}` | {} | {} | {} |".format(
+                p.name(), _cell(p.description()), p.type(), _cell(_text(p.help()))))
         declared = {p.name() for p in outputs}
         for o in alg.outputDefinitions():
             if o.name() not in declared:
