@@ -76,6 +76,7 @@ def _load_helper(name):
 qgis_process_harness = _load_helper("qgis_process_harness")
 kernel_cases = _load_helper("kernel_cases")
 oracle = _load_helper("oracle")
+simulate_data = _load_helper("simulate_data")
 
 
 def pytest_report_header(config):
@@ -229,3 +230,14 @@ def qgis_process(tmp_path_factory):
         work, plugin_source=REPO_ROOT, plugins_dir=stable_plugins_dir(REPO_ROOT, work / "plugins"))
     harness.enable()
     return harness
+
+
+@pytest.fixture
+def good(tmp_path):
+    """Valid simulaterockfall parameters (3 x 2 blocks, no fragmentation), every output in
+    tmp_path: the starting point of the bad-input tests, which spoil one thing at a time."""
+    params = {"DEM": simulate_data.write_dem(tmp_path),
+              "SOURCES": simulate_data.write_points(tmp_path),
+              "N_BLOCKS": 2, "FRAGMENTATION": False}
+    params.update(simulate_data.outputs(tmp_path))
+    return params

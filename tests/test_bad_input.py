@@ -64,7 +64,6 @@ Trajectories for too many blocks ................ E test_trajectories_limit
 """
 
 import hashlib
-import importlib.util
 import os
 import pathlib
 
@@ -76,19 +75,7 @@ from qgis.core import QgsProcessingException, QgsRasterLayer
 from rockgis.rockfall.coverage import CoverageTable
 from rockgis.rockfall.params import Params
 
-_spec = importlib.util.spec_from_file_location(
-    "simulate_data", pathlib.Path(__file__).with_name("simulate_data.py"))
-data = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(data)
-
-
-@pytest.fixture
-def good(tmp_path):
-    """Valid simulation parameters (3 x 2 blocks, no fragmentation), outputs in tmp_path."""
-    params = {"DEM": data.write_dem(tmp_path), "SOURCES": data.write_points(tmp_path),
-              "N_BLOCKS": 2, "FRAGMENTATION": False}
-    params.update(data.outputs(tmp_path))
-    return params
+import simulate_data as data  # loaded by conftest from tests/
 
 
 def output_files(folder):

@@ -11,9 +11,7 @@ measured in a child process. Limits: impacts, simulated time and path length sto
 status `limit`, so a block that would bounce for ever still ends.
 """
 
-import importlib.util
 import os
-import pathlib
 import subprocess
 import sys
 import threading
@@ -27,10 +25,7 @@ from qgis.core import QgsProcessingFeedback
 from rockgis.rockfall import STATUS_NAMES, CoverageTable, Params, Releases, config, simulate
 from rockgis.rockfall.terrain import Terrain
 
-_spec = importlib.util.spec_from_file_location(
-    "simulate_data", pathlib.Path(__file__).with_name("simulate_data.py"))
-data = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(data)
+import simulate_data as data  # loaded by conftest from tests/
 
 #: Huge fragmentation: every impact breaks (threshold 0, P_br 0) 1000 m3 blocks into pieces
 #: of at least c = 0.01 m3.

@@ -1,9 +1,7 @@
 """rockgis:simulaterockfall through the registry and through qgis_process.bin (issue 5)."""
 
-import importlib.util
 import math
 import os
-import pathlib
 
 import numpy as np
 import pytest
@@ -17,10 +15,7 @@ from qgis.core import (
     QgsProject,
 )
 
-_spec = importlib.util.spec_from_file_location(
-    "simulate_data", pathlib.Path(__file__).with_name("simulate_data.py"))
-data = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(data)
+import simulate_data as data  # loaded by conftest from tests/
 
 STOP_FIELDS = ["block_id", "root_id", "parent_id", "generation", "source_id", "run",
                "volume_m3", "mass_kg", "runout_m", "max_energy_kj", "impacts", "status"]

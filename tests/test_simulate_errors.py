@@ -1,28 +1,14 @@
 """Bad inputs of rockgis:simulaterockfall: a QgsProcessingException naming the culprit, raised
 before any work, and nothing written at the output paths."""
 
-import importlib.util
 import os
-import pathlib
 
 import numpy as np
 import pytest
 from osgeo import gdal, ogr
 from qgis.core import QgsProcessingException
 
-_spec = importlib.util.spec_from_file_location(
-    "simulate_data", pathlib.Path(__file__).with_name("simulate_data.py"))
-data = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(data)
-
-
-@pytest.fixture
-def good(tmp_path):
-    """Valid parameters (3 x 2 blocks, no fragmentation) with every output in tmp_path."""
-    params = {"DEM": data.write_dem(tmp_path), "SOURCES": data.write_points(tmp_path),
-              "N_BLOCKS": 2, "FRAGMENTATION": False}
-    params.update(data.outputs(tmp_path))
-    return params
+import simulate_data as data  # loaded by conftest from tests/
 
 
 def assert_fails(run_alg, params, *words):
