@@ -60,4 +60,4 @@ package:
 # Kernel speed against ../shared/bench/minimal_loop.py on the same slope, and the paper's
 # 10,000 m3 event with fragmentation: printed figures, never a pass/fail.
 bench: deps
-	$(PYTHON) bench/kernel.py
+	$(PYTHON) tests/bench/kernel.py

@@ -9,7 +9,7 @@
    paper's Table 1 parameters and fragmentation, in a child process so that its peak
    memory is its own.
 
-    /usr/bin/python3 bench/kernel.py [--blocks 20000] [--threads 2] [--shared DIR]
+    /usr/bin/python3 tests/bench/kernel.py [--blocks 20000] [--threads 2] [--shared DIR]
 
 Reported as ratios measured in this run; absolute figures depend on the machine and on
 what else runs on it.
@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]  # tests/bench/ -> the repository
 
 
 def load_model():

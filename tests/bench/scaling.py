@@ -1,7 +1,7 @@
 """Throughput of distributed runs: blocks per second per core, and the speed-up from 1 to 2
 Dask workers (LocalCluster processes, one thread each) on this machine.
 
-    /usr/bin/python3 bench/scaling.py [--blocks 100000] [--repeat 2]
+    /usr/bin/python3 tests/bench/scaling.py [--blocks 100000] [--repeat 2]
 
 Workload: a 2 m DEM of 400 x 250 cells (a 30-degree slope of 240 m onto a gentle run-out,
 with bumps), blocks of 0.5-30 m3 released 10 m above the top of the slope, with and without
@@ -10,7 +10,6 @@ is compiled (and the workers' cache warmed) before anything is timed; each figur
 best of --repeat runs. Results are checked to be identical to the local run.
 """
 import argparse
-import importlib.util
 import json
 import os
 import sys
@@ -21,12 +20,8 @@ import numpy as np
 
 def _package():
     """The repository as package ``rockgis`` (as the tests load it), without sys.path."""
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    spec = importlib.util.spec_from_file_location(
-        "rockgis", os.path.join(root, "__init__.py"), submodule_search_locations=[root])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["rockgis"] = module
-    spec.loader.exec_module(module)
+    from kernel import load_model  # tests/bench/kernel.py, beside this script
+    load_model()
 
 
 def workload(n, fragmentation, seed=11):
