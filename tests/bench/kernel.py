@@ -140,6 +140,12 @@ def main():
               f"{ref['trajectories_per_s'] / ours['trajectories_per_s']:.2f} "
               f"(same physics), {ref['trajectories_per_s'] / full['trajectories_per_s']:.2f}"
               f" (rolling on); target <= 3")
+        # the two do not do the same work: exact contacts lose less energy than 5 ms Euler
+        # steps, so RockGIS blocks travel farther; per metre of path:
+        per_m = ((ref["trajectories_per_s"] * ref["mean_runout_m"])
+                 / (ours["trajectories_per_s"] * ours["mean_runout_m"]))
+        print(f"cost per metre of runout, kernel / minimal loop: {per_m:.2f} (same physics; "
+              f"mean runouts {ours['mean_runout_m']} m and {ref['mean_runout_m']} m)")
     else:
         print(f"(no {loop}: the yardstick comparison is skipped; pass --shared DIR)")
     out = subprocess.run([sys.executable, __file__, "--event-only", "--threads",
