@@ -214,9 +214,6 @@ def _madvise_hugepage(enabled):
     return switch(enabled) if switch is not None else enabled
 
 
-_STOP_FIELDS = STOP_FIELDS
-
-
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
          trajectories, warning, root_ids, run_roots, merge_parallel):
     t_start = _time.perf_counter()
@@ -256,7 +253,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     tmp_h = np.zeros(n_cells, np.float32)
     state = np.zeros((owners, 3), np.int64)
 
-    stop_parts = {name: [] for name in _STOP_FIELDS}
+    stop_parts = {name: [] for name in STOP_FIELDS}
     stop_root = []
     pieces_per_root = np.zeros(n, np.int64)
     breakages = 0
@@ -281,8 +278,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         end = done + max(1, int(np.searchsorted(csum, config.CHUNK_RECORD_BUDGET, "right")))
         todo = np.arange(done, min(end, n), dtype=np.int64)
         m = todo.size
-        buf = _Buffers(n, _caps(todo, n, 0, piece_est), _caps(todo, n, 0, cell_est),
-                       _caps(todo, n, 0, vert_est))
+        buf = _Buffers(n, _caps(todo, n, piece_est), _caps(todo, n, cell_est),
+                       _caps(todo, n, vert_est))
         _call(run_roots, todo, kernel_args, buf)
         cnt = buf.counts[todo]
         over = todo[(cnt[:, 0] > buf.p_cap[todo]) | (cnt[:, 1] > buf.c_cap[todo])
@@ -290,9 +287,9 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         bufs = [(np.setdiff1d(todo, over, assume_unique=True), buf)]
         if over.size:
             # the few blocks that needed more room: again, with exactly what they need
-            big = _Buffers(n, _caps(over, n, 0, buf.counts[:, 0]),
-                           _caps(over, n, 0, buf.counts[:, 1]),
-                           _caps(over, n, 0, buf.counts[:, 2]))
+            big = _Buffers(n, _caps(over, n, buf.counts[:, 0]),
+                           _caps(over, n, buf.counts[:, 1]),
+                           _caps(over, n, buf.counts[:, 2]))
             _call(run_roots, over, kernel_args, big)
             bufs.append((over, big))
         # Merge into the rasters. The order does not matter (integer counts and fixed-point
@@ -323,7 +320,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
                 h_hist = _grow_rows(h_hist, new_cap)
             # final pieces of these blocks (put in block, piece order at the end)
             idx = _slices(b.p_off[ids], b.counts[ids, 0])
-            for name, arr in zip(_STOP_FIELDS, b.o):
+            for name, arr in zip(STOP_FIELDS, b.o):
                 stop_parts[name].append(arr[idx])
             stop_root.append(np.repeat(ids, b.counts[ids, 0]))
             if trajectories:
@@ -385,9 +382,10 @@ def _room_estimate(volume, params, terrain, trajectories):
     return pieces.astype(np.int64), cells.astype(np.int64), verts.astype(np.int64)
 
 
-def _caps(ids, n, value, need=None):
+def _caps(ids, n, need):
+    """Room per released block: need[ids] for the blocks of this attempt, 0 for the others."""
     cap = np.zeros(n, np.int64)
-    cap[ids] = value if need is None else need[ids]
+    cap[ids] = need[ids]
     return cap
 
 

@@ -75,18 +75,25 @@ DONE = 2
 
 
 @njit(cache=True)
-def size_law(r0, volume, prm):
+def size_factor(volume, prm):
     """Restitution grows slightly with block size (paper section 3.1 states the effect, not
-    the law): r(V) = r0 (1 + s tanh(log10(V / Vref) / D)), monotone, bounded by r0 (1 +- s),
-    equal to r0 at Vref, and never raised above the ceiling (unless r0 itself is)."""
-    s = prm[P_SIZE_EFFECT]
-    r = r0 * (1.0 + s * math.tanh(math.log10(volume / prm[P_REF_VOLUME]) / prm[P_SIZE_DECADES]))
-    ceiling = prm[P_CEILING]
-    if r0 > ceiling:
-        ceiling = r0
-    if r > ceiling and r > r0:
-        r = ceiling if ceiling > r0 else r0
-    return r
+    the law): r(V) = r0 f(V), f(V) = 1 + s tanh(log10(V / Vref) / D): monotone, within
+    1 +- s, 1 at Vref. It depends on the piece only, so it is computed once per piece."""
+    return 1.0 + prm[P_SIZE_EFFECT] * math.tanh(math.log10(volume / prm[P_REF_VOLUME])
+                                                / prm[P_SIZE_DECADES])
+
+
+@njit(cache=True)
+def sized(r0, factor, prm):
+    """r0 times the size factor, never raised above the ceiling (unless r0 itself is)."""
+    ceiling = max(prm[P_CEILING], r0)
+    return min(r0 * factor, ceiling)
+
+
+@njit(cache=True)
+def size_law(r0, volume, prm):
+    """The size law r(V) of size_factor and sized, for one coefficient and one volume."""
+    return sized(r0, size_factor(volume, prm), prm)
 
 
 @njit(cache=True)
@@ -248,6 +255,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
     max_iter = int(prm[P_MAX_ITER])
     max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
+    # a flight step lasts at most the time of a free fall of one step length
+    dt_fall = math.sqrt(2.0 * flight_step / g)
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
 
@@ -305,6 +314,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         bx = x
         by = y
         mass = vol * density
+        size_fac = size_factor(vol, prm)
         base = piece_key(seed, root_key[r], piece)
         e_max = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
         status = STOPPED
@@ -366,7 +376,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     vz_t = vz - g * t_lo
                     sp = math.sqrt(vx * vx + vy * vy + vz_t * vz_t)
                     dt = flight_step / (sp + 1e-9)
-                    dt_fall = math.sqrt(2.0 * flight_step / g)
                     if dt > dt_fall:
                         dt = dt_fall
                     # near the ground, shorter steps: the clearance f cannot shrink faster
@@ -638,8 +647,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 e_max = e_before
             cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
             k_cls = cls[cidx // cols, cidx % cols]
-            rn = size_law(rn_t[k_cls], vol, prm)
-            rt = size_law(rt_t[k_cls], vol, prm)
+            rn = sized(rn_t[k_cls], size_fac, prm)
+            rt = sized(rt_t[k_cls], size_fac, prm)
             if variation > 0.0:
                 # stochastic perturbation of each coefficient at every impact (paper 4.2)
                 rn *= 1.0 + variation * (2.0 * uniform(base, impacts, REBOUND_N, 0) - 1.0)
