@@ -7,14 +7,11 @@ ones a user may want to change are exposed as fields of :class:`rockfall.Params`
 #: Gravitational acceleration (m/s2).
 GRAVITY = 9.81
 
-# --- Contact finding along the flight parabola -----------------------------------------
-#: A flight step moves the block at most this fraction of the smaller cell side (3D path
-#: length), so no terrain feature of the bilinear surface is stepped over.
-FLIGHT_STEP_FRACTION = 0.5
-#: The contact is refined until the block is at most this far above the surface (m).
+# --- Ground contact ---------------------------------------------------------------------
+#: Flights find their contact exactly (kernel.propagate.fly). A block this close to the
+#: surface (m) is on it: a piece starts on the ground, or a sliding block takes off only when
+#: its free fall would clear the surface by more than this.
 CONTACT_TOLERANCE_M = 1e-5
-#: Upper bound on root-refinement iterations (Illinois regula falsi with bisection guard).
-MAX_REFINE_ITERATIONS = 60
 
 # --- Contact (rolling / sliding) phase ---------------------------------------------------
 #: A contact step moves the block at most this fraction of the smaller cell side.

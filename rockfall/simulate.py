@@ -75,7 +75,6 @@ def _param_vector(params, terrain):
     prm[k.P_MAX_IMPACTS] = params.max_impacts
     prm[k.P_MAX_TIME] = params.max_time_s
     prm[k.P_MAX_PATH] = params.max_path_m
-    prm[k.P_FLIGHT_STEP] = config.FLIGHT_STEP_FRACTION * cell
     prm[k.P_CONTACT_STEP] = config.CONTACT_STEP_FRACTION * cell
     prm[k.P_TOL] = config.CONTACT_TOLERANCE_M
     prm[k.P_ROLL_VN] = config.ROLL_NORMAL_SPEED
@@ -83,7 +82,6 @@ def _param_vector(params, terrain):
     prm[k.P_REF_VOLUME] = config.REFERENCE_VOLUME_M3
     prm[k.P_SIZE_DECADES] = config.SIZE_EFFECT_DECADES
     prm[k.P_CEILING] = config.RESTITUTION_CEILING
-    prm[k.P_MAX_ITER] = config.MAX_REFINE_ITERATIONS
     prm[k.P_MAX_CONTACT_STEPS] = config.MAX_CONTACT_STEPS
     prm[k.P_RECORD_VERTICES] = 0.0
     prm[k.P_VERTEX_SPACING] = cell
@@ -179,33 +177,54 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
 
 
 class _Buffers:
-    """Flat output buffers for one attempt over a set of blocks, each block its slice."""
+    """Flat output buffers for one attempt over a set of blocks, each block its slice.
 
-    def __init__(self, n_roots, p_cap, c_cap, v_cap):
+    The arrays come from a _Pool and are used again by the next chunk: their pages are
+    then already mapped, so a chunk does not pay the first-touch page faults again (on this
+    kind of buffer they cost as much as the simulation itself)."""
+
+    def __init__(self, n_roots, p_cap, c_cap, v_cap, pool):
         self.p_cap = np.asarray(p_cap, dtype=np.int64)
         self.c_cap = np.asarray(c_cap, dtype=np.int64)
         self.v_cap = np.asarray(v_cap, dtype=np.int64)
         self.p_off = np.concatenate(([0], np.cumsum(self.p_cap)[:-1])).astype(np.int64)
         self.c_off = np.concatenate(([0], np.cumsum(self.c_cap)[:-1])).astype(np.int64)
         self.v_off = np.concatenate(([0], np.cumsum(self.v_cap)[:-1])).astype(np.int64)
-        np_, nc, nv = int(self.p_cap.sum()), int(self.c_cap.sum()), int(self.v_cap.sum())
-        # Each block writes the head of its own slice of these buffers, most of the rest is
-        # never touched and costs no memory, but only with ordinary pages: numpy asks for
-        # transparent huge pages on large arrays, and then the first touch of every slice
-        # zeroes and keeps 2 MB. So no huge pages for these buffers.
-        _hugepages = _madvise_hugepage(False)
-        f = np.float64
-        self.o = [np.empty(np_, f), np.empty(np_, f), np.empty(np_, f), np.empty(np_, f),
-                  np.empty(np_, np.int64), np.empty(np_, np.int64), np.empty(np_, np.int64),
-                  np.empty(np_, f), np.empty(np_, f), np.empty(np_, np.int64),
-                  np.empty(np_, np.int64), np.empty(np_, f), np.empty(np_, f),
-                  np.empty(np_, f), np.empty(np_, f)]
-        self.rec = [np.empty(nc, np.int64), np.empty(nc, np.int32), np.empty(nc, np.float32),
-                    np.empty(nc, np.float32)]
-        self.vert = [np.empty(nv, f), np.empty(nv, f), np.empty(nv, f),
-                     np.empty(nv, np.int64)]
-        self.counts = np.zeros((n_roots, 6), dtype=np.int64)
-        _madvise_hugepage(_hugepages)
+        self.o, self.rec, self.vert, self.counts = pool.take(
+            n_roots, int(self.p_cap.sum()), int(self.c_cap.sum()), int(self.v_cap.sum()))
+
+
+class _Pool:
+    """Output arrays kept from chunk to chunk, grown (never shrunk) when a chunk needs more
+    room. Each block writes the head of its own slice, most of the rest is never touched
+    and costs no memory, but only with ordinary pages: numpy asks for transparent huge
+    pages on large arrays, and then the first touch of every slice zeroes and keeps 2 MB.
+    So no huge pages for these arrays."""
+
+    _P_TYPES = (np.float64,) * 4 + (np.int64,) * 3 + (np.float64,) * 2 + (np.int64,) * 2 \
+        + (np.float64,) * 4
+    _C_TYPES = (np.int64, np.int32, np.float32, np.float32)
+    _V_TYPES = (np.float64, np.float64, np.float64, np.int64)
+
+    def __init__(self):
+        self.arrays = {"p": [], "c": [], "v": []}
+        self.counts = None
+
+    def _get(self, kind, types, size):
+        have = self.arrays[kind]
+        if not have or have[0].size < size:
+            hugepages = _madvise_hugepage(False)
+            # room for a little growth, so that slowly growing chunks do not reallocate
+            size = max(size, int(1.25 * have[0].size) if have else size)
+            self.arrays[kind] = have = [np.empty(size, t) for t in types]
+            _madvise_hugepage(hugepages)
+        return have
+
+    def take(self, n_roots, n_p, n_c, n_v):
+        if self.counts is None or self.counts.shape[0] != n_roots:
+            self.counts = np.zeros((n_roots, 6), dtype=np.int64)
+        return (self._get("p", self._P_TYPES, n_p), self._get("c", self._C_TYPES, n_c),
+                self._get("v", self._V_TYPES, n_v), self.counts)
 
 
 def _madvise_hugepage(enabled):
@@ -269,6 +288,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     chunk = 32 if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False
+    pool = _Pool()  # the first attempt's arrays, used again chunk after chunk
+    pool_over = _Pool()  # those of the re-runs (needed while the first attempt's are)
     while done < n:
         t_chunk = _time.perf_counter()
         # first attempt: room from the estimate, as many blocks as the chunk and the record
@@ -279,7 +300,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         todo = np.arange(done, min(end, n), dtype=np.int64)
         m = todo.size
         buf = _Buffers(n, _caps(todo, n, piece_est), _caps(todo, n, cell_est),
-                       _caps(todo, n, vert_est))
+                       _caps(todo, n, vert_est), pool)
         _call(run_roots, todo, kernel_args, buf)
         cnt = buf.counts[todo]
         over = todo[(cnt[:, 0] > buf.p_cap[todo]) | (cnt[:, 1] > buf.c_cap[todo])
@@ -289,7 +310,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             # the few blocks that needed more room: again, with exactly what they need
             big = _Buffers(n, _caps(over, n, buf.counts[:, 0]),
                            _caps(over, n, buf.counts[:, 1]),
-                           _caps(over, n, buf.counts[:, 2]))
+                           _caps(over, n, buf.counts[:, 2]), pool_over)
             _call(run_roots, over, kernel_args, big)
             bufs.append((over, big))
         # Merge into the rasters. The order does not matter (integer counts and fixed-point

@@ -27,18 +27,57 @@ def test_horizontal_throw_lands_on_the_parabola():
     assert s["runout_m"][0] == pytest.approx(dist, rel=1e-6)
 
 
-def test_landing_converges_as_the_contact_tolerance_tightens(monkeypatch):
+def _first_contact(terr, x0, y0, z0, vx, vy, vz, dx=1e-3):
+    """The first root of the clearance along a flight, independently of the kernel: the
+    oracle's bilinear surface sampled every dx metres of ground track, then brentq."""
+    import oracle
+    from scipy.optimize import brentq
+
+    def f(t):
+        return z0 + vz * t - 0.5 * G * t * t - oracle.bilinear(terr, x0 + vx * t, y0 + vy * t)[0]
+    dt = dx / math.hypot(vx, vy)
+    t = 0.0
+    while f(t + dt) > 0.0:
+        t += dt
+    return brentq(f, t, t + dt, xtol=1e-15, rtol=1e-15)
+
+
+@pytest.mark.nojit
+def test_landing_is_the_exact_root_of_the_clearance():
+    # rn = rt = 0: the block stays where it first touches the ground. The kernel solves the
+    # clearance in closed form on every half cell: no time step, no tolerance to converge.
     terr = bumpy_slope()
-    rel = Releases([60.0], [230.0], 15.0, 1.0, vx=2.0, vy=-8.0)
-    errors = []
-    for tol in (1e-2, 1e-3, 1e-4, 1e-6):
-        monkeypatch.setattr(config, "CONTACT_TOLERANCE_M", tol)
+    for x0, back, h, vx, vy in [(60.0, 10.0, 15.0, 2.0, -8.0), (100.0, 30.0, 3.0, -6.0, -1.0),
+                                (40.0, 60.0, 8.0, 5.0, 5.0)]:
+        y0 = terr.y_max - back
+        rel = Releases([x0], [y0], h, 1.0, vx=vx, vy=vy)
         res = run(terr, rel, exact(rolling=False), table(0.0, 0.0))
-        errors.append((res.stops["x"][0], res.stops["y"][0]))
-    ref = np.array(errors[-1])
-    gaps = [np.hypot(*(np.array(e) - ref)) for e in errors[:-1]]
-    assert gaps[0] >= gaps[1] >= gaps[2]
-    assert gaps[2] < 1e-3
+        t = _first_contact(terr, x0, y0, terr.height(x0, y0) + h, vx, vy, 0.0)
+        s = res.stops
+        assert math.hypot(s["x"][0] - (x0 + vx * t), s["y"][0] - (y0 + vy * t)) < 1e-9
+
+
+@pytest.mark.nojit
+def test_a_graze_over_a_bump_is_not_stepped_over():
+    # a flat plane with one node raised by 1 m: a tent of four bilinear patches. A block
+    # skims over its top 0.1 mm too low (in and out of the ground within 0.2 mm): a search
+    # stepping along the parabola would step over it; the exact contact does not.
+    terr = plane(rows=40, cols=40)
+    dem = terr.dem.copy()
+    dem[20, 20] += 1.0
+    from rockgis.rockfall import Terrain
+    tent = Terrain(dem, terr.x_min, terr.y_max, 1.0, 1.0)
+    xn, yn = 20.5, tent.y_max - 20.5  # the raised node (cell centre)
+    vx = 10.0
+    x0 = xn - 3.0
+    t_node = (xn - x0) / vx
+    z0 = 101.0 - 1e-4 + 0.5 * G * t_node * t_node  # at the apex, 0.1 mm under the top there
+    rel = Releases([x0], [yn], z0 - 100.0, 1.0, vx=vx)
+    res = run(tent, rel, exact(rolling=False), table(0.0, 0.0))
+    s = res.stops
+    t = _first_contact(tent, x0, yn, z0, vx, 0.0, 0.0, dx=1e-5)
+    assert abs(s["x"][0] - (x0 + vx * t)) < 1e-9
+    assert abs(s["x"][0] - xn) < 2e-4
 
 
 def _second_impact(slope, v0, rn, rt):
@@ -279,7 +318,7 @@ def test_validation_names_the_culprit():
 
 def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
     import oracle
-    # both root finders near machine precision, so that only the physics is compared
+    # the oracle finds its contacts near machine precision, as the kernel does (closed form)
     monkeypatch.setattr(config, "CONTACT_TOLERANCE_M", 1e-11)
     terr = bumpy_slope()
     rng = np.random.default_rng(5)

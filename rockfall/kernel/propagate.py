@@ -9,8 +9,9 @@ slice still finishes its simulation and reports how much it needed; the caller r
 with exactly that room (the simulation is deterministic, so the re-run is identical).
 
 Physics (Matas et al. 2017; MODEL.md sections 2 and 3):
-- flight: the exact parabola under gravity (no drag); contacts found by stepping along it and
-  refining the first sign change of h(t) = z(t) - z_dem(x(t), y(t)) (Illinois regula falsi);
+- flight: the exact parabola under gravity (no drag); the contact is the first root of the
+  clearance z(t) - z_dem(x(t), y(t)), a quadratic on every half cell of the ground track
+  (closed form, see fly);
 - rebound, Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t- in the frame of the bilinear patch's normal;
 - fragmentation after the rebound: Eq. 4 (criterion), Eq. 2 (energy loss C_b E_k^bi),
   Eqs. 6-7 (volumes), Eq. 8 (same speed for all fragments), directions in a cone;
@@ -44,19 +45,17 @@ P_MAX_PIECES = 13
 P_MAX_IMPACTS = 14
 P_MAX_TIME = 15
 P_MAX_PATH = 16
-P_FLIGHT_STEP = 17
-P_CONTACT_STEP = 18
-P_TOL = 19
-P_ROLL_VN = 20
-P_CONTACT_IMPACT_VN = 21
-P_REF_VOLUME = 22
-P_SIZE_DECADES = 23
-P_CEILING = 24
-P_MAX_ITER = 25
-P_MAX_CONTACT_STEPS = 26
-P_RECORD_VERTICES = 27
-P_VERTEX_SPACING = 28
-N_PARAMS = 29
+P_CONTACT_STEP = 17
+P_TOL = 18
+P_ROLL_VN = 19
+P_CONTACT_IMPACT_VN = 20
+P_REF_VOLUME = 21
+P_SIZE_DECADES = 22
+P_CEILING = 23
+P_MAX_CONTACT_STEPS = 24
+P_RECORD_VERTICES = 25
+P_VERTEX_SPACING = 26
+N_PARAMS = 27
 
 # stop reasons (rockfall.STATUS_NAMES)
 STOPPED = 0
@@ -97,6 +96,31 @@ def size_law(r0, volume, prm):
 
 
 @njit(cache=True)
+def record_cell(cell, energy, height, piece, rec_cell, rec_piece, rec_e, rec_h, start, cap,
+                count, last_cell):
+    """One record of a cell crossed by a piece, with its energy (kJ) and passing height (m);
+    a record of the same cell as the last one is merged into it (max). Returns (count,
+    last_cell); writes only while count < cap (the caller re-runs blocks that overflow)."""
+    if cell == last_cell and count > 0:
+        if count <= cap:
+            k = start + count - 1
+            if energy > rec_e[k]:
+                rec_e[k] = energy
+            if height > rec_h[k]:
+                rec_h[k] = height
+    else:
+        if count < cap:
+            k = start + count
+            rec_cell[k] = cell
+            rec_piece[k] = piece
+            rec_e[k] = energy
+            rec_h[k] = height
+        count += 1
+        last_cell = cell
+    return count, last_cell
+
+
+@njit(cache=True)
 def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, r0, c0, rows,
                    cols, rec_cell, rec_piece, rec_e, rec_h, start, cap, count, last_cell):
     """Record every cell the segment (x0, y0)-(x1, y1) crosses (Amanatides-Woo grid walk), with
@@ -130,23 +154,9 @@ def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, 
     n_steps = abs(j_end - j) + abs(i_end - i)
     for s in range(n_steps + 1):
         if 0 <= i < rows and 0 <= j < cols:
-            cell = i * cols + j
-            if cell == last_cell and count > 0:
-                k = start + count - 1
-                if count <= cap:
-                    if energy > rec_e[k]:
-                        rec_e[k] = energy
-                    if height > rec_h[k]:
-                        rec_h[k] = height
-            else:
-                if count < cap:
-                    k = start + count
-                    rec_cell[k] = cell
-                    rec_piece[k] = piece
-                    rec_e[k] = energy
-                    rec_h[k] = height
-                count += 1
-                last_cell = cell
+            count, last_cell = record_cell(i * cols + j, energy, height, piece, rec_cell,
+                                           rec_piece, rec_e, rec_h, start, cap, count,
+                                           last_cell)
         if s == n_steps:
             break
         if t_j < t_i:
@@ -167,6 +177,205 @@ def record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece, start, cap, c
         vz_out[k] = z
         v_piece[k] = piece
     return count + 1
+
+
+@njit(cache=True)
+def first_root(c, b, a, length):
+    """The first s in [0, length] at which f(s) = c + b s + a s^2 reaches 0 from above
+    (c >= 0), or -1.0 if f stays positive on [0, length]. With c = 0 the block starts on
+    the ground: it is airborne only if f rises (b > 0, or b = 0 and a > 0). Roots from the
+    numerically stable form of the quadratic formula."""
+    if c <= 0.0:
+        if b > 0.0 or (b == 0.0 and a > 0.0):
+            if a < 0.0:
+                s = -b / a
+                if s <= length:
+                    return s
+            return -1.0
+        return 0.0
+    if a == 0.0:
+        if b < 0.0:
+            s = -c / b
+            if s <= length:
+                return s
+        return -1.0
+    disc = b * b - 4.0 * a * c
+    if disc < 0.0:
+        return -1.0
+    sq = math.sqrt(disc)
+    q = -0.5 * (b + sq) if b >= 0.0 else -0.5 * (b - sq)
+    r1 = q / a
+    r2 = c / q
+    s = min(r1, r2)
+    if s < 0.0:
+        s = max(r1, r2)
+    if s < 0.0 or s > length:
+        return -1.0
+    return s
+
+
+@njit(cache=True)
+def parabola_length(vh, vz0, t, g):
+    """Arc length of the flight parabola over [0, t]: horizontal speed vh, vertical speed
+    vz0 - g s (closed form of the integral of the speed)."""
+    w0 = vz0
+    w1 = vz0 - g * t
+    if vh <= 0.0:
+        # a vertical flight: |w| integrated, through the apex if it lies inside
+        if w0 * w1 >= 0.0:
+            return abs(w0 * w0 - w1 * w1) / (2.0 * g)
+        return (w0 * w0 + w1 * w1) / (2.0 * g)
+    f0 = 0.5 * (w0 * math.sqrt(vh * vh + w0 * w0) + vh * vh * math.asinh(w0 / vh))
+    f1 = 0.5 * (w1 * math.sqrt(vh * vh + w1 * w1) + vh * vh * math.asinh(w1 / vh))
+    return (f0 - f1) / g
+
+
+@njit(cache=True)
+def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0, c0, g,
+        rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell,
+        record_vertices, vertex_spacing, since_vertex, vx_out, vy_out, vz_out, v_piece,
+        vstart, vcap, n_verts):
+    """One flight from (x, y, z) with velocity (vx, vy, vz) on the exact parabola, to the
+    first contact with the bilinear terrain or to the edge of the usable terrain.
+
+    The ground track of a flight is a straight line, so it is walked (Amanatides-Woo) over
+    the grid of half cells: each half cell lies in one raster cell and in one bilinear patch
+    (cell centres at its corners). Inside a patch the terrain height along the track is a
+    quadratic in time, and so is the parabola: the clearance f(t) = z(t) - h(x(t), y(t)) is
+    a quadratic on every half cell, and its first root there is the contact, in closed form.
+    No time step, no tolerance: the contact is exact to rounding, and no bump is stepped
+    over. Every raster cell crossed gets one record with the largest kinetic energy (kJ)
+    and clearance (m) over its part of the flight (the maxima of the quadratics).
+
+    Returns (t, hit, n_cells, last_cell, since_vertex, n_verts): hit is False when the
+    flight leaves the usable terrain (domain edge or a patch with a nodata corner) at t.
+    """
+    rows, cols = dem.shape
+    au = vx / cw  # d(u)/dt, u = column coordinate of the patch grid
+    av = -vy / ch  # d(v)/dt, v grows southwards
+    aw = 2.0 * au  # half-cell coordinates: w = 2 (x - x_min) / cw, q = 2 (y_max - y) / ch
+    aq = 2.0 * av
+    u0 = (x - x_min) / cw - 0.5  # patch-grid coordinates of the start (whole grid)
+    v0 = (y_max - y) / ch - 0.5
+    w0 = 2.0 * u0 + 1.0
+    q0 = 2.0 * v0 + 1.0
+    kw = int(math.floor(w0))
+    kq = int(math.floor(q0))
+    if aw < 0.0 and kw == w0:
+        kw -= 1  # on a boundary, moving into the half cell before it
+    if aq < 0.0 and kq == q0:
+        kq -= 1
+    step_w = 1 if aw > 0.0 else -1
+    step_q = 1 if aq > 0.0 else -1
+    inv_aw = 1.0 / aw if aw != 0.0 else 0.0
+    inv_aq = 1.0 / aq if aq != 0.0 else 0.0
+    vh2 = vx * vx + vy * vy
+    half_g = 0.5 * g
+    pi = -1  # current patch (window row, column)
+    pj = -1
+    z00 = 0.0
+    ca = 0.0
+    cb = 0.0
+    cc = 0.0
+    t_a = 0.0
+    first = True
+    lx = x
+    ly = y
+    lz = z
+    while True:
+        # the half cell (kq, kw) is crossed from t_a to t_b
+        if aw > 0.0:
+            tw = (kw + 1 - w0) * inv_aw
+        elif aw < 0.0:
+            tw = (kw - w0) * inv_aw
+        else:
+            tw = np.inf
+        if aq > 0.0:
+            tq = (kq + 1 - q0) * inv_aq
+        elif aq < 0.0:
+            tq = (kq - q0) * inv_aq
+        else:
+            tq = np.inf
+        t_b = min(tw, tq)
+        if t_b < t_a:
+            t_b = t_a
+        jg = (kw - 1) >> 1  # patch of the whole grid (corners at centres jg, jg + 1)
+        ig = (kq - 1) >> 1
+        i = ig - r0
+        j = jg - c0
+        if i != pi or j != pj:
+            if i < 0 or j < 0 or i > rows - 2 or j > cols - 2:
+                return t_a, False, n_cells, last_cell, since_vertex, n_verts
+            if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
+                return t_a, False, n_cells, last_cell, since_vertex, n_verts
+            z00 = dem[i, j]
+            ca = dem[i, j + 1] - z00
+            cb = dem[i + 1, j] - z00
+            cc = dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00
+            pi = i
+            pj = j
+        # clearance on this half cell: f(s) = f_a + b1 s + a2 s^2, s = t - t_a
+        fu = u0 + au * t_a - jg
+        fv = v0 + av * t_a - ig
+        h_a = z00 + ca * fu + cb * fv + cc * fu * fv
+        vz_a = vz - g * t_a
+        f_a = z + (vz - half_g * t_a) * t_a - h_a
+        b1 = vz_a - (ca * au + cb * av + cc * (fu * av + fv * au))
+        a2 = -half_g - cc * au * av
+        length = t_b - t_a
+        f_e = f_a + (b1 + a2 * length) * length  # clearance at the exit
+        if first:
+            f_a = max(f_a, 0.0)
+            s = first_root(f_a, b1, a2, length)
+            first = False
+        elif f_a < 0.0:
+            s = 0.0  # the previous half cell ended on the ground (rounding): contact here
+        elif f_e > 0.0 and (a2 <= 0.0 or not (b1 < 0.0 and b1 > -2.0 * a2 * length)):
+            s = -1.0  # above the ground at both ends, no dip between: no contact (usual case)
+        else:
+            s = first_root(f_a, b1, a2, length)
+        if s >= 0.0:
+            end = s
+            f_e = 0.0
+        elif length == np.inf:
+            # cannot happen (a vertical fall always lands), but never loop for ever
+            return t_a, False, n_cells, last_cell, since_vertex, n_verts
+        else:
+            end = length
+        # largest clearance and kinetic energy on [0, end]: the quadratics' maxima (an apex
+        # inside when a2 < 0 and 0 < -b1 / (2 a2) < end)
+        f_top = max(f_a, f_e)
+        if a2 < 0.0 and b1 > 0.0 and b1 < -2.0 * a2 * end:
+            f_top = max(f_top, f_a - b1 * b1 / (4.0 * a2))
+        vz_e = vz_a - g * end
+        v2 = max(vz_a * vz_a, vz_e * vz_e) + vh2
+        ri = kq // 2 - r0
+        rj = kw // 2 - c0
+        if 0 <= ri < rows and 0 <= rj < cols:
+            n_cells, last_cell = record_cell(ri * cols + rj, 0.5e-3 * mass * v2, f_top,
+                                             piece, rec_cell, rec_piece, rec_e, rec_h,
+                                             cstart, ccap, n_cells, last_cell)
+        if s >= 0.0:
+            return t_a + s, True, n_cells, last_cell, since_vertex, n_verts
+        if record_vertices:
+            xb = x + vx * t_b
+            yb = y + vy * t_b
+            zb = z + (vz - half_g * t_b) * t_b
+            since_vertex += math.sqrt((xb - lx) ** 2 + (yb - ly) ** 2 + (zb - lz) ** 2)
+            lx = xb
+            ly = yb
+            lz = zb
+            if since_vertex >= vertex_spacing:
+                since_vertex = 0.0
+                n_verts = record_vertex(xb, yb, zb, piece, vx_out, vy_out, vz_out, v_piece,
+                                        vstart, vcap, n_verts)
+        # into the next half cell
+        if tw <= tq:
+            kw += step_w
+            t_a = tw
+        else:
+            kq += step_q
+            t_a = tq
 
 
 @njit(cache=True)
@@ -248,15 +457,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     max_impacts = int(prm[P_MAX_IMPACTS])
     max_time = prm[P_MAX_TIME]
     max_path = prm[P_MAX_PATH]
-    flight_step = prm[P_FLIGHT_STEP]
     contact_step = prm[P_CONTACT_STEP]
     tol = prm[P_TOL]
     roll_vn = prm[P_ROLL_VN]
     contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
-    max_iter = int(prm[P_MAX_ITER])
     max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
-    # a flight step lasts at most the time of a free fall of one step length
-    dt_fall = math.sqrt(2.0 * flight_step / g)
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
 
@@ -363,135 +568,37 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         while mode != DONE:
             impact = False
             if mode == FLY:
-                # ---- flight: exact parabola, contact by stepping and root refinement -----
-                h0, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
-                f_lo = z - h0
-                if f_lo < 0.0:
-                    f_lo = 0.0
-                t_lo = 0.0
-                x_lo = x
-                y_lo = y
-                hit = False
-                while True:
-                    vz_t = vz - g * t_lo
-                    sp = math.sqrt(vx * vx + vy * vy + vz_t * vz_t)
-                    dt = flight_step / (sp + 1e-9)
-                    if dt > dt_fall:
-                        dt = dt_fall
-                    # near the ground, shorter steps: the clearance f cannot shrink faster
-                    # than |vz| + |v_h| (|grad h| + 1), so a grazing pass over a bump within
-                    # one step is not missed (down to a tenth of the usual step)
-                    vh = math.sqrt(vx * vx + vy * vy)
-                    rate = abs(vz_t) + g * dt + vh * (math.sqrt(gx * gx + gy * gy) + 1.0)
-                    if f_lo < rate * dt:
-                        dt_near = f_lo / rate
-                        if dt_near < 0.1 * dt:
-                            dt_near = 0.1 * dt
-                        dt = dt_near
-                    t_hi = t_lo + dt
-                    x_hi = x + vx * t_hi
-                    y_hi = y + vy * t_hi
-                    z_hi = z + vz * t_hi - 0.5 * g * t_hi * t_hi
-                    h_hi, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x_hi,
-                                               y_hi)
-                    if ok <= 0:
-                        # leaves the DEM (or reaches nodata) in this step: end at the last
-                        # position on the terrain
-                        t_fin = t_lo
-                        status = LEFT_DEM
-                        mode = DONE
-                        break
-                    f_hi = z_hi - h_hi
-                    if f_hi <= 0.0:
-                        # refine the first sign change: Illinois regula falsi, bisection guard
-                        a = t_lo
-                        fa = f_lo
-                        b = t_hi
-                        fb = f_hi
-                        side = 0
-                        for _ in range(max_iter):
-                            if fa - fb > 0.0:
-                                t_m = b - fb * (b - a) / (fb - fa)
-                            else:
-                                t_m = 0.5 * (a + b)
-                            if not (a < t_m < b):
-                                t_m = 0.5 * (a + b)
-                            xm = x + vx * t_m
-                            ym = y + vy * t_m
-                            zm = z + vz * t_m - 0.5 * g * t_m * t_m
-                            hm, gxm, gym, okm = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0,
-                                                        xm, ym)
-                            fm = zm - hm
-                            if okm <= 0:
-                                fm = -1.0
-                            if fm > 0.0:
-                                a = t_m
-                                fa = fm
-                                if side == 1:
-                                    fb *= 0.5
-                                side = 1
-                            else:
-                                b = t_m
-                                fb = fm
-                                if side == -1:
-                                    fa *= 0.5
-                                side = -1
-                            if (fm > 0.0 and fm < tol) or (b - a) < 1e-12:
-                                break
-                        # the contact is taken on the air side (above ground by < tol)
-                        t_fin = a
-                        hit = True
-                        break
-                    e_here = 0.5 * mass * sp * sp
-                    n_cells, last_cell = record_segment(
-                        x_lo, y_lo, x_hi, y_hi, 1e-3 * e_here, max(f_lo, f_hi), piece,
-                        x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h,
-                        cstart, ccap, n_cells, last_cell)
-                    if e_here > e_max:
-                        e_max = e_here
-                    seg = math.sqrt((x_hi - x_lo) ** 2 + (y_hi - y_lo) ** 2
-                                    + (z_hi - (z + vz * t_lo - 0.5 * g * t_lo * t_lo)) ** 2)
-                    path += seg
-                    if record_vertices:
-                        since_vertex += seg
-                        if since_vertex >= vertex_spacing:
-                            since_vertex = 0.0
-                            n_verts = record_vertex(x_hi, y_hi, z_hi, piece, vx_out, vy_out,
-                                                    vz_out, v_piece, vstart, vcap, n_verts)
-                    t_lo = t_hi
-                    f_lo = f_hi
-                    x_lo = x_hi
-                    y_lo = y_hi
-                    if time + t_lo > max_time or path > max_path:
-                        t_fin = t_lo
+                # ---- flight: the exact parabola to the first contact (see fly) ----------
+                t_fin, hit, n_cells, last_cell, since_vertex, n_verts = fly(
+                    x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
+                    c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
+                    last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
+                    vz_out, v_piece, vstart, vcap, n_verts)
+                path += parabola_length(math.sqrt(vx * vx + vy * vy), vz, t_fin, g)
+                x = x + vx * t_fin
+                y = y + vy * t_fin
+                z = z + vz * t_fin - 0.5 * g * t_fin * t_fin
+                vz = vz - g * t_fin
+                time += t_fin
+                # the speed along a parabola is largest at one of its ends
+                e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
+                if e_end > e_max:
+                    e_max = e_end
+                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+                if hit and ok > 0:
+                    z = h  # onto the surface: the root is exact to rounding
+                    impact = True
+                    if time > max_time or path > max_path:
                         status = LIMIT
                         mode = DONE
                         break
-                # move to the end of the flight
-                x_new = x + vx * t_fin
-                y_new = y + vy * t_fin
-                z_new = z + vz * t_fin - 0.5 * g * t_fin * t_fin
-                vz = vz - g * t_fin
-                time += t_fin
-                if hit:
-                    seg = math.sqrt((x_new - x_lo) ** 2 + (y_new - y_lo) ** 2)
-                    path += seg
-                    e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
-                    n_cells, last_cell = record_segment(
-                        x_lo, y_lo, x_new, y_new, 1e-3 * e_end, f_lo, piece, x_min, y_max,
-                        cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart,
-                        ccap, n_cells, last_cell)
-                x = x_new
-                y = y_new
-                z = z_new
-                if hit:
-                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
-                    z = h  # snap onto the surface (it was above by < tol: no energy gained)
-                    impact = True
                 else:
-                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+                    # left the usable terrain (domain edge or nodata) at the last position on it
                     if ok > 0 and z < h:
                         z = h
+                    status = LEFT_DEM
+                    mode = DONE
+                    break
             else:
                 # ---- contact phase: sliding / rolling along the surface -------------------
                 h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
