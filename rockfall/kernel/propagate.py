@@ -565,6 +565,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
 
         broken = False
         contact_steps = 0
+        carried = False  # h, gx, gy hold the surface at (x, y) from the last contact step
         while mode != DONE:
             impact = False
             if mode == FLY:
@@ -601,7 +602,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     break
             else:
                 # ---- contact phase: sliding / rolling along the surface -------------------
-                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+                if carried:
+                    # the surface where the last contact step ended (computed there)
+                    carried = False
+                else:
+                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                 nrm = math.sqrt(gx * gx + gy * gy + 1.0)
                 nx = -gx / nrm
                 ny = -gy / nrm
@@ -729,6 +734,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         vx = 0.0
                         vy = 0.0
                         vz = 0.0
+                    h = h1
+                    gx = gx1
+                    gy = gy1
+                    carried = True
                     continue
 
             if not impact:
