@@ -225,9 +225,16 @@ def parabola_length(vh, vz0, t, g):
         if w0 * w1 >= 0.0:
             return abs(w0 * w0 - w1 * w1) / (2.0 * g)
         return (w0 * w0 + w1 * w1) / (2.0 * g)
-    f0 = 0.5 * (w0 * math.sqrt(vh * vh + w0 * w0) + vh * vh * math.asinh(w0 / vh))
-    f1 = 0.5 * (w1 * math.sqrt(vh * vh + w1 * w1) + vh * vh * math.asinh(w1 / vh))
-    return (f0 - f1) / g
+    s0 = math.sqrt(vh * vh + w0 * w0)
+    s1 = math.sqrt(vh * vh + w1 * w1)
+    # asinh(w / vh) = sign(w) log((|w| + sqrt(vh^2 + w^2)) / vh), without cancellation
+    a0 = math.log((abs(w0) + s0) / vh)
+    a1 = math.log((abs(w1) + s1) / vh)
+    if w0 < 0.0:
+        a0 = -a0
+    if w1 < 0.0:
+        a1 = -a1
+    return 0.5 * (w0 * s0 - w1 * s1 + vh * vh * (a0 - a1)) / g
 
 
 @njit(cache=True)
@@ -271,6 +278,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     inv_aq = 1.0 / aq if aq != 0.0 else 0.0
     vh2 = vx * vx + vy * vy
     half_g = 0.5 * g
+    e_per_v2 = 0.5e-3 * mass  # kinetic energy (kJ) per squared speed
+    lin = 0.0
+    a2 = 0.0
     pi = -1  # current patch (window row, column)
     pj = -1
     z00 = 0.0
@@ -312,6 +322,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             ca = dem[i, j + 1] - z00
             cb = dem[i + 1, j] - z00
             cc = dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00
+            # the patch's parts of the clearance's coefficients that do not depend on t_a
+            lin = ca * au + cb * av
+            a2 = -half_g - cc * au * av
             pi = i
             pj = j
         # clearance on this half cell: f(s) = f_a + b1 s + a2 s^2, s = t - t_a
@@ -320,8 +333,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         h_a = z00 + ca * fu + cb * fv + cc * fu * fv
         vz_a = vz - g * t_a
         f_a = z + (vz - half_g * t_a) * t_a - h_a
-        b1 = vz_a - (ca * au + cb * av + cc * (fu * av + fv * au))
-        a2 = -half_g - cc * au * av
+        b1 = vz_a - (lin + cc * (fu * av + fv * au))
         length = t_b - t_a
         f_e = f_a + (b1 + a2 * length) * length  # clearance at the exit
         if first:
@@ -349,12 +361,10 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             f_top = max(f_top, f_a - b1 * b1 / (4.0 * a2))
         vz_e = vz_a - g * end
         v2 = max(vz_a * vz_a, vz_e * vz_e) + vh2
-        ri = kq // 2 - r0
-        rj = kw // 2 - c0
-        if 0 <= ri < rows and 0 <= rj < cols:
-            n_cells, last_cell = record_cell(ri * cols + rj, 0.5e-3 * mass * v2, f_top,
-                                             piece, rec_cell, rec_piece, rec_e, rec_h,
-                                             cstart, ccap, n_cells, last_cell)
+        # the raster cell of this half cell (inside the window: its patch is)
+        n_cells, last_cell = record_cell((kq // 2 - r0) * cols + kw // 2 - c0, e_per_v2 * v2,
+                                         f_top, piece, rec_cell, rec_piece, rec_e, rec_h,
+                                         cstart, ccap, n_cells, last_cell)
         if s >= 0.0:
             return t_a + s, True, n_cells, last_cell, since_vertex, n_verts
         if record_vertices:
