@@ -51,13 +51,17 @@ def derived_rasters(shape, n_released, s):
         out["height_max"] = s["h_max"].astype(np.float64).reshape(shape)
         out["height_mean"] = np.where(passage > 0, s["h_sum"] * config.HEIGHT_QUANTUM_M / cnt,
                                       0.0).reshape(shape)
-    p = np.zeros(passage.size)
-    percentile_from_hist(s["hist_row"], s["e_hist"], out["energy_max"].ravel(),
-                         config.ENERGY_HIST_MIN_KJ, config.HIGH_PERCENTILE, p)
-    out["energy_p95"] = p.reshape(shape).copy()
-    percentile_from_hist(s["hist_row"], s["h_hist"], out["height_max"].ravel(),
-                         config.HEIGHT_HIST_MIN_M, config.HIGH_PERCENTILE, p)
-    out["height_p95"] = p.reshape(shape).copy()
+    # the percentiles of the passed cells only, from their histogram rows
+    passed = np.flatnonzero(s["hist_row"] >= 0)
+    rows = s["hist_row"][passed]
+    out["energy_p95"] = np.zeros(shape)
+    percentile_from_hist(passed, rows, s["e_hist"], out["energy_max"].ravel(),
+                         config.ENERGY_HIST_MIN_KJ, config.HIGH_PERCENTILE,
+                         out["energy_p95"].ravel())
+    out["height_p95"] = np.zeros(shape)
+    percentile_from_hist(passed, rows, s["h_hist"], out["height_max"].ravel(),
+                         config.HEIGHT_HIST_MIN_M, config.HIGH_PERCENTILE,
+                         out["height_p95"].ravel())
     return out
 
 

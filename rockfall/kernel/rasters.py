@@ -130,38 +130,65 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
 
 
 @njit(cache=True)
-def percentile_from_hist(hist_row, hist, vmax, vmin, pct, out):
-    """The pct-th percentile per cell from its histogram, interpolated inside the bin
-    (linearly in bin 0, logarithmically above), never above the cell's maximum: resolution
-    one bin, a ratio of 2^(1/3) = 1.26."""
-    n_bins = hist.shape[1]
-    for cell in range(hist_row.size):
-        row = hist_row[cell]
-        if row < 0:
-            out[cell] = 0.0
-            continue
-        total = 0
-        for b in range(n_bins):
-            total += hist[row, b]
-        target = pct / 100.0 * total
-        cum = 0.0
-        value = vmax[cell]
-        for b in range(n_bins):
-            c = hist[row, b]
-            if c > 0 and cum + c >= target:
-                frac = (target - cum) / c
-                if b == 0:
-                    value = vmin * frac
-                elif b == n_bins - 1:
-                    value = vmax[cell]
-                else:
-                    lo = vmin * 2.0 ** ((b - 1) / 3.0)
-                    value = lo * 2.0 ** (frac / 3.0)
-                break
-            cum += c
-        if value > vmax[cell]:
-            value = vmax[cell]
-        out[cell] = value
+def bin_floors(vmin, n_bins):
+    """The lower edges of the histogram bins 1 .. n_bins - 1 (vmin: the upper edge of bin 0),
+    as _percentile interpolates from them."""
+    lo = np.zeros(n_bins)
+    for b in range(1, n_bins):
+        lo[b] = vmin * 2.0 ** ((b - 1) / 3.0)
+    return lo
+
+
+@njit(cache=True)
+def _percentile(h, first, vmax, vmin, floors, pct):
+    """The pct-th percentile of the histogram h (zero below bin `first`), interpolated
+    inside the bin (linearly in bin 0, logarithmically above), never above vmax, the largest
+    value: resolution one bin, a ratio of 2^(1/3) = 1.26. vmin: the upper edge of bin 0,
+    floors: bin_floors(vmin, h.size)."""
+    n_bins = h.size
+    total = 0
+    for b in range(first, n_bins):
+        total += h[b]
+    target = pct / 100.0 * total
+    # the first bin where the running count reaches target; counts are integers (exact in
+    # float64 too), so the count reaches target where it reaches ceil(target). Eight bins at
+    # a time while their sum leaves the count below that.
+    need = np.int64(np.ceil(target))
+    cum = 0
+    start = first
+    while start + 8 <= n_bins:
+        s = 0
+        for b in range(start, start + 8):
+            s += h[b]
+        if cum + s >= need:
+            break
+        cum += s
+        start += 8
+    value = vmax
+    for b in range(start, n_bins):
+        c = h[b]
+        if c > 0 and cum + c >= need:
+            frac = (target - cum) / c
+            if b == 0:
+                value = vmin * frac
+            elif b == n_bins - 1:
+                value = vmax
+            else:
+                value = floors[b] * 2.0 ** (frac / 3.0)
+            break
+        cum += c
+    if value > vmax:
+        value = vmax
+    return value
+
+
+@njit(parallel=True, nogil=True, cache=True)
+def percentile_from_hist(passed, hist_rows, hist, vmax, vmin, pct, out):
+    """The pct-th percentile (see _percentile) of the cells `passed`, whose histograms are
+    hist[hist_rows] and largest values vmax[passed], into out[passed]."""
+    floors = bin_floors(vmin, hist.shape[1])
+    for i in prange(passed.size):
+        out[passed[i]] = _percentile(hist[hist_rows[i]], 0, vmax[passed[i]], vmin, floors, pct)
 
 
 @njit(parallel=True, nogil=True, cache=True)
