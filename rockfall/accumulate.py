@@ -33,7 +33,8 @@ def hist_bins():
 
 def derived_rasters(shape, n_released, s):
     """The published rasters of a grid (or a tile of it) from its summaries ``s`` (a dict of
-    SUMMARY_FIELDS, flat arrays over the cells of ``shape``).
+    SUMMARY_FIELDS, flat arrays over the cells of ``shape``; with e_pct / h_pct too, the
+    high percentiles are taken from there: a local run computes them with the histograms).
 
     Returns a dict: passage, reach (int32), reach_probability, energy_max / energy_mean /
     energy_p95 (kJ), height_max / height_mean / height_p95 (m), all 2-D of ``shape``.
@@ -51,6 +52,11 @@ def derived_rasters(shape, n_released, s):
         out["height_max"] = s["h_max"].astype(np.float64).reshape(shape)
         out["height_mean"] = np.where(passage > 0, s["h_sum"] * config.HEIGHT_QUANTUM_M / cnt,
                                       0.0).reshape(shape)
+    if "e_pct" in s:
+        # computed with the histograms already (as below)
+        out["energy_p95"] = s["e_pct"].reshape(shape)
+        out["height_p95"] = s["h_pct"].reshape(shape)
+        return out
     # the percentiles of the passed cells only, from their histogram rows
     passed = np.flatnonzero(s["hist_row"] >= 0)
     rows = s["hist_row"][passed]

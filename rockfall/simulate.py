@@ -14,7 +14,7 @@ import time as _time
 import numpy as np
 
 from . import config
-from .accumulate import STOP_FIELDS, assemble
+from .accumulate import STOP_FIELDS, assemble, hist_bins
 from .coverage import CoverageTable
 from .params import Params
 
@@ -216,10 +216,10 @@ def _madvise_hugepage(enabled):
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
          trajectories, warning, root_ids, run_roots, merge_parallel):
+    from .kernel.rasters import RasterAccumulator
+
     t_start = _time.perf_counter()
     n = len(releases)
-    rows, cols = terrain.shape
-    n_cells = rows * cols
     prm = _param_vector(params, terrain)
     if trajectories:
         from .kernel import propagate as kp
@@ -232,26 +232,12 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     rt_t = np.ascontiguousarray(table.rt)
     mu_t = np.ascontiguousarray(table.friction)
 
-    # rasters (exist once) and the merge state
-    passage = np.zeros(n_cells, np.int32)
-    reach = np.zeros(n_cells, np.int32)
-    e_max = np.zeros(n_cells, np.float32)
-    h_max = np.zeros(n_cells, np.float32)
-    e_sum = np.zeros(n_cells, np.int64)
-    h_sum = np.zeros(n_cells, np.int64)
-    hist_row = np.full(n_cells, -1, np.int64)
-    n_e_bins = 2 + 3 * config.ENERGY_HIST_OCTAVES
-    n_h_bins = 2 + 3 * config.HEIGHT_HIST_OCTAVES
-    # the merge runs on every thread, each owning every n-th band of MERGE_BAND_ROWS rows
-    owners = max(1, int(numba_threads()))
-    hist_cap = min(n_cells, 4096)
-    e_hist = np.zeros((owners, hist_cap, n_e_bins), np.int32)
-    h_hist = np.zeros((owners, hist_cap, n_h_bins), np.int32)
-    piece_stamp = np.zeros(n_cells, np.int64)
-    root_stamp = np.zeros(n_cells, np.int64)
-    tmp_e = np.zeros(n_cells, np.float32)
-    tmp_h = np.zeros(n_cells, np.float32)
-    state = np.zeros((owners, 3), np.int64)
+    # the rasters (exist once): the merge runs on every thread, each owning every n-th band of
+    # MERGE_BAND_ROWS grid rows (kernel.rasters)
+    rasters = RasterAccumulator(terrain.shape, max(1, int(numba_threads())),
+                                config.MERGE_BAND_ROWS, *hist_bins(), config.ENERGY_QUANTUM_KJ,
+                                config.HEIGHT_QUANTUM_M, config.ENERGY_HIST_MIN_KJ,
+                                config.HEIGHT_HIST_MIN_M)
 
     stop_parts = {name: [] for name in STOP_FIELDS}
     stop_root = []
@@ -300,24 +286,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             pieces_per_root[ids] = b.counts[ids, 3]
             breakages += int(b.counts[ids, 4].sum())
             capped += int(b.counts[ids, 5].sum())
-            uniq = np.empty((owners, max(1, int(b.counts[ids, 1].max()))), np.int64)
-            first = np.zeros(owners, np.int64)
-            while True:
-                merge_parallel(ids, first, b.c_off, b.counts, b.rec[0], b.rec[1], b.rec[2],
-                               b.rec[3], passage, reach, e_max, e_sum, h_max, h_sum,
-                               hist_row, e_hist, h_hist, piece_stamp, root_stamp,
-                               tmp_e, tmp_h, uniq, state,
-                               config.ENERGY_QUANTUM_KJ, config.HEIGHT_QUANTUM_M,
-                               config.ENERGY_HIST_MIN_KJ, config.HEIGHT_HIST_MIN_M,
-                               config.MERGE_BAND_ROWS, cols)
-                if np.all(first >= ids.size):
-                    break
-                # an owner's histogram table is full: grow them all, go on where each stopped
-                need = int(b.counts[ids[first.min()], 1])
-                new_cap = min(n_cells, max(int(state[:, 2].max()) + need,
-                                           int(e_hist.shape[1] * 1.5)))
-                e_hist = _grow_rows(e_hist, new_cap)
-                h_hist = _grow_rows(h_hist, new_cap)
+            rasters.add(ids, b.c_off, b.counts, *b.rec, merge=merge_parallel)
             # final pieces of these blocks (put in block, piece order at the end)
             idx = _slices(b.p_off[ids], b.counts[ids, 0])
             for name, arr in zip(STOP_FIELDS, b.o):
@@ -344,15 +313,13 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     raw = {name: (np.concatenate(parts) if parts else np.empty(0))
            for name, parts in stop_parts.items()}
     root = np.concatenate(stop_root) if stop_root else np.empty(0, np.int64)
-    # one histogram table in cell order, whatever the number of owners
-    passed = np.flatnonzero(hist_row >= 0)
-    owner_of = (passed // cols // config.MERGE_BAND_ROWS) % owners
-    canonical = np.full(n_cells, -1, np.int64)
-    canonical[passed] = np.arange(passed.size)
-    summaries = {"passage": passage, "reach": reach, "e_max": e_max, "h_max": h_max,
-                 "e_sum": e_sum, "h_sum": h_sum, "hist_row": canonical,
-                 "e_hist": e_hist[owner_of, hist_row[passed]],
-                 "h_hist": h_hist[owner_of, hist_row[passed]]}
+    # the summaries, one histogram table in cell order whatever the number of owners, and
+    # the percentiles; without huge pages: for this one pass over fresh memory the kernel
+    # would stall to gather them
+    hugepages = _madvise_hugepage(False)
+    summaries = rasters.summaries(config.HIGH_PERCENTILE)
+    _madvise_hugepage(hugepages)
+    del rasters
     return assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
                     pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
                     lines=_split_vertices(vert_parts) if trajectories else None)
@@ -398,13 +365,6 @@ def _slices(starts, lengths):
     ends = np.cumsum(lengths)
     idx = np.arange(total, dtype=np.int64) - np.repeat(ends - lengths, lengths)
     return idx + np.repeat(np.asarray(starts, np.int64), lengths)
-
-
-def _grow_rows(hist, rows):
-    """The owners' histogram tables (owners, rows, bins) with room for `rows` rows each."""
-    new = np.zeros((hist.shape[0], rows, hist.shape[2]), hist.dtype)
-    new[:, :hist.shape[1]] = hist
-    return new
 
 
 def numba_threads():
