@@ -276,6 +276,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     compiled_probe = False
     pool = _Pool()  # the first attempt's arrays, used again chunk after chunk
     pool_over = _Pool()  # those of the re-runs (needed while the first attempt's are)
+    t_kernel = 0.0  # seconds in the trajectory kernel and in the raster merge (reported)
+    t_raster = 0.0
     while done < n:
         t_chunk = _time.perf_counter()
         # first attempt: room from the estimate, as many blocks as the chunk and the record
@@ -287,6 +289,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         m = todo.size
         buf = _Buffers(n, _caps(todo, n, piece_est), _caps(todo, n, cell_est),
                        _caps(todo, n, vert_est), pool)
+        t0 = _time.perf_counter()
         _call(run_roots, todo, kernel_args, buf)
         cnt = buf.counts[todo]
         over = todo[(cnt[:, 0] > buf.p_cap[todo]) | (cnt[:, 1] > buf.c_cap[todo])
@@ -299,6 +302,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
                            _caps(over, n, buf.counts[:, 2]), pool_over)
             _call(run_roots, over, kernel_args, big)
             bufs.append((over, big))
+        t_kernel += _time.perf_counter() - t0
         # Merge into the rasters. The order does not matter (integer counts and fixed-point
         # sums, maxima, histograms), so each buffer's blocks go in one call.
         for ids, b in bufs:
@@ -307,7 +311,9 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             pieces_per_root[ids] = b.counts[ids, 3]
             breakages += int(b.counts[ids, 4].sum())
             capped += int(b.counts[ids, 5].sum())
+            t0 = _time.perf_counter()
             rasters.add(ids, b.c_off, b.counts, *b.rec, merge=merge_parallel)
+            t_raster += _time.perf_counter() - t0
             # final pieces of these blocks (put in block, piece order at the end)
             idx = _slices(b.p_off[ids], b.counts[ids, 0])
             for name, arr in zip(STOP_FIELDS, b.o):
@@ -337,13 +343,19 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     # the summaries, one histogram table in cell order whatever the number of owners, and
     # the percentiles; without huge pages: for this one pass over fresh memory the kernel
     # would stall to gather them
+    t0 = _time.perf_counter()
     hugepages = _madvise_hugepage(False)
     summaries = rasters.summaries(config.HIGH_PERCENTILE)
     _madvise_hugepage(hugepages)
     del rasters
-    return assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
-                    pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
-                    lines=_split_vertices(vert_parts) if trajectories else None)
+    t_raster += _time.perf_counter() - t0
+    result = assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
+                      pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
+                      lines=_split_vertices(vert_parts) if trajectories else None)
+    # where the time went: trajectories (kernel), raster merge and summaries (raster)
+    result.summary["kernel_time_s"] = t_kernel
+    result.summary["raster_time_s"] = t_raster
+    return result
 
 
 def _room_estimate(volume, params, terrain, trajectories):

@@ -102,14 +102,13 @@ class Terrain:
 
     def height(self, x, y):
         """Bilinear height at (x, y) (scalars or arrays); NaN outside the domain or on nodata."""
-        from .kernel.terrain import surface
+        from .kernel.terrain import surface_many
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
         out = np.empty((x.size, 4))
         g = self.kernel_geometry()
-        for k in range(x.size):
-            out[k] = surface(self.dem, self.nodata, g[0], g[1], g[2], g[3], self.row0,
-                             self.col0, x.flat[k], y.flat[k])
+        surface_many(self.dem, self.nodata, g[0], g[1], g[2], g[3], self.row0, self.col0,
+                     np.ascontiguousarray(x.ravel()), np.ascontiguousarray(y.ravel()), out)
         h = np.where(out[:, 3] > 0, out[:, 0], np.nan)
         return h.reshape(x.shape) if h.size > 1 else float(h[0])
 

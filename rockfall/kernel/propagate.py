@@ -281,6 +281,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     e_per_v2 = 0.5e-3 * mass  # kinetic energy (kJ) per squared speed
     lin = 0.0
     a2 = 0.0
+    cur = -1  # the raster cell being crossed, with its largest energy and clearance so far
+    cur_e = 0.0
+    cur_h = 0.0
     pi = -1  # current patch (window row, column)
     pj = -1
     z00 = 0.0
@@ -314,9 +317,13 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         i = ig - r0
         j = jg - c0
         if i != pi or j != pj:
-            if i < 0 or j < 0 or i > rows - 2 or j > cols - 2:
-                return t_a, False, n_cells, last_cell, since_vertex, n_verts
-            if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
+            if (i < 0 or j < 0 or i > rows - 2 or j > cols - 2 or nodata[i, j]
+                    or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]):
+                # off the usable terrain: the domain's edge or a patch with a nodata corner
+                if cur >= 0:
+                    n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell,
+                                                     rec_piece, rec_e, rec_h, cstart, ccap,
+                                                     n_cells, last_cell)
                 return t_a, False, n_cells, last_cell, since_vertex, n_verts
             z00 = dem[i, j]
             ca = dem[i, j + 1] - z00
@@ -351,6 +358,10 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             f_e = 0.0
         elif length == np.inf:
             # cannot happen (a vertical fall always lands), but never loop for ever
+            if cur >= 0:
+                n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell,
+                                                 rec_piece, rec_e, rec_h, cstart, ccap,
+                                                 n_cells, last_cell)
             return t_a, False, n_cells, last_cell, since_vertex, n_verts
         else:
             end = length
@@ -361,11 +372,23 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             f_top = max(f_top, f_a - b1 * b1 / (4.0 * a2))
         vz_e = vz_a - g * end
         v2 = max(vz_a * vz_a, vz_e * vz_e) + vh2
-        # the raster cell of this half cell (inside the window: its patch is)
-        n_cells, last_cell = record_cell((kq // 2 - r0) * cols + kw // 2 - c0, e_per_v2 * v2,
-                                         f_top, piece, rec_cell, rec_piece, rec_e, rec_h,
-                                         cstart, ccap, n_cells, last_cell)
+        # the raster cell of this half cell (inside the window: its patch is); its record
+        # is written when the track leaves it (the same records, fewer writes)
+        cell = (kq // 2 - r0) * cols + kw // 2 - c0
+        if cell == cur:
+            cur_e = max(cur_e, e_per_v2 * v2)
+            cur_h = max(cur_h, f_top)
+        else:
+            if cur >= 0:
+                n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell,
+                                                 rec_piece, rec_e, rec_h, cstart, ccap,
+                                                 n_cells, last_cell)
+            cur = cell
+            cur_e = e_per_v2 * v2
+            cur_h = f_top
         if s >= 0.0:
+            n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece,
+                                             rec_e, rec_h, cstart, ccap, n_cells, last_cell)
             return t_a + s, True, n_cells, last_cell, since_vertex, n_verts
         if record_vertices:
             xb = x + vx * t_b

@@ -58,3 +58,14 @@ def cell_index(x0, y0, cw, ch, r0, c0, rows, cols, x, y):
     elif i >= rows:
         i = rows - 1
     return i * cols + j
+
+
+@njit(cache=True)
+def surface_many(dem, nodata, x0, y0, cw, ch, r0, c0, xs, ys, out):
+    """surface() at every point (xs[k], ys[k]): out[k] = (h, dh/dx, dh/dy, ok)."""
+    for k in range(xs.size):
+        h, gx, gy, ok = surface(dem, nodata, x0, y0, cw, ch, r0, c0, xs[k], ys[k])
+        out[k, 0] = h
+        out[k, 1] = gx
+        out[k, 2] = gy
+        out[k, 3] = ok

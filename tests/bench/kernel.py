@@ -74,7 +74,10 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
             "trajectories_per_s": round(blocks / wall, 1),
             "impacts_per_s": round(float(s["impacts"].sum()) / wall, 1),
             "mean_impacts": round(float(s["impacts"].mean()), 1),
-            "mean_runout_m": round(float((-s["y"] - y0).mean()), 2)}
+            "mean_runout_m": round(float((-s["y"] - y0).mean()), 2),
+            "left_dem": round(float((s["status"] == 1).mean()), 3),
+            # where the time goes: trajectories, raster merge, the rest (set-up, assembly)
+            "split_s": {k: round(res.summary[k + "_time_s"], 3) for k in ("kernel", "raster")}}
 
 
 def event(threads):
