@@ -31,6 +31,14 @@ def hist_bins():
     return (2 + 3 * config.ENERGY_HIST_OCTAVES, 2 + 3 * config.HEIGHT_HIST_OCTAVES)
 
 
+def sums_of(shape, summaries):
+    """SimulationResult.sums from a dict of SUMMARY_FIELDS."""
+    return {"e_sum": summaries["e_sum"].reshape(shape),
+            "h_sum": summaries["h_sum"].reshape(shape),
+            "hist_row": summaries["hist_row"].reshape(shape),
+            "e_hist": summaries["e_hist"], "h_hist": summaries["h_hist"]}
+
+
 def derived_rasters(shape, n_released, s):
     """The published rasters of a grid (or a tile of it) from its summaries ``s`` (a dict of
     SUMMARY_FIELDS, flat arrays over the cells of ``shape``; with e_pct / h_pct too, the
@@ -111,11 +119,10 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     rasters = derived_rasters(shape, n, summaries)
     for name, value in rasters.items():
         setattr(result, name, value)
-    # the exact, mergeable per-cell summaries (for distributed runs)
-    result.sums = {"e_sum": summaries["e_sum"].reshape(shape),
-                   "h_sum": summaries["h_sum"].reshape(shape),
-                   "hist_row": summaries["hist_row"].reshape(shape),
-                   "e_hist": summaries["e_hist"], "h_hist": summaries["h_hist"]}
+    # the exact, mergeable per-cell summaries (for distributed runs); without histogram
+    # tables, the caller sets a builder for them (SimulationResult.sums)
+    if "e_hist" in summaries:
+        result.sums = sums_of(shape, summaries)
     result.pieces_per_root = pieces_per_root
     if lines is not None:
         result.trajectories = [(int(r), int(piece_base[r] + p), xyz) for r, p, xyz in lines]

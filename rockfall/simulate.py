@@ -14,7 +14,7 @@ import time as _time
 import numpy as np
 
 from . import config
-from .accumulate import STOP_FIELDS, assemble, hist_bins
+from .accumulate import STOP_FIELDS, assemble, sums_of, hist_bins
 from .coverage import CoverageTable
 from .params import Params
 
@@ -39,6 +39,9 @@ class SimulationResult:
     reach_probability: reach / released blocks.
     energy_max / energy_mean / energy_p95: kJ per cell over the pieces passing it.
     height_max / height_mean / height_p95: passing height above ground (m).
+    sums: the exact, mergeable per-cell summaries (fixed-point sums, histogram tables) that
+        a distributed run adds up; built when first asked for (they are large: 676 bytes
+        per passed cell).
     """
 
     RASTERS = ("passage", "reach_probability", "energy_max", "energy_mean", "energy_p95",
@@ -48,6 +51,20 @@ class SimulationResult:
         self.stops = {}
         self.summary = {}
         self.trajectories = []
+        self._sums = None
+        self._sums_builder = None
+
+    @property
+    def sums(self):
+        if self._sums is None and self._sums_builder is not None:
+            self._sums = self._sums_builder()
+            self._sums_builder = None
+        return self._sums
+
+    @sums.setter
+    def sums(self, value):
+        self._sums = value
+        self._sums_builder = None
 
     def __repr__(self):
         return (f"SimulationResult({self.summary.get('released_blocks', 0)} released, "
@@ -344,18 +361,26 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     # the percentiles; without huge pages: for this one pass over fresh memory the kernel
     # would stall to gather them
     t0 = _time.perf_counter()
-    hugepages = _madvise_hugepage(False)
-    summaries = rasters.summaries(config.HIGH_PERCENTILE)
-    _madvise_hugepage(hugepages)
-    del rasters
+    summaries = rasters.summaries(config.HIGH_PERCENTILE, hists=False)
     t_raster += _time.perf_counter() - t0
     result = assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
                       pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
                       lines=_split_vertices(vert_parts) if trajectories else None)
+    result._sums_builder = lambda: _sums_with_histograms(rasters, terrain.shape)
     # where the time went: trajectories (kernel), raster merge and summaries (raster)
     result.summary["kernel_time_s"] = t_kernel
     result.summary["raster_time_s"] = t_raster
     return result
+
+
+def _sums_with_histograms(rasters, shape):
+    """SimulationResult.sums of a local run, histogram tables included: without huge
+    pages (for this one pass over fresh memory the kernel would stall to gather them)."""
+    hugepages = _madvise_hugepage(False)
+    try:
+        return sums_of(shape, rasters.summaries(config.HIGH_PERCENTILE))
+    finally:
+        _madvise_hugepage(hugepages)
 
 
 def _room_estimate(volume, params, terrain, trajectories):

@@ -471,42 +471,50 @@ def gather_summaries(passed, cell_row, recs, over, band_cells, e_vmin, h_vmin, p
     where no piece passed: left as they are), e_hist / h_hist one row per cell of `passed`
     (the cells with a record, ascending), and while each row is at hand, the pct-th
     percentiles e_pct, h_pct (as percentile_from_hist: e_vmin, h_vmin the first bins'
-    upper edges)."""
+    upper edges). With e_hist / h_hist of no rows, the histograms are only built (in
+    scratch rows) for the percentiles and not kept."""
     n_owners = recs.shape[0]
     n_e = e_hist.shape[1]
     n_h = h_hist.shape[1]
+    keep = e_hist.shape[0] == passed.size and passed.size > 0
     e_floors = bin_floors(e_vmin, n_e)
     h_floors = bin_floors(h_vmin, n_h)
-    for i in prange(passed.size):
-        cell = passed[i]
-        t = (cell // band_cells) % n_owners
-        c = recs[t, cell_row[cell]]
-        passage[cell] = c["passage"]
-        reach[cell] = c["reach"]
-        e_max[cell] = c["e_max"]
-        h_max[cell] = c["h_max"]
-        e_sum[cell] = c["e_sum"]
-        h_sum[cell] = c["h_sum"]
-        # below the windows, nothing unless in the overflow row
-        e_first = c["e_lo"]
-        h_first = c["h_lo"]
-        if c["over"] >= 0:
-            e_first = h_first = 0
-            for b in range(n_e):
-                e_hist[i, b] = over[t, c["over"], b]
-            for b in range(n_h):
-                h_hist[i, b] = over[t, c["over"], n_e + b]
-        else:
-            e_hist[i, :] = 0
-            h_hist[i, :] = 0
-        for j in range(min(WINDOW, n_e - c["e_lo"])):
-            e_hist[i, c["e_lo"] + j] += c["e_win"][j]
-        for j in range(min(WINDOW, n_h - c["h_lo"])):
-            h_hist[i, c["h_lo"] + j] += c["h_win"][j]
-        e_pct[cell] = _percentile(e_hist[i], e_first, np.float64(c["e_max"]), e_vmin, e_floors,
-                                  pct)
-        h_pct[cell] = _percentile(h_hist[i], h_first, np.float64(c["h_max"]), h_vmin, h_floors,
-                                  pct)
+    block = 1024
+    for q in prange((passed.size + block - 1) // block):
+        e_tmp = np.empty((1, n_e), np.int32)
+        h_tmp = np.empty((1, n_h), np.int32)
+        for i in range(q * block, min(passed.size, (q + 1) * block)):
+            e_row = e_hist[i] if keep else e_tmp[0]
+            h_row = h_hist[i] if keep else h_tmp[0]
+            cell = passed[i]
+            t = (cell // band_cells) % n_owners
+            c = recs[t, cell_row[cell]]
+            passage[cell] = c["passage"]
+            reach[cell] = c["reach"]
+            e_max[cell] = c["e_max"]
+            h_max[cell] = c["h_max"]
+            e_sum[cell] = c["e_sum"]
+            h_sum[cell] = c["h_sum"]
+            # below the windows, nothing unless in the overflow row
+            e_first = c["e_lo"]
+            h_first = c["h_lo"]
+            if c["over"] >= 0:
+                e_first = h_first = 0
+                for b in range(n_e):
+                    e_row[b] = over[t, c["over"], b]
+                for b in range(n_h):
+                    h_row[b] = over[t, c["over"], n_e + b]
+            else:
+                e_row[:] = 0
+                h_row[:] = 0
+            for j in range(min(WINDOW, n_e - c["e_lo"])):
+                e_row[c["e_lo"] + j] += c["e_win"][j]
+            for j in range(min(WINDOW, n_h - c["h_lo"])):
+                h_row[c["h_lo"] + j] += c["h_win"][j]
+            e_pct[cell] = _percentile(e_row, e_first, np.float64(c["e_max"]), e_vmin,
+                                      e_floors, pct)
+            h_pct[cell] = _percentile(h_row, h_first, np.float64(c["h_max"]), h_vmin,
+                                      h_floors, pct)
 
 
 @njit(cache=True)
@@ -621,23 +629,29 @@ class RasterAccumulator:
         return grow_tables(table, self.state[:, used],
                            min(self.max_rows, 2 * max(need, table.shape[1])))
 
-    def summaries(self, pct):
+    def summaries(self, pct, hists=True):
         """The mergeable summaries of the run (accumulate.SUMMARY_FIELDS: flat arrays over
         the grid, e_hist / h_hist one row per passed cell in cell order, hist_row their
-        rows), with the pct-th percentiles e_pct / h_pct (see accumulate.derived_rasters)."""
+        rows), with the pct-th percentiles e_pct / h_pct (see accumulate.derived_rasters).
+        hists=False: e_hist / h_hist not kept (no rows): a local run's rasters need only
+        the percentiles, and the tables, 676 bytes per passed cell, cost their first-touch
+        page faults (see SimulationResult.sums)."""
         n_cells = self.cell_row.size
         passed = np.flatnonzero(self.cell_row >= 0)
         hist_row = np.full(n_cells, -1, np.int64)
         hist_row[passed] = np.arange(passed.size)
+        kept = passed.size if hists else 0
         out = {"passage": np.zeros(n_cells, np.int32), "reach": np.zeros(n_cells, np.int32),
                "e_max": np.zeros(n_cells, np.float32), "h_max": np.zeros(n_cells, np.float32),
                "e_sum": np.zeros(n_cells, np.int64), "h_sum": np.zeros(n_cells, np.int64),
-               "hist_row": hist_row, "e_hist": np.empty((passed.size, self.n_e), np.int32),
-               "h_hist": np.empty((passed.size, self.n_h), np.int32),
+               "hist_row": hist_row, "e_hist": np.empty((kept, self.n_e), np.int32),
+               "h_hist": np.empty((kept, self.n_h), np.int32),
                "e_pct": np.zeros(n_cells), "h_pct": np.zeros(n_cells)}
         gather_summaries(passed, self.cell_row, self.recs, self.over, self.band * self.cols,
                          self.scale[2], self.scale[3], float(pct), out["passage"],
                          out["reach"], out["e_max"], out["h_max"], out["e_sum"],
                          out["h_sum"], out["e_hist"], out["h_hist"], out["e_pct"],
                          out["h_pct"])
+        if not hists:
+            del out["e_hist"], out["h_hist"]
         return out
