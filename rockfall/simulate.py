@@ -220,12 +220,15 @@ class _Pool:
 
     _P_TYPES = (np.float64,) * 4 + (np.int64,) * 3 + (np.float64,) * 2 + (np.int64,) * 2 \
         + (np.float64,) * 4
-    _C_TYPES = (np.int64, np.int32, np.float32, np.float32)
+    _C_TYPES = (None, np.int32, np.float32, np.float32)  # cell index type: see __init__
     _V_TYPES = (np.float64, np.float64, np.float64, np.int64)
 
-    def __init__(self):
+    def __init__(self, n_cells):
         self.arrays = {"p": [], "c": [], "v": []}
         self.counts = None
+        # cell indices of the records: 4 bytes where the grid allows (less memory traffic
+        # in the kernel and the merge), 8 on grids of 2^31 cells or more
+        self.c_types = (np.int32 if n_cells < 2 ** 31 else np.int64,) + self._C_TYPES[1:]
 
     def _get(self, kind, types, size):
         have = self.arrays[kind]
@@ -240,7 +243,7 @@ class _Pool:
     def take(self, n_roots, n_p, n_c, n_v):
         if self.counts is None or self.counts.shape[0] != n_roots:
             self.counts = np.zeros((n_roots, 6), dtype=np.int64)
-        return (self._get("p", self._P_TYPES, n_p), self._get("c", self._C_TYPES, n_c),
+        return (self._get("p", self._P_TYPES, n_p), self._get("c", self.c_types, n_c),
                 self._get("v", self._V_TYPES, n_v), self.counts)
 
 
@@ -291,8 +294,9 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     chunk = 32 if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False
-    pool = _Pool()  # the first attempt's arrays, used again chunk after chunk
-    pool_over = _Pool()  # those of the re-runs (needed while the first attempt's are)
+    n_cells = terrain.shape[0] * terrain.shape[1]
+    pool = _Pool(n_cells)  # the first attempt's arrays, used again chunk after chunk
+    pool_over = _Pool(n_cells)  # those of the re-runs (needed while the first attempt's are)
     t_kernel = 0.0  # seconds in the trajectory kernel and in the raster merge (reported)
     t_raster = 0.0
     while done < n:
