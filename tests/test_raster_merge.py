@@ -188,3 +188,24 @@ def test_float32_bins_are_the_float64_bins():
         got = [rasters.hist_bin32(b, vmin_exp, n_bins) for b in values.view(np.int32)]
         want = [_bin(v, vmin_exp, n_bins) for v in values]
         assert got == want
+
+
+def test_a_local_runs_percentiles_equal_those_of_its_histogram_tables():
+    # a local run takes its percentiles straight from the merge's windows and builds the
+    # histogram tables only when SimulationResult.sums is asked for: both give the same bits
+    from rockgis.rockfall.accumulate import derived_rasters
+    from kernel_cases import run, slope_run
+
+    terr, rel, params = slope_run(n=60, fragmentation=True, energy_threshold_kj=20.0,
+                                  survival_probability=0.3)
+    res = run(terr, rel, params, seed=2)
+    s = res.sums
+    summaries = {"passage": res.passage.ravel(), "reach": res.reach.ravel(),
+                 "e_max": res.energy_max.ravel().astype(np.float32),
+                 "h_max": res.height_max.ravel().astype(np.float32),
+                 "e_sum": s["e_sum"].ravel(), "h_sum": s["h_sum"].ravel(),
+                 "hist_row": s["hist_row"].ravel(), "e_hist": s["e_hist"], "h_hist": s["h_hist"]}
+    again = derived_rasters(terr.shape, len(rel), summaries)
+    assert (res.passage > 0).sum() > 100
+    np.testing.assert_array_equal(again["energy_p95"], res.energy_p95)
+    np.testing.assert_array_equal(again["height_p95"], res.height_p95)

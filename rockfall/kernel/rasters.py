@@ -495,6 +495,13 @@ def gather_summaries(passed, cell_row, recs, over, band_cells, e_vmin, h_vmin, p
             h_max[cell] = c["h_max"]
             e_sum[cell] = c["e_sum"]
             h_sum[cell] = c["h_sum"]
+            if not keep and c["over"] < 0:
+                # all of the counts are in the windows: the percentiles straight from them
+                e_pct[cell] = _percentile_window(c["e_win"], c["e_lo"], n_e,
+                                                 np.float64(c["e_max"]), e_vmin, e_floors, pct)
+                h_pct[cell] = _percentile_window(c["h_win"], c["h_lo"], n_h,
+                                                 np.float64(c["h_max"]), h_vmin, h_floors, pct)
+                continue
             # below the windows, nothing unless in the overflow row
             e_first = c["e_lo"]
             h_first = c["h_lo"]
@@ -556,6 +563,36 @@ def _percentile(h, first, vmax, vmin, floors, pct):
     for b in range(start, n_bins):
         c = h[b]
         if c > 0 and cum + c >= need:
+            frac = (target - cum) / c
+            if b == 0:
+                value = vmin * frac
+            elif b == n_bins - 1:
+                value = vmax
+            else:
+                value = floors[b] * 2.0 ** (frac / 3.0)
+            break
+        cum += c
+    if value > vmax:
+        value = vmax
+    return value
+
+
+@njit(cache=True)
+def _percentile_window(win, lo, n_bins, vmax, vmin, floors, pct):
+    """_percentile of a histogram whose counts are all in the window win of bins lo ..
+    lo + WINDOW - 1 (the same arithmetic in the same order, so the same value)."""
+    n = min(WINDOW, n_bins - lo)
+    total = 0
+    for j in range(n):
+        total += win[j]
+    target = pct / 100.0 * total
+    need = np.int64(np.ceil(target))
+    cum = 0
+    value = vmax
+    for j in range(n):
+        c = np.int64(win[j])
+        if c > 0 and cum + c >= need:
+            b = lo + j
             frac = (target - cum) / c
             if b == 0:
                 value = vmin * frac
