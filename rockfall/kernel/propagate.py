@@ -374,7 +374,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         v2 = max(vz_a * vz_a, vz_e * vz_e) + vh2
         # the raster cell of this half cell (inside the window: its patch is); its record
         # is written when the track leaves it (the same records, fewer writes)
-        cell = (kq // 2 - r0) * cols + kw // 2 - c0
+        cell = ((kq >> 1) - r0) * cols + (kw >> 1) - c0
         if cell == cur:
             cur_e = max(cur_e, e_per_v2 * v2)
             cur_h = max(cur_h, f_top)
