@@ -41,10 +41,20 @@ def load_model():
     return rf
 
 
+#: Both sides of the yardstick are timed this many times and the fastest run is reported
+#: (on a shared machine single runs of either vary by up to 50 %).
+REPEATS = 3
+
+
 def minimal_loop(path, blocks, threads):
-    out = subprocess.run([sys.executable, str(path), "--blocks", str(blocks), "--threads",
-                          str(threads)], capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    best = None
+    for _ in range(REPEATS):
+        out = subprocess.run([sys.executable, str(path), "--blocks", str(blocks), "--threads",
+                              str(threads)], capture_output=True, text=True, check=True)
+        run = json.loads(out.stdout.strip().splitlines()[-1])
+        if best is None or run["wall_s"] < best["wall_s"]:
+            best = run
+    return best
 
 
 def yardstick_slope(path):
@@ -66,9 +76,13 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
     params = rf.Params(fragmentation=False, rolling=rolling, size_effect=0.0)
     rf.simulate(terr, rf.Releases(x0[:4], -y0[:4], 20.0, 1.0), params, table=table,
                 threads=threads)  # compile / load the cache
-    t = time.perf_counter()
-    res = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
-    wall = time.perf_counter() - t
+    wall = np.inf
+    for _ in range(REPEATS):  # the best of a few runs: the least disturbed by the machine
+        t = time.perf_counter()
+        run = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
+        if time.perf_counter() - t < wall:
+            wall = time.perf_counter() - t
+            res = run
     s = res.stops
     return {"blocks": blocks, "threads": threads, "rolling": rolling, "wall_s": round(wall, 4),
             "trajectories_per_s": round(blocks / wall, 1),
@@ -136,6 +150,7 @@ def main():
         ref = minimal_loop(loop, a.blocks, a.threads)
         ours = kernel_on_slope(rf, dem, a.blocks, a.threads)
         full = kernel_on_slope(rf, dem, a.blocks, a.threads, rolling=True)
+        print(f"(each the fastest of {REPEATS} runs)")
         print("minimal loop (5 ms Euler, yardstick):", json.dumps(ref))
         print("RockGIS kernel, same physics:         ", json.dumps(ours))
         print("RockGIS kernel, rolling on:           ", json.dumps(full))
