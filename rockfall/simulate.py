@@ -9,6 +9,7 @@ chunk) plus the few blocks that needed more, and the rasters exist once.
 Results do not depend on threads, chunk size or order: every random draw has an address
 (seed, block, piece, impact, purpose), and every raster summary merges exactly.
 """
+import contextlib
 import time as _time
 
 import numpy as np
@@ -220,7 +221,6 @@ class _Pool:
 
     _P_TYPES = (np.float64,) * 4 + (np.int64,) * 3 + (np.float64,) * 2 + (np.int64,) * 2 \
         + (np.float64,) * 4
-    _C_TYPES = (None, np.int32, np.float32, np.float32)  # cell index type: see __init__
     _V_TYPES = (np.float64, np.float64, np.float64, np.int64)
 
     def __init__(self, n_cells):
@@ -228,16 +228,16 @@ class _Pool:
         self.counts = None
         # cell indices of the records: 4 bytes where the grid allows (less memory traffic
         # in the kernel and the merge), 8 on grids of 2^31 cells or more
-        self.c_types = (np.int32 if n_cells < 2 ** 31 else np.int64,) + self._C_TYPES[1:]
+        self.c_types = (np.int32 if n_cells < 2 ** 31 else np.int64, np.int32, np.float32,
+                        np.float32)
 
     def _get(self, kind, types, size):
         have = self.arrays[kind]
         if not have or have[0].size < size:
-            hugepages = _madvise_hugepage(False)
             # room for a little growth, so that slowly growing chunks do not reallocate
             size = max(size, int(1.25 * have[0].size) if have else size)
-            self.arrays[kind] = have = [np.empty(size, t) for t in types]
-            _madvise_hugepage(hugepages)
+            with _no_hugepages():
+                self.arrays[kind] = have = [np.empty(size, t) for t in types]
         return have
 
     def take(self, n_roots, n_p, n_c, n_v):
@@ -247,10 +247,16 @@ class _Pool:
                 self._get("v", self._V_TYPES, n_v), self.counts)
 
 
-def _madvise_hugepage(enabled):
-    """numpy's switch for transparent huge pages on large arrays; returns the old setting."""
+@contextlib.contextmanager
+def _no_hugepages():
+    """numpy's transparent huge pages for large arrays off while the block runs."""
     switch = getattr(np.core.multiarray, "_set_madvise_hugepage", None)
-    return switch(enabled) if switch is not None else enabled
+    old = switch(False) if switch is not None else None
+    try:
+        yield
+    finally:
+        if switch is not None:
+            switch(old)
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
@@ -380,11 +386,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
 def _sums_with_histograms(rasters, shape):
     """SimulationResult.sums of a local run, histogram tables included: without huge
     pages (for this one pass over fresh memory the kernel would stall to gather them)."""
-    hugepages = _madvise_hugepage(False)
-    try:
+    with _no_hugepages():
         return sums_of(shape, rasters.summaries(config.HIGH_PERCENTILE))
-    finally:
-        _madvise_hugepage(hugepages)
 
 
 def _room_estimate(volume, params, terrain, trajectories):

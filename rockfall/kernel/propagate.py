@@ -291,6 +291,8 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     cb = 0.0
     cc = 0.0
     t_a = 0.0
+    t_end = 0.0
+    hit = False
     first = True
     lx = x
     ly = y
@@ -320,11 +322,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             if (i < 0 or j < 0 or i > rows - 2 or j > cols - 2 or nodata[i, j]
                     or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]):
                 # off the usable terrain: the domain's edge or a patch with a nodata corner
-                if cur >= 0:
-                    n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell,
-                                                     rec_piece, rec_e, rec_h, cstart, ccap,
-                                                     n_cells, last_cell)
-                return t_a, False, n_cells, last_cell, since_vertex, n_verts
+                t_end = t_a
+                hit = False
+                break
             z00 = dem[i, j]
             ca = dem[i, j + 1] - z00
             cb = dem[i + 1, j] - z00
@@ -358,11 +358,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             f_e = 0.0
         elif length == np.inf:
             # cannot happen (a vertical fall always lands), but never loop for ever
-            if cur >= 0:
-                n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell,
-                                                 rec_piece, rec_e, rec_h, cstart, ccap,
-                                                 n_cells, last_cell)
-            return t_a, False, n_cells, last_cell, since_vertex, n_verts
+            t_end = t_a
+            hit = False
+            break
         else:
             end = length
         # largest clearance and kinetic energy on [0, end]: the quadratics' maxima (an apex
@@ -387,9 +385,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             cur_e = e_per_v2 * v2
             cur_h = f_top
         if s >= 0.0:
-            n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece,
-                                             rec_e, rec_h, cstart, ccap, n_cells, last_cell)
-            return t_a + s, True, n_cells, last_cell, since_vertex, n_verts
+            t_end = t_a + s
+            hit = True
+            break
         if record_vertices:
             xb = x + vx * t_b
             yb = y + vy * t_b
@@ -409,6 +407,11 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         else:
             kq += step_q
             t_a = tq
+    # the record of the cell the flight ends in
+    if cur >= 0:
+        n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece, rec_e,
+                                         rec_h, cstart, ccap, n_cells, last_cell)
+    return t_end, hit, n_cells, last_cell, since_vertex, n_verts
 
 
 @njit(cache=True)

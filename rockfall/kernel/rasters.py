@@ -535,6 +535,17 @@ def bin_floors(vmin, n_bins):
 
 
 @njit(cache=True)
+def _in_bin(b, frac, n_bins, vmax, vmin, floors):
+    """The value a fraction frac into bin b: linear in bin 0, logarithmic above, vmax in the
+    last bin (it takes everything above its lower edge)."""
+    if b == 0:
+        return vmin * frac
+    if b == n_bins - 1:
+        return vmax
+    return floors[b] * 2.0 ** (frac / 3.0)
+
+
+@njit(cache=True)
 def _percentile(h, first, vmax, vmin, floors, pct):
     """The pct-th percentile of the histogram h (zero below bin `first`), interpolated
     inside the bin (linearly in bin 0, logarithmically above), never above vmax, the largest
@@ -563,13 +574,7 @@ def _percentile(h, first, vmax, vmin, floors, pct):
     for b in range(start, n_bins):
         c = h[b]
         if c > 0 and cum + c >= need:
-            frac = (target - cum) / c
-            if b == 0:
-                value = vmin * frac
-            elif b == n_bins - 1:
-                value = vmax
-            else:
-                value = floors[b] * 2.0 ** (frac / 3.0)
+            value = _in_bin(b, (target - cum) / c, n_bins, vmax, vmin, floors)
             break
         cum += c
     if value > vmax:
@@ -592,14 +597,7 @@ def _percentile_window(win, lo, n_bins, vmax, vmin, floors, pct):
     for j in range(n):
         c = np.int64(win[j])
         if c > 0 and cum + c >= need:
-            b = lo + j
-            frac = (target - cum) / c
-            if b == 0:
-                value = vmin * frac
-            elif b == n_bins - 1:
-                value = vmax
-            else:
-                value = floors[b] * 2.0 ** (frac / 3.0)
+            value = _in_bin(lo + j, (target - cum) / c, n_bins, vmax, vmin, floors)
             break
         cum += c
     if value > vmax:
