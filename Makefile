@@ -14,7 +14,7 @@ APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba pyt
 # The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.
 PYTEST := QT_QPA_PLATFORM=offscreen $(PYTHON) -m pytest --import-mode=importlib
 
-.PHONY: deps test demo lint package bench
+.PHONY: deps test test-other-debian demo lint package bench
 
 deps:
 	@missing=""; \
@@ -40,6 +40,12 @@ deps:
 
 test: deps
 	$(PYTEST) tests
+
+# The whole suite on the other Debian release (Debian 13 / QGIS 3.40 on a Debian 12 host,
+# Debian 12 / QGIS 3.22 on a Debian 13 host), in a chroot that debootstrap builds and keeps in
+# /var/cache/rockgis (as root; see .ci/other-debian).
+test-other-debian:
+	bash .ci/other-debian $(APT_PACKAGES)
 
 # The example site through qgis_process (simulation, deposit statistics) and a map, into
 # demo-output/ (see resources/demo/run_demo.py).
