@@ -7,7 +7,7 @@ setting the help text of a parameter part of adding it.
 
 import os
 
-from qgis.core import QgsProcessingAlgorithm
+from qgis.core import QgsProcessingAlgorithm, QgsProcessingException
 from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
@@ -19,6 +19,10 @@ GROUPS = {
     "analysis": "Analysis",
     "calibration": "Calibration",
 }
+
+#: What a cancelled run says; it is raised as an error, so that qgis_process exits non-zero and
+#: a model stops, instead of a cancelled run passing for a finished one with no outputs.
+CANCELLED = "Cancelled by the user: nothing was written."
 
 #: Where the documentation of each algorithm lives; the anchor is the algorithm id.
 HELP_BASE_URL = "https://github.com/rockgis/rockgis/blob/main/docs/algorithms.md"
@@ -65,6 +69,16 @@ class RockGISAlgorithm(QgsProcessingAlgorithm):
 
     def icon(self):
         return QIcon(_ICON_PATH)
+
+    @staticmethod
+    def cancelled(message=CANCELLED):
+        """The exception to raise when the user cancels: ``raise self.cancelled()``.
+
+        A cancelled run removes what it had written; raising (rather than returning no
+        results) makes it fail visibly: qgis_process exits with status 1, a graphical model
+        stops, and the desktop's log says the run was cancelled.
+        """
+        return QgsProcessingException(message)
 
     def add_parameter(self, param, help_text, advanced=False):
         """Set the help text (and the Advanced flag) of ``param``, then add it.

@@ -266,8 +266,8 @@ class CalibrateAlgorithm(RockGISAlgorithm):
                                    default_class=default_class, repetitions=repetitions,
                                    seed=seed, progress=progress)
         except Cancelled:
-            feedback.pushInfo("Cancelled between parameter sets: nothing was written.")
-            return {}
+            raise self.cancelled("Cancelled by the user between parameter sets: nothing was "
+                                 "written.") from None
         except ValueError as err:
             raise QgsProcessingException(str(err)) from err
 

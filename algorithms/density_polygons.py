@@ -135,8 +135,7 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         polygons = density_polygons(x, y, weights, source.sourceCrs().toWkt(), cell, bandwidth,
                                     percentages, feedback=feedback)
         if feedback.isCanceled():
-            feedback.pushInfo("Cancelled: nothing was written.")
-            return {}
+            raise self.cancelled()
 
         fields = QgsFields()
         fields.append(QgsField("percent", QVariant.Double))

@@ -352,7 +352,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         # The field first: every run is compared with it.
         for k, label in enumerate(order):
             if feedback.isCanceled():
-                return {}
+                raise self.cancelled()
             feedback.setProgress(90.0 * k / steps)
             self._criteria(data[label], centre, lines, rule, cut, extent_pct, cell, bandwidth,
                            wkt, data.get(FIELD), feedback)

@@ -173,8 +173,7 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
         if feedback.isCanceled():
             # the table holds only the groups fitted so far: remove it (whole or not at all)
             remove_outputs([dest_id] if has_table else [], context)
-            feedback.pushInfo("Cancelled: nothing was written.")
-            return {}
+            raise self.cancelled()
 
         nan = float("nan")
         results = {

@@ -532,8 +532,6 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # ---- simulate ------------------------------------------------------------------
         runs = self._simulate(terrain, points, ibsd, params, coverage, table, default_class,
                               seed, repetitions, trajectories_wanted, feedback)
-        if runs is None:
-            return {}
 
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, grid, dem_crs, runs, percentages,
@@ -542,8 +540,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     # ------------------------------------------------------------------------------------
     def _simulate(self, terrain, points, ibsd, params, coverage, table, default_class, seed,
                   repetitions, trajectories, feedback):
-        """Run every repetition; a list of (run number, seed, releases, result), or None if
-        the user cancelled."""
+        """Run every repetition; a list of (run number, seed, releases, result). Raises
+        QgsProcessingException (self.cancelled()) if the user cancels."""
         from ..rockfall import Cancelled, Releases, simulate
         from ..rockfall.streams import derive_seed
 
@@ -593,14 +591,13 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 return feedback.isCanceled()
 
             if feedback.isCanceled():
-                return None
+                raise self.cancelled()
             try:
                 result = simulate(terrain, releases, params, coverage=coverage, table=table,
                                   seed=seed_r, progress=progress, trajectories=trajectories,
                                   default_class=default_class)
             except Cancelled:
-                feedback.pushInfo("Cancelled: nothing was written.")
-                return None
+                raise self.cancelled() from None
             except ValueError as err:
                 raise QgsProcessingException(str(err)) from err
             self._report_run(feedback, r + 1, seed_r, releases, result, repetitions)
@@ -678,8 +675,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                         feedback=_StageFeedback(feedback, SIMULATION_SHARE,
                                                                 DENSITY_SHARE))
         if feedback.isCanceled():
-            feedback.pushInfo("Cancelled: nothing was written.")
-            return {}
+            raise self.cancelled()
         written = []
         try:
             results = self._write_outputs(parameters, context, feedback, grid, dem_crs, runs,
@@ -689,9 +685,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             raise
         if results is None:
             remove_outputs(written, context)
-            feedback.pushInfo("Cancelled while writing: the outputs written so far were "
-                              "removed; nothing was written.")
-            return {}
+            raise self.cancelled("Cancelled by the user while writing: the outputs written so "
+                                 "far were removed; nothing was written.")
         return self._numbers(feedback, runs, results, t_start)
 
     def _write_outputs(self, parameters, context, feedback, grid, dem_crs, runs, polygons,

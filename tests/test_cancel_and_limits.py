@@ -2,8 +2,9 @@
 cases and the file each lives in is the docstring of tests/test_bad_input.py.
 
 Cancel: the user cancels during the kernel (from a timer thread), during the density polygons
-and during the writing (from the progress reports of that stage); the run returns, and no file
-exists at any output path afterwards. The time from cancel() to the return is recorded as the
+and during the writing (from the progress reports of that stage); the run fails with
+"Cancelled by the user" (so qgis_process exits non-zero: a script can tell it from a finished
+run), and no file exists at any output path afterwards. The time from cancel() to the return is recorded as the
 test property ``cancel_latency_s`` (see ``--junitxml``), not asserted: no timed assertions.
 Caps: a per-block MAX_FRAGMENTS cap and the run-wide guard (config.MAX_PIECES_TOTAL) are
 reported with a warning and a count; the peak memory of a run with huge fragmentation is
@@ -20,7 +21,7 @@ import time
 import numpy as np
 import pytest
 from osgeo import ogr
-from qgis.core import QgsProcessingFeedback
+from qgis.core import QgsProcessingException, QgsProcessingFeedback
 
 from rockgis.rockfall import STATUS_NAMES, CoverageTable, Params, Releases, config, simulate
 from rockgis.rockfall.terrain import Terrain
@@ -67,10 +68,11 @@ def run_and_time(registry, context, alg_id, params, feedback):
     alg = registry.createAlgorithmById("rockgis:" + alg_id)
     ok, message = alg.checkParameterValues(params, context)
     assert ok, message
-    results, _ok = alg.run(params, context, feedback, catchExceptions=False)
+    with pytest.raises(QgsProcessingException, match="Cancelled by the user") as err:
+        alg.run(params, context, feedback, catchExceptions=False)
     returned = time.perf_counter()
     assert feedback.cancelled_at is not None, "the run ended before the cancel"
-    return results, returned - feedback.cancelled_at
+    return str(err.value), returned - feedback.cancelled_at
 
 
 # --- cancel -------------------------------------------------------------------------------------
@@ -91,11 +93,11 @@ def test_cancel_during_kernel_from_a_timer(registry, processing_context, tmp_pat
 
     thread = threading.Thread(target=cancel_later, daemon=True)
     thread.start()
-    results, latency = run_and_time(registry, processing_context, "simulaterockfall", params,
+    message, latency = run_and_time(registry, processing_context, "simulaterockfall", params,
                                     feedback)
     thread.join(5)
     record_property("cancel_latency_s", round(latency, 3))
-    assert not results.get("STOP_POINTS")
+    assert "nothing was written" in message
     assert leftovers(tmp_path) == []
 
 
@@ -105,11 +107,11 @@ def test_cancel_during_density_polygons(registry, processing_context, tmp_path,
 
     lo, hi = sr.SIMULATION_SHARE, sr.SIMULATION_SHARE + sr.DENSITY_SHARE
     feedback = CancelFeedback(lambda p: lo < p < hi)
-    results, latency = run_and_time(registry, processing_context, "simulaterockfall",
+    message, latency = run_and_time(registry, processing_context, "simulaterockfall",
                                     sim_params(tmp_path, n_blocks=20), feedback)
     record_property("cancel_latency_s", round(latency, 3))
     assert lo < feedback.cancel_percent < hi
-    assert results == {}
+    assert "nothing was written" in message
     assert leftovers(tmp_path) == []
 
 
@@ -119,13 +121,43 @@ def test_cancel_during_writing(registry, processing_context, tmp_path, record_pr
 
     start = sr.SIMULATION_SHARE + sr.DENSITY_SHARE
     feedback = CancelFeedback(lambda p: p > start)
-    results, latency = run_and_time(registry, processing_context, "simulaterockfall",
+    message, latency = run_and_time(registry, processing_context, "simulaterockfall",
                                     sim_params(tmp_path, n_blocks=200), feedback)
     record_property("cancel_latency_s", round(latency, 3))
     assert feedback.cancel_percent > start
-    assert results == {}
+    assert "written so far were removed" in message
     assert leftovers(tmp_path) == []
     assert not processing_context.layersToLoadOnCompletion()
+
+
+def test_qgis_process_interrupted_exits_non_zero(qgis_process, tmp_path):
+    """SIGINT to qgis_process while the kernel runs: it cancels, writes nothing and exits with
+    a non-zero status (a script can tell a cancelled run from a finished one)."""
+    import signal
+
+    from rockgis.rockgis_plugin.qgis_process_runner import QGIS_PROCESS, parameter_args
+
+    params = sim_params(tmp_path, n_blocks=20000)            # 60,000 blocks: many chunks
+    args = [QGIS_PROCESS, "run", "rockgis:simulaterockfall", "--"] + [
+        str(a) for a in parameter_args(params)]
+    proc = subprocess.Popen(args, env=qgis_process.env, cwd=qgis_process.workdir,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    seen = []
+    try:
+        for line in proc.stdout:
+            seen.append(line)
+            if "release point(s)" in line:        # inputs read: the simulation starts now
+                time.sleep(1.0)
+                proc.send_signal(signal.SIGINT)
+                break
+        seen.append(proc.communicate(timeout=300)[0])
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    out = "".join(seen)
+    assert proc.returncode != 0, out[-3000:]
+    assert "Cancelled by the user" in out, out[-3000:]
+    assert leftovers(tmp_path) == []
 
 
 def write_cloud(path, n=400, groups=None):
@@ -158,9 +190,9 @@ def test_cancel_analysis(registry, processing_context, tmp_path, record_property
     params.update({k: (str(tmp_path / v) if v.startswith("out") else v)
                    for k, v in outputs.items()})
     feedback = CancelFeedback(lambda p: p > 0)
-    results, latency = run_and_time(registry, processing_context, alg_id, params, feedback)
+    message, latency = run_and_time(registry, processing_context, alg_id, params, feedback)
     record_property("cancel_latency_s", round(latency, 3))
-    assert not any(isinstance(v, str) and v for v in results.values()), results
+    assert "nothing was written" in message
     assert leftovers(tmp_path) == []
 
 
