@@ -250,7 +250,9 @@ class _Pool:
 @contextlib.contextmanager
 def _no_hugepages():
     """numpy's transparent huge pages for large arrays off while the block runs."""
-    switch = getattr(np.core.multiarray, "_set_madvise_hugepage", None)
+    # numpy 2 moved numpy.core to numpy._core (the old name warns); numpy 1 has only the old.
+    core = getattr(np, "_core", None) or np.core
+    switch = getattr(core.multiarray, "_set_madvise_hugepage", None)
     old = switch(False) if switch is not None else None
     try:
         yield

@@ -238,8 +238,16 @@ def test_metadata():
     assert general["name"] == "RockGIS"
     assert general["hasProcessingProvider"] == "yes"
     assert general["qgisMinimumVersion"] == "3.22"
-    assert general["qgisMaximumVersion"] == "4.99"
-    assert general["supportsQt6"] == "True"
+    # The claimed range is the tested one: the suite runs on QGIS 3.22 (Debian 12) and 3.40
+    # (Debian 13, make test-other-debian), and on no Qt6 build, so Qt6 is not claimed.
+    assert general["qgisMaximumVersion"] == "3.40"
+    assert general.get("supportsQt6", "False") == "False"
+    from qgis.core import Qgis
+
+    running = tuple(int(p) for p in Qgis.QGIS_VERSION.split("-")[0].split(".")[:2])
+    lowest = tuple(int(p) for p in general["qgisMinimumVersion"].split("."))
+    highest = tuple(int(p) for p in general["qgisMaximumVersion"].split("."))
+    assert lowest <= running <= highest, Qgis.QGIS_VERSION
     for key in ("description", "about", "version", "author", "email", "homepage", "tracker",
                 "repository", "tags"):
         assert general.get(key, "").strip(), key
