@@ -30,6 +30,7 @@ class RockGISPlugin:
         self.iface = iface
         self.provider = None
         self.action = None
+        self.warmup = None
 
     def initProcessing(self):
         if self.provider is None:
@@ -52,8 +53,22 @@ class RockGISPlugin:
             # Loading works without numba/scipy; running does not. Say so up front.
             self.iface.messageBar().pushMessage(
                 "RockGIS", dependency_message(missing), level=Qgis.Warning, duration=0)
+        else:
+            self.start_kernel_warmup()
+
+    def start_kernel_warmup(self):
+        """Compile the kernels in a separate process if numba's cache is cold (the first run
+        on this computer), with a message bar; nothing happens when it is warm."""
+        from .kernel_warmup import KernelWarmup
+
+        warmup = KernelWarmup(self.iface.messageBar())
+        if warmup.start():
+            self.warmup = warmup
 
     def unload(self):
+        if self.warmup is not None:
+            self.warmup.cancel()  # kills the process if it still compiles
+            self.warmup = None
         if self.action is not None:
             if self.iface is not None:
                 self.iface.removePluginMenu(MENU_NAME, self.action)

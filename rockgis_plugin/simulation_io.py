@@ -34,6 +34,8 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import STATUS_NAMES
+from ..rockfall.warmup import COMPILE_TIME
+from .kernel_warmup import wait_for_warmup
 from .raster_io import read_raster
 
 #: Optional fields of the release points: name -> (kind, description for messages).
@@ -247,10 +249,14 @@ def prepare_terrain(grid, points, feedback):
     first run compiles them) and the release points checked to lie on it."""
     from ..rockfall.terrain import Terrain
 
+    # QGIS desktop may be compiling the kernels in the background (kernel_warmup.py): wait
+    # for it rather than compile them a second time in parallel
+    wait_for_warmup(feedback)
     cold = kernel_cache_is_cold()
     import_kernels()
     if cold:
-        feedback.pushInfo("Compiling the simulation kernel, once (first run only; 15-30 s).")
+        feedback.pushInfo("Compiling the simulation kernel, once (first run on this computer; "
+                          "{}).".format(COMPILE_TIME))
     try:
         terrain = Terrain.from_geotransform(grid.array, grid.geotransform, grid.nodata_mask)
     except ValueError as err:

@@ -278,6 +278,12 @@ class FakeIface:
 
     def pushMessage(self, title, text, level=None, duration=None):
         self.messages.append((title, text))
+
+    def pushItem(self, item):  # the kernel warm-up's busy item (on a cold numba cache)
+        self.messages.append((item.title(), item.text()))
+
+    def popWidget(self, item):
+        pass
 """
 
 
