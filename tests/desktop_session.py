@@ -248,6 +248,13 @@ def session():
             alg.id() for alg in QgsApplication.processingRegistry().providerById(
                 PLUGIN).algorithms()) if record["startup"]["provider"] else [],
     })
+    # the kernel warm-up the plugin started at load (only on a cold numba cache)
+    warmup = getattr(plugin, "warmup", None)
+    record["startup"]["kernel_warmup"] = {
+        "started": warmup is not None,
+        "running": warmup is not None and warmup.is_running(),
+        "bar_items": [item.text() for item in iface.messageBar().items()],
+    }
     record["steps"].append("startup")
     save()
 
@@ -340,6 +347,7 @@ def session():
     yield lambda: bool(finished) or time.monotonic() - run_start > RUN_TIMEOUT_S
     probe_timer.stop()
     record["run"] = {
+        "warmup_ok": warmup.ok if warmup is not None else None,
         "finished": bool(finished),
         "ok": finished.get("ok"),
         "results": finished.get("results"),

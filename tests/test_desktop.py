@@ -1,8 +1,11 @@
 """RockGIS as most users meet it: installed from the zip into QGIS desktop, on a virtual screen.
 
 One QGIS desktop session per module (``xvfb-run qgis --code tests/desktop_session.py``): a
-temporary profile holding the plugin unpacked from the ``make package`` zip (committed files
-only, so this tests what is committed), enabled through the profile's QGIS3.ini. The session
+fresh profile holding the plugin unpacked from the ``make package`` zip (committed files
+only, so this tests what is committed), enabled through the profile's QGIS3.ini. The profile
+is made anew each run in a folder named after the clone, and numba's cache is kept beside it
+(NUMBA_CACHE_DIR), so only the first run of a clone, or one after a kernel change, compiles
+the kernel (in the plugin's warm-up process, as for a user). The session
 script clicks through the plugin inside QGIS and writes what it saw to ``session.json``; the
 tests below judge it. The screenshots (dialog, dialog while running, dialog log, toolbox, map,
 whole window) go to ``$ROCKGIS_DESKTOP_SCREENSHOTS`` if set, else to ``screenshots/`` in this
@@ -17,11 +20,13 @@ a modal error window before the session script runs.)
 """
 
 import configparser
+import hashlib
 import json
 import os
 import pathlib
 import shutil
 import subprocess
+import tempfile
 import zipfile
 
 import pytest
@@ -78,13 +83,47 @@ def _version():
     return meta["general"]["version"]
 
 
+def _stable_folder(name, fallback):
+    """A folder of the system's temporary directory that is the same for every run from this
+    clone (named after it), or ``fallback`` if that is not a plain folder of ours.
+
+    numba keys its cache on the full path of the kernel's source files and on their time
+    stamps: a plugin unpacked into a new folder each run (and the cache kept inside it) made
+    every desktop test compile the kernel again."""
+    digest = hashlib.sha1(str(REPO_ROOT).encode("utf-8")).hexdigest()[:16]
+    folder = pathlib.Path(tempfile.gettempdir()) / "rockgis-{}-{}".format(name, digest)
+    try:
+        folder.mkdir(mode=0o700, exist_ok=True)
+        info = os.lstat(folder)
+    except OSError:
+        return fallback
+    if folder.is_symlink() or not folder.is_dir() or info.st_uid != os.getuid():
+        return fallback
+    return folder
+
+
+def _extract_with_checkout_times(package_zip, plugins):
+    """Unpack the zip; a file whose bytes equal the checkout's gets the checkout file's time
+    stamp (unzipping stamps it now), so that numba's cache index, keyed on the source's path,
+    time stamp and size, stays valid from run to run until the source changes."""
+    with zipfile.ZipFile(package_zip) as zf:
+        zf.extractall(plugins)
+        for name in zf.namelist():
+            if name.endswith("/"):
+                continue
+            mine = REPO_ROOT / pathlib.PurePosixPath(name).relative_to("rockgis")
+            target = plugins / name
+            if mine.is_file() and mine.read_bytes() == target.read_bytes():
+                stat = mine.stat()
+                os.utime(target, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+
 def _write_profile(profiles, package_zip):
     """<profiles>/profiles/test with rockgis from the zip and the canary, both enabled."""
     profile = profiles / "profiles" / PROFILE
     plugins = profile / "python" / "plugins"
     plugins.mkdir(parents=True)
-    with zipfile.ZipFile(package_zip) as zf:
-        zf.extractall(plugins)
+    _extract_with_checkout_times(package_zip, plugins)
     canary = plugins / CANARY
     canary.mkdir()
     (canary / "metadata.txt").write_text(CANARY_METADATA, encoding="utf-8")
@@ -121,7 +160,11 @@ def session(tmp_path_factory, screenshots_dir):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     package_zip = work / "dist" / "rockgis-{}.zip".format(_version())
-    profile = _write_profile(work / "profiles", package_zip)
+    # the profile in the same folder every run (made anew), numba's cache beside it (kept)
+    profiles = _stable_folder("desktop-profiles", work / "profiles")
+    shutil.rmtree(profiles, ignore_errors=True)
+    profile = _write_profile(profiles, package_zip)
+    numba_cache = _stable_folder("desktop-numba", work / "numba")
     (work / "home").mkdir()
 
     env = {k: v for k, v in os.environ.items()
@@ -133,12 +176,13 @@ def session(tmp_path_factory, screenshots_dir):
         "ROCKGIS_DESKTOP_SITE": str(SITE),
         "ROCKGIS_DESKTOP_PARAMS": json.dumps(RUN_PARAMS),
         "ROCKGIS_DESKTOP_TIMEOUT": str(SESSION_TIMEOUT_S - 60),
+        "NUMBA_CACHE_DIR": str(numba_cache),
     })
     record_path = screenshots_dir / "session.json"
     if record_path.exists():
         record_path.unlink()
     command = ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24",
-               "qgis", "--profiles-path", str(work / "profiles"), "--profile", PROFILE,
+               "qgis", "--profiles-path", str(profiles), "--profile", PROFILE,
                "--nologo", "--noversioncheck", "--code", str(SESSION_SCRIPT)]
     with open(screenshots_dir / "qgis_output.txt", "w", encoding="utf-8") as out:
         # start_new_session: on a timeout the whole group (xvfb-run, Xvfb, QGIS) is ended.
@@ -243,6 +287,22 @@ def test_run_from_the_dialog_adds_styled_layers(session):
     assert run["results"]["RELEASED_BLOCKS"] == released
     assert outputs["DENSITY_POLYGONS"]["style"]["features"] == 5
     assert outputs["KINETIC_ENERGY"]["style"]["bands"] == 3
+
+
+def test_the_kernel_is_compiled_outside_the_run(session):
+    """On a cold numba cache the plugin compiles the kernel in a process of its own when it
+    loads (a message bar says so) and the run waits for it; on a warm one nothing starts.
+    Either way the run itself compiles nothing."""
+    warmup = session["startup"]["kernel_warmup"]
+    log = "\n".join(session["run"]["log"].values())
+    assert "Compiling the simulation kernel" not in log, log
+    if warmup["started"]:
+        assert session["run"]["warmup_ok"] is True
+        if warmup["running"]:
+            assert any(t.startswith("RockGIS: preparing the simulation kernel")
+                       for t in warmup["bar_items"]), warmup
+    else:
+        assert warmup["bar_items"] == [] and "waiting for it" not in log
 
 
 def test_run_is_a_background_task_with_a_moving_progress_bar(session):
