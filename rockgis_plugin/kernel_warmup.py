@@ -119,18 +119,16 @@ def jit_disabled():
 def python_interpreter():
     """The Python interpreter QGIS runs on, as a program to start, or None.
 
-    Inside QGIS ``sys.executable`` is QGIS's own binary (qgis, qgis-bin.exe), which would start
-    another QGIS: the interpreter of the same version is looked up beside Python's prefix
-    (Windows installers ship python.exe / python3.exe in it; on Linux and macOS
-    bin/python3.X), then on PATH.
+    Inside QGIS ``sys.executable`` is not to be trusted: it is QGIS's own binary (qgis,
+    qgis-bin.exe), or whatever "python3" comes first on PATH (Python embedded in a program
+    looks its name up there), which may be another installation of the same version with
+    other packages. The interpreter is looked up in Python's own prefix first (Windows
+    installers ship python.exe / python3.exe in it; on Linux and macOS bin/python3.X), then
+    ``sys.executable`` if it is a Python of that prefix, then PATH.
     """
     major, minor = sys.version_info[:2]
-    exe = sys.executable or ""
-    name = os.path.basename(exe).lower()
-    if name.startswith("python") and os.path.isfile(exe):
-        return exe
     prefixes = []
-    for prefix in (sys.exec_prefix, sys.base_exec_prefix, sys.prefix, sys.base_prefix):
+    for prefix in (sys.exec_prefix, sys.base_exec_prefix):
         if prefix and prefix not in prefixes:
             prefixes.append(prefix)
     if os.name == "nt":
@@ -144,6 +142,10 @@ def python_interpreter():
             path = os.path.join(folder, candidate)
             if os.path.isfile(path) and os.access(path, os.X_OK):
                 return path
+    exe = sys.executable or ""
+    if (os.path.basename(exe).lower().startswith("python") and os.path.isfile(exe)
+            and os.path.dirname(os.path.abspath(exe)) in [os.path.abspath(f) for f in folders]):
+        return exe
     return shutil.which("python{}.{}".format(major, minor))
 
 
@@ -229,8 +231,9 @@ class KernelWarmup(QObject):
                 "no Python interpreter of version {}.{} was found beside QGIS ({})").format(
                     sys.version_info[0], sys.version_info[1], sys.exec_prefix), notify=True)
             return False
+        # -s: not the user's site-packages of that Python (QGIS's own folders are passed)
         arguments = self.arguments if self.arguments is not None else [
-            "-c", CHILD_SCRIPT, package, folder,
+            "-s", "-c", CHILD_SCRIPT, package, folder,
             "{}.{}".format(*sys.version_info[:2]), _numba_version()]
         process = QProcess(self)
         env = QProcessEnvironment.systemEnvironment()

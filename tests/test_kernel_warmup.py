@@ -159,18 +159,28 @@ def test_no_warmup_no_wait(fake):
 
 # --- in this process -------------------------------------------------------------------------
 
-def test_python_interpreter_beside_qgis(monkeypatch):
-    # inside QGIS sys.executable is QGIS's own binary
-    monkeypatch.setattr(sys, "executable", "/usr/bin/qgis")
+def _version_of(python):
+    return subprocess.run([python, "-c", "import sys; print('%d.%d' % sys.version_info[:2])"],
+                          capture_output=True, text=True, timeout=60).stdout.strip()
+
+
+@pytest.mark.parametrize("executable", ["qgis", "python3"])
+def test_python_interpreter_beside_qgis(executable, tmp_path, monkeypatch):
+    """Inside QGIS sys.executable is QGIS's binary, or the first python3 on PATH (in QGIS
+    desktop on this machine: another Python 3.11, pyenv's, with other packages): neither."""
+    other = tmp_path / executable
+    other.write_text("#!/bin/sh\nexit 1\n")
+    other.chmod(0o755)
+    monkeypatch.setattr(sys, "executable", str(other))
     python = kernel_warmup.python_interpreter()
     assert python is not None and os.path.basename(python).startswith("python")
-    out = subprocess.run([python, "-c", "import sys; print('%d.%d' % sys.version_info[:2])"],
-                         capture_output=True, text=True, timeout=60).stdout.strip()
-    assert out == "{}.{}".format(*sys.version_info[:2])
+    assert pathlib.Path(python).parent == pathlib.Path(sys.exec_prefix) / "bin"
+    assert _version_of(python) == "{}.{}".format(*sys.version_info[:2])
 
 
-def test_python_interpreter_is_itself_outside_qgis():
-    assert kernel_warmup.python_interpreter() == sys.executable
+def test_python_interpreter_outside_qgis():
+    python = kernel_warmup.python_interpreter()
+    assert os.path.realpath(python) == os.path.realpath(sys.executable)
 
 
 def test_cache_folder_is_numbas():
