@@ -56,6 +56,24 @@ def test_zip_metadata_version(package_zip):
     assert package_zip.name == "rockgis-{}.zip".format(meta["general"]["version"])
 
 
+#: What QGIS's plugin manager reads to list and load a plugin (pyplugin_installer's
+#: getInstalledPlugin needs version; the rest is shown to the user).
+REQUIRED_METADATA = ("name", "description", "about", "version", "qgisMinimumVersion", "author")
+
+#: Contact fields that must be true or absent: there is no public repository, tracker, home
+#: page or address yet (the ones once given, github.com/rockgis/rockgis and
+#: rockgis@example.org, did not exist).
+CONTACT_METADATA = ("email", "homepage", "tracker", "repository")
+
+
+def test_metadata_holds_what_qgis_needs_and_no_made_up_contact():
+    meta = configparser.ConfigParser(interpolation=None)
+    meta.read(REPO_ROOT / "metadata.txt", encoding="utf-8")
+    general = meta["general"]
+    assert [key for key in REQUIRED_METADATA if not general.get(key, "").strip()] == []
+    assert [key for key in CONTACT_METADATA if key in general] == []
+
+
 def test_unpacked_zip_loads_in_qgis_process(package_zip, tmp_path):
     qp = QgisProcess(tmp_path / "qp", plugin_source=None)
     with zipfile.ZipFile(package_zip) as zf:
