@@ -240,8 +240,8 @@ def test_metadata():
     assert general["qgisMinimumVersion"] == "3.22"
     assert general["qgisMaximumVersion"] == "4.99"
     assert general["supportsQt6"] == "True"
-    for key in ("description", "about", "version", "author", "email", "homepage", "tracker",
-                "repository", "tags"):
+    # email, homepage, tracker, repository: only when true (tests/test_package.py)
+    for key in ("description", "about", "version", "author", "tags"):
         assert general.get(key, "").strip(), key
     assert (REPO_ROOT / general["icon"]).is_file()
 
