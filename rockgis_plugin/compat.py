@@ -88,3 +88,44 @@ SOURCE_LINE = _enum("QgsProcessing.SourceType.TypeVectorLine",
                     "Qgis.ProcessingSourceType.VectorLine")
 SOURCE_RASTER = _enum("QgsProcessing.SourceType.TypeRaster",
                       "Qgis.ProcessingSourceType.Raster")
+
+
+#: Field kinds of the outputs -> the names of their Qt type (QMetaType and QVariant agree).
+_FIELD_KINDS = {"int": "Int", "int64": "LongLong", "double": "Double", "string": "String"}
+
+
+def _field_type(kind):
+    """The type a QgsField is built with for ``kind`` (a key of _FIELD_KINDS).
+
+    QGIS 3.38 builds fields from ``QMetaType.Type`` and deprecates the ``QVariant.Type``
+    constructor (it warns on every call); 3.22-3.36 know only ``QVariant.Type``.
+    """
+    from qgis.core import Qgis
+
+    name = _FIELD_KINDS[kind]
+    if Qgis.QGIS_VERSION_INT >= 33800:
+        from qgis.PyQt.QtCore import QMetaType
+
+        return getattr(QMetaType.Type, "QString" if name == "String" else name)
+    from qgis.PyQt.QtCore import QVariant
+
+    return getattr(QVariant, name)
+
+
+def make_field(name, kind):
+    """A QgsField ``name`` of ``kind`` ("int", "int64", "double" or "string"), built without
+    deprecation warnings on every supported QGIS."""
+    from qgis.core import QgsField
+
+    return QgsField(name, _field_type(kind))
+
+
+def make_fields(spec):
+    """QgsFields from ``[(name, kind), ...]`` (kinds as for :func:`make_field`)."""
+    from qgis.core import QgsFields
+
+    fields = QgsFields()
+    for name, kind in spec:
+        fields.append(make_field(name, kind))
+    return fields
+

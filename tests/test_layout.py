@@ -248,8 +248,8 @@ def test_metadata():
     lowest = tuple(int(p) for p in general["qgisMinimumVersion"].split("."))
     highest = tuple(int(p) for p in general["qgisMaximumVersion"].split("."))
     assert lowest <= running <= highest, Qgis.QGIS_VERSION
-    for key in ("description", "about", "version", "author", "email", "homepage", "tracker",
-                "repository", "tags"):
+    # email, homepage, tracker, repository: only when true (tests/test_package.py)
+    for key in ("description", "about", "version", "author", "tags"):
         assert general.get(key, "").strip(), key
     assert (REPO_ROOT / general["icon"]).is_file()
 
@@ -286,6 +286,12 @@ class FakeIface:
 
     def pushMessage(self, title, text, level=None, duration=None):
         self.messages.append((title, text))
+
+    def pushItem(self, item):  # the kernel warm-up's busy item (on a cold numba cache)
+        self.messages.append((item.title(), item.text()))
+
+    def popWidget(self, item):
+        pass
 """
 
 
