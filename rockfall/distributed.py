@@ -168,14 +168,41 @@ def code_archive(extra_files=()):
     return digest.hexdigest(), buf.getvalue()
 
 
+def _by_value(func):
+    """A copy of ``func`` (same code, globals and defaults) that plain pickle cannot find by
+    name, so that every version of distributed sends it with cloudpickle, by value.
+
+    distributed tries plain pickle first and falls back to cloudpickle only when that fails,
+    when the result mentions ``__main__``, or when the object pickled is itself from a module
+    registered by value. distributed 2024 pickles the task (not the function), so a function
+    of ``rockfall.remote`` went by reference ("No module named 'rockgis'" on the worker,
+    which then dropped the task). Under the name ``__main__.<unique>`` plain pickle fails and
+    cloudpickle pickles the code, and the globals it uses (functions of the registered
+    ``rockfall.remote``), by value.
+    """
+    import types
+
+    copy = types.FunctionType(func.__code__, func.__globals__, func.__name__,
+                              func.__defaults__, func.__closure__)
+    copy.__kwdefaults__ = func.__kwdefaults__
+    copy.__doc__ = func.__doc__
+    copy.__module__ = "__main__"
+    copy.__qualname__ = "_rockgis_remote_" + func.__name__
+    return copy
+
+
 def _remote():
-    """The by-value worker entry module (rockfall.remote), registered with cloudpickle."""
+    """The worker entry points (rockfall.remote.call, .versions) as by-value functions;
+    the module is registered with cloudpickle, so what they call travels by value too."""
+    import types
+
     import cloudpickle
 
     from . import remote
     if remote.__name__ not in cloudpickle.list_registry_pickle_by_value():
         cloudpickle.register_pickle_by_value(remote)
-    return remote
+    return types.SimpleNamespace(call=_by_value(remote.call),
+                                 versions=_by_value(remote.versions))
 
 
 def check_worker_versions(client, requires=()):
