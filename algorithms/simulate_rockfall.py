@@ -211,6 +211,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                ("RELEASED_VOLUME", "Released volume (m3, all runs)"),
                ("DEPOSITED_VOLUME", "Deposited volume (m3, all runs)"),
                ("LEFT_DEM_VOLUME", "Volume that left the DEM (m3, all runs)"),
+               ("NODATA_VOLUME", "Volume that entered nodata holes of the DEM (m3, all runs)"),
                ("BREAKAGES", "Breakages (all runs)"))
 
     RASTER_NODATA = -9999.0
@@ -237,7 +238,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (projected CRS, metres)")),
             "Digital elevation model, band 1, heights in m, in a projected CRS with metre "
-            "units, north-up. Nodata cells end a trajectory (status left_dem).")
+            "units, north-up. Nodata cells end a trajectory: nodata connected to the raster's "
+            "border (the DEM's outline) with status left_dem, holes of nodata inside the DEM "
+            "with status nodata; holes are reported (count, share, where) before the run.")
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.COVERAGE, self.tr("Ground cover (classes)"),
                                               optional=True),
@@ -387,7 +390,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "One point (with z) per final block or fragment: block_id, root_id (released "
             "block), parent_id (-1 for released blocks), generation, source_id, run, volume_m3, "
             "mass_kg, runout_m (horizontal, from its release point), max_energy_kj, impacts, "
-            "status (stopped, left_dem, limit).")
+            "status (stopped; left_dem: left over the DEM's edge or outline; limit: a safety "
+            "limit; nodata: entered a nodata hole inside the DEM).")
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.PASSAGE_FREQUENCY,
                                                     self.tr("Passage frequency")),
@@ -628,11 +632,13 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     else "no block stopped on the DEM")
         feedback.pushInfo(
             "Run {}/{} (seed {}): {} released block(s), {} final piece(s), {} breakage(s); "
-            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}; {}; "
+            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}{}; {}; "
             "{:.1f} s.".format(
                 run, repetitions, seed_r, s["released_blocks"], s["final_blocks"],
                 s["breakages"], s["released_volume"], s["deposited_volume"],
                 s["left_dem_volume"],
+                ", entered nodata holes {:.6g} m3".format(s["nodata_volume"])
+                if s.get("nodata_volume") else "",
                 ", stopped by a safety limit {:.6g} m3".format(s["limit_volume"])
                 if s.get("limit_volume") else "", cog_text, s["wall_time_s"]))
         if s.get("capped_breakages"):
@@ -811,7 +817,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     def _numbers(self, feedback, runs, results, t_start):
         # numbers and the summary
         totals = {k: 0.0 for k in ("released_blocks", "final_blocks", "released_volume",
-                                   "deposited_volume", "left_dem_volume", "breakages")}
+                                   "deposited_volume", "left_dem_volume", "nodata_volume",
+                                   "breakages")}
         for *_x, res in runs:
             for k in totals:
                 totals[k] += res.summary[k]
@@ -821,15 +828,18 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "RELEASED_VOLUME": float(totals["released_volume"]),
             "DEPOSITED_VOLUME": float(totals["deposited_volume"]),
             "LEFT_DEM_VOLUME": float(totals["left_dem_volume"]),
+            "NODATA_VOLUME": float(totals["nodata_volume"]),
             "BREAKAGES": int(totals["breakages"]),
         })
         if len(runs) > 1:
             feedback.pushInfo(
                 "All {} runs: {} released block(s), {} final piece(s), {} breakage(s); volume "
-                "released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3.".format(
+                "released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}.".format(
                     len(runs), results["RELEASED_BLOCKS"], results["FINAL_BLOCKS"],
                     results["BREAKAGES"], results["RELEASED_VOLUME"],
-                    results["DEPOSITED_VOLUME"], results["LEFT_DEM_VOLUME"]))
+                    results["DEPOSITED_VOLUME"], results["LEFT_DEM_VOLUME"],
+                    ", entered nodata holes {:.6g} m3".format(results["NODATA_VOLUME"])
+                    if results["NODATA_VOLUME"] else ""))
         feedback.pushInfo("Done in {:.1f} s.".format(time.perf_counter() - t_start))
         feedback.setProgress(100.0)
         return results

@@ -45,6 +45,7 @@ from .accumulate import STOP_FIELDS, RasterMerge, assemble, derived_rasters
 from .coverage import CoverageTable
 from .params import Params
 from .simulate import Cancelled, SimulationResult, check_inputs, fragment_cap
+from .terrain import nodata_codes
 
 #: Released blocks per task when neither ``tasks`` nor ``blocks_per_task`` is given: a few
 #: tasks per worker thread, so a lost worker costs little and the load stays balanced.
@@ -83,7 +84,8 @@ def import_distributed():
 class ArrayReader:
     """Windows of a DEM (and coverage class codes) held in memory.
 
-    dem: 2-D float array; nodata: bool mask (True = no data) or None; coverage: class codes on
+    dem: 2-D float array; nodata: bool mask (True = no data) or the uint8 codes of
+    rockfall.terrain.nodata_codes, or None; coverage: class codes on
     the DEM grid or None; geotransform: GDAL-style (x_min, cw, 0, y_max, 0, -ch).
     On a cluster the arrays are scattered to every worker once; for DEMs larger than a
     worker's memory use a file reader (rockgis_plugin.gdal_window.GdalWindowReader).
@@ -93,7 +95,13 @@ class ArrayReader:
 
     def __init__(self, dem, geotransform, nodata=None, coverage=None):
         self.dem = np.asarray(dem, dtype=np.float64)
-        self.nodata = None if nodata is None else np.asarray(nodata, dtype=bool)
+        # kept as the codes of terrain.nodata_codes, found on the whole grid: they tell the
+        # DEM's holes from its outline, which a window alone cannot
+        self.nodata = None
+        if nodata is not None:
+            nodata = np.asarray(nodata)
+            self.nodata = (nodata_codes(nodata) if nodata.dtype == bool
+                           else nodata.astype(np.uint8))
         self.coverage = None if coverage is None else np.asarray(coverage)
         self.geotransform = tuple(float(v) for v in geotransform)
 
@@ -105,7 +113,7 @@ class ArrayReader:
         if coverage is not None and np.shape(coverage) != terrain.shape:
             raise ValueError(f"coverage raster: shape {np.shape(coverage)} differs from the "
                              f"DEM's {terrain.shape}; resample it onto the DEM grid first")
-        return cls(terrain.dem, terrain.geotransform, terrain.nodata.astype(bool), coverage)
+        return cls(terrain.dem, terrain.geotransform, terrain.nodata, coverage)
 
     def remote_kwargs(self):
         return {"dem": self.dem, "geotransform": self.geotransform, "nodata": self.nodata,

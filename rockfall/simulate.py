@@ -19,7 +19,10 @@ from .accumulate import STOP_FIELDS, assemble, sums_of, hist_bins
 from .coverage import CoverageTable
 from .params import Params
 
-STATUS_NAMES = ("stopped", "left_dem", "limit")
+#: Stop status of a final piece, by code: stopped on the DEM, left the DEM over its edge or
+#: its outline (nodata connected to the raster border), stopped by a safety limit, entered a
+#: nodata hole inside the DEM (rockfall.terrain.nodata_codes).
+STATUS_NAMES = ("stopped", "left_dem", "limit", "nodata")
 
 
 class Cancelled(Exception):

@@ -71,7 +71,9 @@ class GdalWindowReader:
 
     def read(self, row0, col0, rows, cols):
         """(dem float64, nodata mask, coverage codes or None, coverage valid mask or None)
-        of the window; only the window is read from the file."""
+        of the window; only the window is read from the file. A window cannot tell a hole
+        in the DEM from its outline, so every nodata cell here ends a piece as `left_dem`
+        (rockfall.terrain.nodata_codes needs the whole grid; ArrayReader has it)."""
         ds = self._open()
         band = ds.GetRasterBand(self.band)
         dem = band.ReadAsArray(int(col0), int(row0), int(cols), int(rows)).astype(np.float64)

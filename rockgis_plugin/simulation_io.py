@@ -256,7 +256,28 @@ def prepare_terrain(grid, points, feedback):
     except ValueError as err:
         raise QgsProcessingException("DEM: {}".format(err)) from err
     check_inside(terrain, points["x"], points["y"], points["fid"])
+    report_holes(terrain, feedback)
     return terrain
+
+
+def report_holes(terrain, feedback, name="DEM"):
+    """Warn about nodata holes inside the DEM (nodata not connected to its border): how many
+    cells, their share, their extent and the centres of the largest patches. Pieces that
+    reach them end with status nodata. Returns the report of Terrain.holes (None: no holes)."""
+    holes = terrain.holes()
+    if holes is None:
+        return None
+    x_a, y_a, x_b, y_b = holes["bbox"]
+    feedback.pushWarning(
+        "{}: {} nodata cell(s) ({:.2g} % of the DEM) in {} hole(s) inside the DEM, within "
+        "x {:.1f}..{:.1f}, y {:.1f}..{:.1f}; largest at {}. Pieces that reach a hole end "
+        "there with status nodata (not left_dem, which is kept for the DEM's edge and "
+        "outline). If these are gaps in the data, fill them first (Raster > Analysis > Fill "
+        "nodata).".format(name, holes["cells"], 100.0 * holes["share"], holes["patches"],
+                          x_a, x_b, y_a, y_b,
+                          ", ".join("({:.1f}, {:.1f})".format(x, y)
+                                    for x, y in holes["centres"])))
+    return holes
 
 
 def check_inside(terrain, x, y, fid, layer_name="SOURCES"):

@@ -12,7 +12,9 @@ DEM (simulaterockfall)
     rotated / not north-up geotransform ......... E test_dem_rotated, E test_dem_not_north_up
     all nodata .................................. E test_dem_all_nodata
     nodata under release points ................. E test_release_on_nodata
-    nodata hole on the path (status, run goes on) B test_nodata_hole_on_the_path
+    nodata hole on the path (warning, status
+    nodata, run goes on) ........................ B test_nodata_hole_on_the_path
+    nodata along the border (outline: left_dem) . B test_nodata_border_is_the_outline
 Coverage raster
     not overlapping the DEM ..................... B test_coverage_not_overlapping
     partly overlapping (default class, warning) . B test_coverage_partly_overlapping
@@ -101,8 +103,9 @@ def digest(paths):
 # --- DEM: nodata on the path -------------------------------------------------------------------
 
 def test_nodata_hole_on_the_path(run_alg, good, tmp_path, feedback):
-    """A band of nodata across the slope below the release points: the pieces that reach it
-    end there with status left_dem, the others go on, and the run completes."""
+    """A hole of nodata across the slope below the release points (not touching the DEM's
+    border): reported before the run (count, share, where), the pieces that reach it end
+    there with status nodata (not left_dem), the others go on, and the run completes."""
     dem = data.dem_array()
     hole_rows = slice(16, 19)                  # 32-38 m south of the top edge
     dem[hole_rows, 20:80] = -9999.0
@@ -110,17 +113,44 @@ def test_nodata_hole_on_the_path(run_alg, good, tmp_path, feedback):
     good["N_BLOCKS"] = 20
     res = run_alg("simulaterockfall", good)
     assert res["RELEASED_BLOCKS"] == 60
+    warning = [w for w in feedback.warnings if "hole(s) inside the DEM" in w]
+    assert len(warning) == 1, feedback.warnings
+    assert "180 nodata cell(s)" in warning[0] and "3 % of the DEM" in warning[0], warning
+    x_a, y_a = data.X0 + 40.0, data.Y0 - 38.0
+    assert "x {:.1f}..{:.1f}, y {:.1f}..{:.1f}".format(
+        x_a, x_a + 120.0, y_a, y_a + 6.0) in warning[0], warning
     _names, stops = data.read_features(res["STOP_POINTS"])
     assert len(stops) == 60
     status = [attrs["status"] for _f, _w, attrs in stops]
-    assert status.count("left_dem") > 0, status
-    assert res["LEFT_DEM_VOLUME"] > 0
-    # nothing stops inside the hole: a stopped piece lies on data
+    assert status.count("nodata") > 0, status
+    assert res["NODATA_VOLUME"] == pytest.approx(
+        sum(a["volume_m3"] for _f, _w, a in stops if a["status"] == "nodata"))
+    assert res["NODATA_VOLUME"] > 0
+    assert "entered nodata holes" in feedback.text()
+    # nothing stops inside the hole, and the nodata pieces end on its northern side
     for _fid, wkt, attrs in stops:
         x, y = (float(v) for v in wkt.split("(")[1].split()[:2])
         row, col = int((data.Y0 - y) // data.CELL), int((x - data.X0) // data.CELL)
         if attrs["status"] == "stopped":
             assert dem[row, col] != -9999.0, (x, y)
+        if attrs["status"] == "nodata":
+            assert row < 17, (x, y)
+
+
+def test_nodata_border_is_the_outline(run_alg, good, tmp_path, feedback):
+    """Nodata along the DEM's border (an irregular outline, reaching in from the southern
+    edge): no hole warning, and pieces that reach it end with status left_dem, as before."""
+    dem = data.dem_array()
+    dem[16:, 20:80] = -9999.0                  # open to the southern edge
+    dem[:, :3] = -9999.0
+    good["DEM"] = data.write_raster(tmp_path / "outline.tif", dem, nodata=-9999.0)
+    good["N_BLOCKS"] = 20
+    res = run_alg("simulaterockfall", good)
+    assert not [w for w in feedback.warnings if "hole" in w], feedback.warnings
+    _names, stops = data.read_features(res["STOP_POINTS"])
+    status = [attrs["status"] for _f, _w, attrs in stops]
+    assert "nodata" not in status and status.count("left_dem") > 0, status
+    assert res["NODATA_VOLUME"] == 0.0 and res["LEFT_DEM_VOLUME"] > 0
 
 
 # --- coverage raster ----------------------------------------------------------------------------

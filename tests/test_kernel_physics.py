@@ -272,6 +272,63 @@ def test_leaving_the_dem_and_nodata_end_with_left_dem():
     assert np.all(res.stops["y"] > holed.y_max - 23.0)
 
 
+@pytest.mark.nojit
+@pytest.mark.parametrize("rolling", [True, False])
+def test_a_hole_inside_the_dem_ends_with_nodata(rolling):
+    """Nodata not connected to the raster's border is a hole: pieces that reach it end with
+    status nodata (code 3) before it, in flight and in contact; their volume is counted."""
+    from rockgis.rockfall import STATUS_NAMES, Terrain
+
+    terr = plane(rows=40, cols=40, slope_y=1.0, z0=0.0)
+    # without rolling: thrown south, so that the flight itself enters the hole
+    rel = (Releases([20.0, 15.0], [35.0, 35.0], 1.0, 1.0) if rolling
+           else Releases([20.0, 15.0], [30.0, 30.0], 5.0, 1.0, vy=-6.0))
+    mask = np.zeros(terr.dem.shape, bool)
+    mask[20:23, 3:37] = True                      # across the path, not touching the border
+    holed = Terrain(terr.dem.copy(), terr.x_min, terr.y_max, 1.0, 1.0, nodata_mask=mask)
+    assert holed.nodata[21, 20] == 2
+    res = run(holed, rel, exact(rolling=rolling), table(0.5, 0.9, 0.1))
+    assert [STATUS_NAMES[k] for k in res.stops["status"]] == ["nodata", "nodata"]
+    assert np.all(res.stops["y"] > holed.y_max - 23.0)
+    assert res.summary["nodata_volume"] == pytest.approx(2.0)
+    assert res.summary["left_dem_volume"] == 0.0
+    holes = holed.holes()
+    assert holes["cells"] == 3 * 34 and holes["patches"] == 1
+    assert holes["bbox"] == (3.0, 40.0 - 23.0, 37.0, 40.0 - 20.0)
+
+
+def test_nodata_codes_tell_holes_from_the_outline():
+    from rockgis.rockfall.terrain import nodata_codes
+
+    mask = np.zeros((8, 8), bool)
+    mask[0, :] = True                  # outline along the northern edge
+    mask[1, 3] = mask[2, 4] = True     # joined to it diagonally: outline too
+    mask[5, 5] = True                  # a hole
+    mask[4:6, 1] = True                # another hole
+    codes = nodata_codes(mask)
+    assert codes[0].tolist() == [1] * 8 and codes[1, 3] == 1 and codes[2, 4] == 1
+    assert codes[5, 5] == 2 and codes[4, 1] == 2 and codes[5, 1] == 2
+    assert int((codes == 0).sum()) == int((~mask).sum())
+    assert not nodata_codes(np.zeros((3, 3), bool)).any()
+
+
+def test_windows_of_an_array_reader_keep_the_holes():
+    """A window alone cannot tell a hole from the outline: ArrayReader classifies the whole
+    grid once, so a distributed task sees the same holes as the local run."""
+    from rockgis.rockfall import Terrain
+    from rockgis.rockfall.distributed import ArrayReader
+
+    dem = np.zeros((30, 30))
+    mask = np.zeros(dem.shape, bool)
+    mask[10:12, 10:20] = True
+    reader = ArrayReader(dem, (0.0, 1.0, 0.0, 30.0, 0.0, -1.0), mask)
+    win_dem, win_nodata, _c, _v = reader.read(0, 12, 20, 10)   # cuts the hole at its edge
+    win = Terrain(win_dem, 12.0, 30.0, 1.0, 1.0, win_nodata, window=(0, 12, 0.0, 30.0))
+    assert win.nodata[10, 0] == 2 and win.nodata[11, 7] == 2
+    whole = Terrain(dem, 0.0, 30.0, 1.0, 1.0, mask)
+    assert ArrayReader.from_terrain(whole).nodata[10, 10] == 2
+
+
 def test_safety_limits_end_with_limit():
     terr = plane(rows=100, cols=100)
     rel = Releases([50.0], [50.0], 10.0, 1.0)

@@ -87,7 +87,9 @@ def check_kernel_returns_sane_results(terr, params, data):
         arr = getattr(res, name)
         assert np.all(np.isfinite(arr)) and np.all(arr >= 0), name
     on_dem = np.isfinite(terr.height(s["x"], s["y"]))
-    assert np.all(on_dem | (s["status"] == 1))
+    assert np.all(on_dem | (s["status"] == 1) | (s["status"] == 3))
+    # `nodata` only where the terrain has holes inside it
+    assert terr.holes() is not None or not np.any(s["status"] == 3)
     assert np.all(np.bincount(s["root_id"], minlength=x.size) <= params.max_fragments)
 
 

@@ -96,7 +96,7 @@ def test_no_fragmentation_registry(run_alg, site, tmp_path, feedback):
     assert res["DEPOSITED_VOLUME"] + res["LEFT_DEM_VOLUME"] <= res["RELEASED_VOLUME"] + 1e-9
     for _fid, wkt, attrs in stops:
         assert wkt.startswith("POINT Z")
-        assert attrs["status"] in ("stopped", "left_dem", "limit")
+        assert attrs["status"] in ("stopped", "left_dem", "limit", "nodata")
         assert attrs["run"] == 1 and attrs["generation"] == 0 and attrs["parent_id"] == -1
         assert attrs["mass_kg"] == pytest.approx(attrs["volume_m3"] * 2700.0)
         assert attrs["runout_m"] > 0

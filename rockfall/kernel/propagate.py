@@ -57,10 +57,12 @@ P_RECORD_VERTICES = 25
 P_VERTEX_SPACING = 26
 N_PARAMS = 27
 
-# stop reasons (rockfall.STATUS_NAMES)
+# stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
+# connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain)
 STOPPED = 0
 LEFT_DEM = 1
 LIMIT = 2
+NODATA = 3
 
 # pending-piece stack columns
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_VOL, S_TIME, S_PATH, S_IMPACTS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
@@ -254,8 +256,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     over. Every raster cell crossed gets one record with the largest kinetic energy (kJ)
     and clearance (m) over its part of the flight (the maxima of the quadratics).
 
-    Returns (t, hit, n_cells, last_cell, since_vertex, n_verts): hit is False when the
-    flight leaves the usable terrain (domain edge or a patch with a nodata corner) at t.
+    Returns (t, hit, hole, n_cells, last_cell, since_vertex, n_verts): hit is False when
+    the flight leaves the usable terrain (domain edge or a patch with a nodata corner) at t;
+    hole is True when that patch has a corner in a hole inside the DEM (nodata code 2).
     """
     rows, cols = dem.shape
     au = vx / cw  # d(u)/dt, u = column coordinate of the patch grid
@@ -293,6 +296,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     t_a = 0.0
     t_end = 0.0
     hit = False
+    hole = False
     first = True
     lx = x
     ly = y
@@ -324,6 +328,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
                 # off the usable terrain: the domain's edge or a patch with a nodata corner
                 t_end = t_a
                 hit = False
+                hole = (i >= 0 and j >= 0 and i <= rows - 2 and j <= cols - 2
+                        and (nodata[i, j] == 2 or nodata[i, j + 1] == 2
+                             or nodata[i + 1, j] == 2 or nodata[i + 1, j + 1] == 2))
                 break
             z00 = dem[i, j]
             ca = dem[i, j + 1] - z00
@@ -411,7 +418,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     if cur >= 0:
         n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece, rec_e,
                                          rec_h, cstart, ccap, n_cells, last_cell)
-    return t_end, hit, n_cells, last_cell, since_vertex, n_verts
+    return t_end, hit, hole, n_cells, last_cell, since_vertex, n_verts
 
 
 @njit(cache=True)
@@ -568,7 +575,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         if ok <= 0:
             # released (or born) off the usable terrain: nothing to propagate
             mode = DONE
-            status = LEFT_DEM
+            status = NODATA if ok == -2 else LEFT_DEM
         elif frozen:
             # a fragment set left with no energy after breakage stops at the impact point
             mode = DONE
@@ -606,7 +613,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             impact = False
             if mode == FLY:
                 # ---- flight: the exact parabola to the first contact (see fly) ----------
-                t_fin, hit, n_cells, last_cell, since_vertex, n_verts = fly(
+                t_fin, hit, hole, n_cells, last_cell, since_vertex, n_verts = fly(
                     x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
                     c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
                     last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
@@ -633,7 +640,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     # left the usable terrain (domain edge or nodata) at the last position on it
                     if ok > 0 and z < h:
                         z = h
-                    status = LEFT_DEM
+                    status = NODATA if (hole if not hit else ok == -2) else LEFT_DEM
                     mode = DONE
                     break
             else:
@@ -693,7 +700,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x1, y1)
                 if ok1 <= 0:
                     mode = DONE
-                    status = LEFT_DEM
+                    status = NODATA if ok1 == -2 else LEFT_DEM
                     break
                 ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
                 # energy-consistent speed: kinetic + potential - friction work

@@ -11,7 +11,8 @@ def surface(dem, nodata, x0, y0, cw, ch, r0, c0, x, y):
     window computes bit for bit what the whole grid computes (a distributed run with windows
     equals the local run).
     Returns (h, dh/dx, dh/dy, ok): ok = 1 on data, 0 outside the domain spanned by the cell
-    centres, -1 on a patch with a nodata corner.
+    centres, -1 on a patch with a nodata corner of the DEM's outline, -2 on a patch with a
+    corner in a hole inside the DEM (nodata code 2, rockfall.terrain.nodata_codes).
     """
     rows, cols = dem.shape
     u = (x - x0) / cw - 0.5
@@ -31,6 +32,9 @@ def surface(dem, nodata, x0, y0, cw, ch, r0, c0, x, y):
         i = rows - 2
         fv = v - (r0 + i)
     if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
+        if (nodata[i, j] == 2 or nodata[i, j + 1] == 2 or nodata[i + 1, j] == 2
+                or nodata[i + 1, j + 1] == 2):
+            return 0.0, 0.0, 0.0, -2
         return 0.0, 0.0, 0.0, -1
     z00 = dem[i, j]
     z01 = dem[i, j + 1]
