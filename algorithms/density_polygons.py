@@ -62,7 +62,8 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterFeatureSource(
                 self.INPUT, self.tr("Points (stop points or field inventory)"),
                 [QgsProcessing.SourceType.TypeVectorPoint]),
-            "Point layer whose density is mapped, in a projected CRS (metres).")
+            "Point layer whose density is mapped, in a projected CRS (metres) with true scale "
+            "at the points (within 1 %: Web Mercator EPSG:3857 is refused).")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.WEIGHT_FIELD, self.tr("Weight field (empty: count the points)"),
@@ -115,7 +116,7 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         bandwidth = self.parameterAsDouble(parameters, self.BANDWIDTH, context)
         percentages = parse_percentages(
             self.parameterAsString(parameters, self.PERCENTAGES, context))
-        require_projected(source.sourceCrs(), "INPUT")
+        require_projected(source.sourceCrs(), "INPUT", source.sourceExtent())
         numeric = [(weight_field, self.WEIGHT_FIELD)] if weight_field else []
         x, y, values = read_points(source, context, "INPUT", numeric=numeric,
                                    feedback=feedback)

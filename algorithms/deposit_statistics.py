@@ -142,7 +142,8 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.STOP_POINTS, self.tr("Simulated stop points"), point),
-            "Stop points of rockgis:simulaterockfall (one or several runs), in a projected CRS.")
+            "Stop points of rockgis:simulaterockfall (one or several runs), in a projected CRS "
+            "with true scale at the points (within 1 %: Web Mercator EPSG:3857 is refused).")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.RUN_FIELD, self.tr("Run field"), defaultValue="run",
@@ -278,7 +279,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         if stops is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.STOP_POINTS))
         crs = stops.sourceCrs()
-        require_projected(crs, "STOP_POINTS")
+        require_projected(crs, "STOP_POINTS", stops.sourceExtent())
         run_field = self._optional_field(parameters, self.RUN_FIELD, context, stops, "run",
                                          "STOP_POINTS")
         volume_field = (self.parameterAsString(parameters, self.VOLUME_FIELD, context)

@@ -238,9 +238,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (projected CRS, metres)")),
             "Digital elevation model, band 1, heights in m, in a projected CRS with metre "
-            "units, north-up. Nodata cells end a trajectory: nodata connected to the raster's "
-            "border (the DEM's outline) with status left_dem, holes of nodata inside the DEM "
-            "with status nodata; holes are reported (count, share, where) before the run.")
+            "units and true scale at the DEM (within 1 %: Web Mercator EPSG:3857 and the like "
+            "are refused, with the factor and the UTM zone to use), north-up. Nodata cells end "
+            "a trajectory: nodata connected to the raster's border (the DEM's outline) with "
+            "status left_dem, holes of nodata inside the DEM with status nodata; holes are "
+            "reported (count, share, where) before the run.")
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.COVERAGE, self.tr("Ground cover (classes)"),
                                               optional=True),

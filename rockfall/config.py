@@ -7,6 +7,13 @@ ones a user may want to change are exposed as fields of :class:`rockfall.Params`
 #: Gravitational acceleration (m/s2).
 GRAVITY = 9.81
 
+# --- Map scale --------------------------------------------------------------------------
+#: A DEM whose CRS has map units of metres but a scale at the DEM's centre farther from true
+#: than this factor (either way, east or north; 1/cos(lat) for Mercator: 1.35 at 42 deg) is
+#: refused: distances, slopes and areas would be off by it. 1 % is ten times the largest
+#: scale error inside a UTM zone (0.1 %).
+MAX_MAP_SCALE_FACTOR = 1.01
+
 # --- Ground contact ---------------------------------------------------------------------
 #: Flights find their contact exactly (kernel.propagate.fly). A block this close to the
 #: surface (m) is on it: a piece starts on the ground, or a sliding block takes off only when

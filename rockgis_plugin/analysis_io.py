@@ -15,9 +15,12 @@ from qgis.core import (
     QgsWkbTypes,
 )
 
+from .crs_scale import check_true_scale
 
-def require_projected(crs, layer_name):
-    """Raise unless ``crs`` is a valid projected CRS (distances, areas need metres)."""
+
+def require_projected(crs, layer_name, extent=None):
+    """Raise unless ``crs`` is a valid projected CRS (distances, areas need metres) whose scale
+    at the centre of ``extent`` (if given) is true within config.MAX_MAP_SCALE_FACTOR."""
     if not crs.isValid():
         raise QgsProcessingException(
             "{} has no coordinate reference system. Distances and areas are computed in "
@@ -34,6 +37,8 @@ def require_projected(crs, layer_name):
             "{} has an undefined CRS ({}) whose units are not metres. Distances and areas "
             "are computed in metres: assign the layer its projected CRS (for example a UTM "
             "zone).".format(layer_name, crs.description() or "no name"))
+    if extent is not None:
+        check_true_scale(crs, extent, layer_name)
 
 
 def field_index(source, field, layer_name, parameter_name):

@@ -34,6 +34,7 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import STATUS_NAMES
+from .crs_scale import check_true_scale
 from .raster_io import read_raster
 
 #: Optional fields of the release points: name -> (kind, description for messages).
@@ -81,8 +82,9 @@ def import_kernels():
 
 # --- DEM ------------------------------------------------------------------------------------
 
-def check_dem_crs(crs, name="DEM"):
-    """Raise unless ``crs`` is a valid projected CRS in metres."""
+def check_dem_crs(crs, name="DEM", extent=None):
+    """Raise unless ``crs`` is a valid projected CRS in metres whose scale at the centre of
+    ``extent`` (if given) is true within config.MAX_MAP_SCALE_FACTOR (crs_scale)."""
     hint = "reproject the DEM to a projected CRS in metres (for example a UTM zone)"
     if crs is None or not crs.isValid():
         raise QgsProcessingException(
@@ -94,6 +96,8 @@ def check_dem_crs(crs, name="DEM"):
         raise QgsProcessingException("{} is in a CRS ({}) whose units are {}, not metres: {}."
                                      .format(name, crs.authid() or crs.description(),
                                              QgsUnitTypes.toString(crs.mapUnits()), hint))
+    if extent is not None:
+        check_true_scale(crs, extent, name, "DEM")
 
 
 def read_dem(layer, name="DEM"):
@@ -102,7 +106,7 @@ def read_dem(layer, name="DEM"):
     Raises QgsProcessingException for no or a geographic CRS, a rotated or not north-up grid
     (from read_raster), a grid smaller than 2 x 2 cells, or a DEM without any data.
     """
-    check_dem_crs(layer.crs(), name)
+    check_dem_crs(layer.crs(), name, layer.extent())
     grid = read_raster(layer, band=1, name=name)
     if grid.width < 2 or grid.height < 2:
         raise QgsProcessingException("{} has {} x {} cells; at least 2 x 2 are needed.".format(

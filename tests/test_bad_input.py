@@ -338,6 +338,10 @@ def analysis_inputs(tmp_path):
         "nocrs_shp": write_shapefile(tmp_path / "nocrs.shp", pts[:5]),
         "empty": write_points(gpkg, "empty", [], {"volume_m3": (ogr.OFTReal, [])}),
         "release": write_points(gpkg, "release", [(data.X0 + 100.0, data.Y0 - 5.0)]),
+        # EPSG:3857 at 42 deg N: metres on the map, 1/1.35 m on the ground
+        "mercator": write_points(gpkg, "mercator", [(222640.0 + dx, 5160980.0 + dy)
+                                                    for dx, dy in ((0, 0), (50, 20), (90, 70))],
+                                 {"volume_m3": (ogr.OFTReal, [1.0, 2.0, 3.0])}, epsg=3857),
     }
 
 
@@ -353,6 +357,8 @@ def density_params(inputs, tmp_path, **extra):
     ({"INPUT": "nocrs_shp"}, ["INPUT", "no coordinate reference system", "assign"]),
     ({"INPUT": "nocrs"}, ["INPUT", "undefined CRS", "assign"]),
     ({"INPUT": "empty"}, ["INPUT", "no points"]),
+    ({"INPUT": "mercator"}, ["INPUT", "EPSG:3857", "is 1.35", "UTM zone 31N",
+                             "Reproject layer"]),
     ({"WEIGHT_FIELD": "neg"}, ["INPUT", "'neg'", "negative"]),
     ({"PERCENTAGES": "0,50"}, ["PERCENTAGES", "(0, 100]"]),
     ({"PERCENTAGES": "50,abc"}, ["PERCENTAGES", "abc"]),
@@ -380,6 +386,7 @@ def stats_params(inputs, tmp_path, **extra):
     ({"STOP_POINTS": "nocrs_shp"}, ["STOP_POINTS", "no coordinate reference system"]),
     ({"STOP_POINTS": "nocrs"}, ["STOP_POINTS", "undefined CRS"]),
     ({"STOP_POINTS": "empty"}, ["STOP_POINTS", "no points"]),
+    ({"STOP_POINTS": "mercator"}, ["STOP_POINTS", "EPSG:3857", "is 1.35", "Reproject the layer"]),
     ({"VOLUME_FIELD": "neg"}, ["STOP_POINTS", "'neg'", "negative"]),
     ({"VOLUME_FIELD": "text"}, ["STOP_POINTS", "'text'", "not a number", "fill in"]),
     ({"EXTENT_PERCENT": 0.0}, ["EXTENT_PERCENT"]),

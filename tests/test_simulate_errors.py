@@ -30,6 +30,30 @@ def test_dem_geographic(run_alg, good, tmp_path):
     assert_fails(run_alg, good, "DEM", "geographic", "reproject the DEM to a projected CRS")
 
 
+def test_dem_web_mercator(run_alg, good, tmp_path):
+    """EPSG:3857 has metres as units, but at 42 deg N a map metre is 1/1.35 m on the ground:
+    refused with the factor, and the UTM zone to reproject to."""
+    import math
+    x = 6378137.0 * math.radians(2.0)
+    y = 6378137.0 * math.log(math.tan(math.pi / 4 + math.radians(42.0) / 2))
+    good["DEM"] = data.write_raster(tmp_path / "mercator.tif", data.dem_array(),
+                                    geotransform=(x, 2.0, 0, y + 120.0, 0, -2.0), epsg=3857)
+    message = assert_fails(run_alg, good, "DEM is in EPSG:3857", "Pseudo-Mercator",
+                           "lat 42.0", "is 1.35", "off by that factor", "1 % is refused",
+                           "EPSG:32631 (WGS 84 / UTM zone 31N)", "Reproject the DEM")
+    assert "0.74" in message, message
+
+
+def test_map_scale_of_projected_crs_is_true():
+    from qgis.core import QgsCoordinateReferenceSystem, QgsRectangle
+    from rockgis.rockgis_plugin.simulation_io import map_scale
+
+    factor, (lon, lat) = map_scale(QgsCoordinateReferenceSystem("EPSG:25831"),
+                                   QgsRectangle(data.X0, data.Y0 - 120.0, data.X0 + 200.0,
+                                                data.Y0))
+    assert 1.0 <= factor < 1.001 and 1.0 < lon < 2.0 and 42.0 < lat < 43.0
+
+
 def test_dem_without_crs(run_alg, good, tmp_path):
     good["DEM"] = data.write_raster(tmp_path / "nocrs.tif", data.dem_array(), epsg=None)
     assert_fails(run_alg, good, "DEM", "no coordinate reference system", "reproject")
