@@ -520,6 +520,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 "TRAJECTORIES: trajectory lines are recorded only for runs of up to {} "
                 "released blocks; this run releases {}. Leave TRAJECTORIES unset, or release "
                 "fewer blocks.".format(config.MAX_TRAJECTORY_BLOCKS, n_per_run))
+        self._check_size(points, ibsd, used_fields, defaults, params, grid, repetitions,
+                         feedback)
         # every output path must be writable before the simulation starts
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
@@ -544,6 +546,69 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, grid, dem_crs, runs, percentages,
                            trajectories_wanted, t_start)
+
+    # ------------------------------------------------------------------------------------
+    def _check_size(self, points, ibsd, used_fields, defaults, params, grid, repetitions,
+                    feedback):
+        """Refuse a run that would not fit in memory, naming the parameter to lower and a
+        value that fits; warn when it would take long (rockfall.sizing, worst case)."""
+        from ..rockfall import sizing
+
+        shape = grid.array.shape
+        heights = grid.array[~grid.nodata_mask]
+        relief = float(heights.max() - heights.min())  # the largest drop under a block
+        drop = points["height"] + relief
+        speed2 = points["vx"] ** 2 + points["vy"] ** 2 + points["vz"] ** 2
+        if ibsd is not None:
+            # any IBSD block may go to any release point: the largest drop and speed
+            volumes, counts = ibsd, np.ones(ibsd.size)
+            drop, speed2 = float(drop.max()), float(speed2.max())
+        else:
+            volumes, counts = points["volume"], points["n_blocks"]
+        threads = os.cpu_count() or 1
+        try:
+            est = sizing.check_memory(volumes, counts, params, shape, repetitions, threads,
+                                      drop_m=drop, speed2=speed2)
+        except sizing.TooLarge as err:
+            raise QgsProcessingException(self._size_message(err, points, ibsd, used_fields,
+                                                            defaults, shape, params)) from None
+        feedback.pushInfo("Sizing: at most {:,} final piece(s) per run, memory {}, time up to "
+                          "about {:.0f} s on {} thread(s).".format(
+                              est.pieces, est.describe(), est.seconds, threads))
+        if est.seconds > config.LONG_RUN_S:
+            feedback.pushWarning(
+                "This run may take up to about {:.0f} min: at most {:,} final piece(s) per "
+                "run x {} run(s) at about {:g} us a piece on {} thread(s) (blocks of up to "
+                "{:.6g} m3 may break into pieces down to c^(1/b) = {:.3g} m3, at most "
+                "MAX_FRAGMENTS each). Lower N_BLOCKS, MAX_FRAGMENTS or REPETITIONS for a "
+                "shorter run; progress is reported as blocks finish.".format(
+                    est.seconds / 60.0, est.pieces, est.repetitions,
+                    config.SECONDS_PER_PIECE * 1e6, threads, float(np.max(volumes)),
+                    params.power_law_c ** (1.0 / params.power_law_b)))
+
+    def _size_message(self, err, points, ibsd, used_fields, defaults, shape, params):
+        """The message of a run too large for memory, naming the parameter to lower."""
+        text = str(err)
+        if err.knob == "grid":
+            return ("DEM: {} x {} cells: {}. Clip the DEM to the slope and its run-out, or "
+                    "resample it to coarser cells.".format(shape[0], shape[1], text))
+        if err.knob == "repetitions":
+            return "REPETITIONS: {}: set REPETITIONS to at most {}.".format(text, err.fit)
+        if err.knob == "max_fragments":
+            return ("MAX_FRAGMENTS: {} (MAX_FRAGMENTS is {:,}): set MAX_FRAGMENTS to at most "
+                    "{:,}, or raise POWER_LAW_C (larger smallest fragments).".format(
+                        text, params.max_fragments, err.fit))
+        if ibsd is not None:
+            return ("IBSD: {} ({:,} IBSD blocks): use a sample of at most {:,} blocks.".format(
+                text, ibsd.size, err.fit))
+        n_field = "n_blocks" in [f.lower() for f in used_fields]
+        per_point = max(1, int(defaults["n_blocks"] * err.scale))
+        return ("N_BLOCKS: {:,} blocks per release point ({} point(s){}): {}: set N_BLOCKS to "
+                "at most about {:,}{}.".format(
+                    defaults["n_blocks"], points["x"].size,
+                    ", some with their own n_blocks" if n_field else "", text, per_point,
+                    " and lower the n_blocks field of SOURCES in the same proportion "
+                    "(x {:.3g})".format(err.scale) if n_field else ""))
 
     # ------------------------------------------------------------------------------------
     def _simulate(self, terrain, points, ibsd, params, coverage, table, default_class, seed,

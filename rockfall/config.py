@@ -87,3 +87,32 @@ CHUNK_RECORD_BUDGET = 64_000_000
 VERTICES_PER_BLOCK_FIRST = 4096
 #: Trajectory lines are only recorded for runs up to this many released blocks.
 MAX_TRAJECTORY_BLOCKS = 1000
+#: Largest adaptive chunk (released blocks).
+MAX_CHUNK = 4096
+#: A chunk's first size: about this many pieces (the expected pieces of a block, see
+#: simulate._room_estimate), at least one block per thread and at most 32 blocks, so that
+#: progress moves when every block shatters into very many pieces.
+PIECES_PER_FIRST_CHUNK = 20_000
+
+# --- Sizing (rockfall.sizing: a run is refused before it starts if it would not fit) ----------
+#: Bytes per released block: the release arrays (8 x 8), the run's per-block arrays (ground,
+#: keys, release heights, room estimates and their temporaries, pieces per block: about
+#: 120), two pools' counts (2 x 48) and slice offsets and capacities (2 x 48), rounded up.
+BYTES_PER_BLOCK = 416
+#: Bytes per final piece while its run lasts: its stop record in the chunk pool (15 x 8),
+#: the per-chunk copies and their concatenation (2 x 120), the result's sorted stops (20 x 8)
+#: and the sort's index.
+BYTES_PER_PIECE = 540
+#: Bytes per final piece of a finished run (its result's stops, kept until the writing).
+BYTES_PER_PIECE_KEPT = 160
+#: Bytes per DEM cell once: the run's summaries (56) and the merge of the runs' rasters (64).
+BYTES_PER_CELL = 120
+#: Bytes per DEM cell and run: the result's rasters (64) and its raster accumulator (cell
+#: row and record, every cell passed: 136).
+BYTES_PER_CELL_KEPT = 200
+#: Seconds per final piece on one thread: 25 us measured on the 200 m x 120 m test slope
+#: (2 m cells, tests/simulate_data.py; 3,000 whole blocks and 2.7 million fragments of 50 m3
+#: blocks both cost 25-28 us a piece) on this project's 2-core machine. Longer paths cost more.
+SECONDS_PER_PIECE = 25e-6
+#: Runs estimated to take longer than this (s) are announced with a warning.
+LONG_RUN_S = 120.0

@@ -139,8 +139,27 @@ def _validate(terrain, releases, params, coverage, table, default_class):
         raise ValueError("releases: block(s) " + ", ".join(map(str, bad[:10]))
                          + (" and more" if bad.size > 10 else "")
                          + " are outside the DEM or on nodata")
+    check_size(releases, params, terrain, ground)
     params, warning = fragment_cap(params, len(releases))
     return params, table, cls, ground, warning
+
+
+def check_size(releases, params, terrain, ground):
+    """ValueError (sizing.TooLarge) naming what to lower when the run would not fit in the
+    memory available (rockfall.sizing: the worst case of its pieces). ground: the terrain
+    height under every release (m)."""
+    from . import sizing
+    lowest = float(terrain.dem[terrain.nodata == 0].min())
+    speed2 = releases.vx ** 2 + releases.vy ** 2 + releases.vz ** 2
+    try:
+        return sizing.check_memory(releases.volume, np.ones(len(releases)), params,
+                                   terrain.shape, drop_m=ground + releases.height - lowest,
+                                   speed2=speed2)
+    except sizing.TooLarge as err:
+        what = {"blocks": "releases", "max_fragments": "max_fragments",
+                "grid": "terrain"}.get(err.knob, err.knob)
+        raise sizing.TooLarge("{}: {}".format(what, err), err.estimate, err.available,
+                              err.knob, err.fit, err.scale) from None
 
 
 def fragment_cap(params, n_released):
@@ -300,7 +319,11 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     piece_est, cell_est, vert_est = _room_estimate(releases.volume, params, terrain,
                                                    trajectories)
     adaptive = chunk_size is None
-    chunk = 32 if adaptive else max(1, int(chunk_size))
+    # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
+    # least, 32 at most), so that progress moves when every block shatters
+    first_chunk = int(min(32, max(numba_threads(), config.PIECES_PER_FIRST_CHUNK
+                                  // max(1, int(piece_est.max()) if n else 1))))
+    chunk = first_chunk if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False
     n_cells = terrain.shape[0] * terrain.shape[1]
@@ -362,7 +385,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         if adaptive and compiled_probe:
             # aim at about a quarter second per chunk, so progress and cancel stay responsive
             rate = m / max(elapsed, 1e-6)
-            chunk = int(min(4096, max(8, 0.25 * rate)))
+            chunk = int(min(config.MAX_CHUNK, max(min(8, first_chunk), 0.25 * rate)))
         compiled_probe = True
         if progress is not None and progress(done / n):
             raise Cancelled("cancelled by the user")
