@@ -46,7 +46,7 @@ def test_dem_web_mercator(run_alg, good, tmp_path):
 
 def test_map_scale_of_projected_crs_is_true():
     from qgis.core import QgsCoordinateReferenceSystem, QgsRectangle
-    from rockgis.rockgis_plugin.simulation_io import map_scale
+    from rockgis.rockgis_plugin.crs_scale import map_scale
 
     factor, (lon, lat) = map_scale(QgsCoordinateReferenceSystem("EPSG:25831"),
                                    QgsRectangle(data.X0, data.Y0 - 120.0, data.X0 + 200.0,

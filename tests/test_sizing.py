@@ -156,7 +156,8 @@ def test_low_memory_refuses_a_moderate_run(run_alg, tmp_path, monkeypatch):
     assert message.startswith("N_BLOCKS: 100,000 blocks per release point"), message
     fit = int(message.rsplit("at most about ", 1)[1].split()[0].rstrip(".").replace(",", ""))
     assert 1000 < fit < 100_000
-    res = run_alg("simulaterockfall", sim_params(tmp_path / "..", n_blocks=fit))
+    (tmp_path / "fit").mkdir()
+    res = run_alg("simulaterockfall", sim_params(tmp_path / "fit", n_blocks=fit))
     assert res["RELEASED_BLOCKS"] == 3 * fit
 
 
