@@ -213,6 +213,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                ("RELEASED_VOLUME", "Released volume (m3, all runs)"),
                ("DEPOSITED_VOLUME", "Deposited volume (m3, all runs)"),
                ("LEFT_DEM_VOLUME", "Volume that left the DEM (m3, all runs)"),
+               ("NODATA_VOLUME", "Volume that entered nodata holes of the DEM (m3, all runs)"),
                ("BREAKAGES", "Breakages (all runs)"))
 
     RASTER_NODATA = -9999.0
@@ -239,7 +240,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (projected CRS, metres)")),
             "Digital elevation model, band 1, heights in m, in a projected CRS with metre "
-            "units, north-up. Nodata cells end a trajectory (status left_dem).")
+            "units and true scale at the DEM (within 1 %: Web Mercator EPSG:3857 and the like "
+            "are refused, with the factor and the UTM zone to use), north-up. Nodata cells end "
+            "a trajectory: nodata connected to the raster's border (the DEM's outline) with "
+            "status left_dem, holes of nodata inside the DEM with status nodata; holes are "
+            "reported (count, share, where) before the run.")
         self.add_parameter(
             QgsProcessingParameterRasterLayer(self.COVERAGE, self.tr("Ground cover (classes)"),
                                               optional=True),
@@ -389,7 +394,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "One point (with z) per final block or fragment: block_id, root_id (released "
             "block), parent_id (-1 for released blocks), generation, source_id, run, volume_m3, "
             "mass_kg, runout_m (horizontal, from its release point), max_energy_kj, impacts, "
-            "status (stopped, left_dem, limit).")
+            "status (stopped; left_dem: left over the DEM's edge or outline; limit: a safety "
+            "limit; nodata: entered a nodata hole inside the DEM).")
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.PASSAGE_FREQUENCY,
                                                     self.tr("Passage frequency")),
@@ -516,6 +522,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 "TRAJECTORIES: trajectory lines are recorded only for runs of up to {} "
                 "released blocks; this run releases {}. Leave TRAJECTORIES unset, or release "
                 "fewer blocks.".format(config.MAX_TRAJECTORY_BLOCKS, n_per_run))
+        self._check_size(points, ibsd, used_fields, defaults, params, grid, repetitions,
+                         feedback)
         # every output path must be writable before the simulation starts
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
@@ -538,6 +546,69 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, grid, dem_crs, runs, percentages,
                            trajectories_wanted, t_start)
+
+    # ------------------------------------------------------------------------------------
+    def _check_size(self, points, ibsd, used_fields, defaults, params, grid, repetitions,
+                    feedback):
+        """Refuse a run that would not fit in memory, naming the parameter to lower and a
+        value that fits; warn when it would take long (rockfall.sizing, worst case)."""
+        from ..rockfall import sizing
+
+        shape = grid.array.shape
+        heights = grid.array[~grid.nodata_mask]
+        relief = float(heights.max() - heights.min())  # the largest drop under a block
+        drop = points["height"] + relief
+        speed2 = points["vx"] ** 2 + points["vy"] ** 2 + points["vz"] ** 2
+        if ibsd is not None:
+            # any IBSD block may go to any release point: the largest drop and speed
+            volumes, counts = ibsd, np.ones(ibsd.size)
+            drop, speed2 = float(drop.max()), float(speed2.max())
+        else:
+            volumes, counts = points["volume"], points["n_blocks"]
+        threads = os.cpu_count() or 1
+        try:
+            est = sizing.check_memory(volumes, counts, params, shape, repetitions, threads,
+                                      drop_m=drop, speed2=speed2)
+        except sizing.TooLarge as err:
+            raise QgsProcessingException(self._size_message(err, points, ibsd, used_fields,
+                                                            defaults, shape, params)) from None
+        feedback.pushInfo("Sizing: at most {:,} final piece(s) per run, memory {}, time up to "
+                          "about {:.0f} s on {} thread(s).".format(
+                              est.pieces, est.describe(), est.seconds, threads))
+        if est.seconds > config.LONG_RUN_S:
+            feedback.pushWarning(
+                "This run may take up to about {:.0f} min: at most {:,} final piece(s) per "
+                "run x {} run(s) at about {:g} us a piece on {} thread(s) (blocks of up to "
+                "{:.6g} m3 may break into pieces down to c^(1/b) = {:.3g} m3, at most "
+                "MAX_FRAGMENTS each). Lower N_BLOCKS, MAX_FRAGMENTS or REPETITIONS for a "
+                "shorter run; progress is reported as blocks finish.".format(
+                    est.seconds / 60.0, est.pieces, est.repetitions,
+                    config.SECONDS_PER_PIECE * 1e6, threads, float(np.max(volumes)),
+                    params.power_law_c ** (1.0 / params.power_law_b)))
+
+    def _size_message(self, err, points, ibsd, used_fields, defaults, shape, params):
+        """The message of a run too large for memory, naming the parameter to lower."""
+        text = str(err)
+        if err.knob == "grid":
+            return ("DEM: {} x {} cells: {}. Clip the DEM to the slope and its run-out, or "
+                    "resample it to coarser cells.".format(shape[0], shape[1], text))
+        if err.knob == "repetitions":
+            return "REPETITIONS: {}: set REPETITIONS to at most {}.".format(text, err.fit)
+        if err.knob == "max_fragments":
+            return ("MAX_FRAGMENTS: {} (MAX_FRAGMENTS is {:,}): set MAX_FRAGMENTS to at most "
+                    "{:,}, or raise POWER_LAW_C (larger smallest fragments).".format(
+                        text, params.max_fragments, err.fit))
+        if ibsd is not None:
+            return ("IBSD: {} ({:,} IBSD blocks): use a sample of at most {:,} blocks.".format(
+                text, ibsd.size, err.fit))
+        n_field = "n_blocks" in [f.lower() for f in used_fields]
+        per_point = max(1, int(defaults["n_blocks"] * err.scale))
+        return ("N_BLOCKS: {:,} blocks per release point ({} point(s){}): {}: set N_BLOCKS to "
+                "at most about {:,}{}.".format(
+                    defaults["n_blocks"], points["x"].size,
+                    ", some with their own n_blocks" if n_field else "", text, per_point,
+                    " and lower the n_blocks field of SOURCES in the same proportion "
+                    "(x {:.3g})".format(err.scale) if n_field else ""))
 
     # ------------------------------------------------------------------------------------
     def _simulate(self, terrain, points, ibsd, params, coverage, table, default_class, seed,
@@ -627,11 +698,13 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     else "no block stopped on the DEM")
         feedback.pushInfo(
             "Run {}/{} (seed {}): {} released block(s), {} final piece(s), {} breakage(s); "
-            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}; {}; "
+            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}{}; {}; "
             "{:.1f} s.".format(
                 run, repetitions, seed_r, s["released_blocks"], s["final_blocks"],
                 s["breakages"], s["released_volume"], s["deposited_volume"],
                 s["left_dem_volume"],
+                ", entered nodata holes {:.6g} m3".format(s["nodata_volume"])
+                if s.get("nodata_volume") else "",
                 ", stopped by a safety limit {:.6g} m3".format(s["limit_volume"])
                 if s.get("limit_volume") else "", cog_text, s["wall_time_s"]))
         if s.get("capped_breakages"):
@@ -808,7 +881,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     def _numbers(self, feedback, runs, results, t_start):
         # numbers and the summary
         totals = {k: 0.0 for k in ("released_blocks", "final_blocks", "released_volume",
-                                   "deposited_volume", "left_dem_volume", "breakages")}
+                                   "deposited_volume", "left_dem_volume", "nodata_volume",
+                                   "breakages")}
         for *_x, res in runs:
             for k in totals:
                 totals[k] += res.summary[k]
@@ -818,15 +892,18 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "RELEASED_VOLUME": float(totals["released_volume"]),
             "DEPOSITED_VOLUME": float(totals["deposited_volume"]),
             "LEFT_DEM_VOLUME": float(totals["left_dem_volume"]),
+            "NODATA_VOLUME": float(totals["nodata_volume"]),
             "BREAKAGES": int(totals["breakages"]),
         })
         if len(runs) > 1:
             feedback.pushInfo(
                 "All {} runs: {} released block(s), {} final piece(s), {} breakage(s); volume "
-                "released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3.".format(
+                "released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}.".format(
                     len(runs), results["RELEASED_BLOCKS"], results["FINAL_BLOCKS"],
                     results["BREAKAGES"], results["RELEASED_VOLUME"],
-                    results["DEPOSITED_VOLUME"], results["LEFT_DEM_VOLUME"]))
+                    results["DEPOSITED_VOLUME"], results["LEFT_DEM_VOLUME"],
+                    ", entered nodata holes {:.6g} m3".format(results["NODATA_VOLUME"])
+                    if results["NODATA_VOLUME"] else ""))
         feedback.pushInfo("Done in {:.1f} s.".format(time.perf_counter() - t_start))
         feedback.setProgress(100.0)
         return results

@@ -35,6 +35,7 @@ from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import STATUS_NAMES
 from ..rockfall.warmup import COMPILE_TIME
+from .crs_scale import check_true_scale
 from .kernel_warmup import wait_for_warmup
 from .raster_io import read_raster
 
@@ -83,8 +84,9 @@ def import_kernels():
 
 # --- DEM ------------------------------------------------------------------------------------
 
-def check_dem_crs(crs, name="DEM"):
-    """Raise unless ``crs`` is a valid projected CRS in metres."""
+def check_dem_crs(crs, name="DEM", extent=None):
+    """Raise unless ``crs`` is a valid projected CRS in metres whose scale at the centre of
+    ``extent`` (if given) is true within config.MAX_MAP_SCALE_FACTOR (crs_scale)."""
     hint = "reproject the DEM to a projected CRS in metres (for example a UTM zone)"
     if crs is None or not crs.isValid():
         raise QgsProcessingException(
@@ -96,6 +98,8 @@ def check_dem_crs(crs, name="DEM"):
         raise QgsProcessingException("{} is in a CRS ({}) whose units are {}, not metres: {}."
                                      .format(name, crs.authid() or crs.description(),
                                              QgsUnitTypes.toString(crs.mapUnits()), hint))
+    if extent is not None:
+        check_true_scale(crs, extent, name, "DEM")
 
 
 def read_dem(layer, name="DEM"):
@@ -104,7 +108,7 @@ def read_dem(layer, name="DEM"):
     Raises QgsProcessingException for no or a geographic CRS, a rotated or not north-up grid
     (from read_raster), a grid smaller than 2 x 2 cells, or a DEM without any data.
     """
-    check_dem_crs(layer.crs(), name)
+    check_dem_crs(layer.crs(), name, layer.extent())
     grid = read_raster(layer, band=1, name=name)
     if grid.width < 2 or grid.height < 2:
         raise QgsProcessingException("{} has {} x {} cells; at least 2 x 2 are needed.".format(
@@ -262,7 +266,28 @@ def prepare_terrain(grid, points, feedback):
     except ValueError as err:
         raise QgsProcessingException("DEM: {}".format(err)) from err
     check_inside(terrain, points["x"], points["y"], points["fid"])
+    report_holes(terrain, feedback)
     return terrain
+
+
+def report_holes(terrain, feedback, name="DEM"):
+    """Warn about nodata holes inside the DEM (nodata not connected to its border): how many
+    cells, their share, their extent and the centres of the largest patches. Pieces that
+    reach them end with status nodata. Returns the report of Terrain.holes (None: no holes)."""
+    holes = terrain.holes()
+    if holes is None:
+        return None
+    x_a, y_a, x_b, y_b = holes["bbox"]
+    feedback.pushWarning(
+        "{}: {} nodata cell(s) ({:.2g} % of the DEM) in {} hole(s) inside the DEM, within "
+        "x {:.1f}..{:.1f}, y {:.1f}..{:.1f}; largest at {}. Pieces that reach a hole end "
+        "there with status nodata (not left_dem, which is kept for the DEM's edge and "
+        "outline). If these are gaps in the data, fill them first (Raster > Analysis > Fill "
+        "nodata).".format(name, holes["cells"], 100.0 * holes["share"], holes["patches"],
+                          x_a, x_b, y_a, y_b,
+                          ", ".join("({:.1f}, {:.1f})".format(x, y)
+                                    for x, y in holes["centres"])))
+    return holes
 
 
 def check_inside(terrain, x, y, fid, layer_name="SOURCES"):
