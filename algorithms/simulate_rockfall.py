@@ -156,7 +156,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         "Outputs: stop points of every final block or fragment; passage frequency, kinetic "
         "energy, passing height (bands max, mean, p95) and reach probability rasters on the "
         "DEM grid; density polygons holding given shares of the stopped blocks; optionally "
-        "the trajectories (small runs only).<br>"
+        "the trajectories (small runs only). Rasters are written in the format their file "
+        "extension names (.tif GeoTIFF, .asc Esri ASCII grid with its .prj, .sdat SAGA grid, "
+        ".img, ...; no extension: GeoTIFF); the energy and height rasters have three bands and "
+        "need a multi-band format such as .tif or .img. An extension no format has, or a "
+        "format that cannot hold the raster, is refused before the run.<br>"
         "Repetitions: run r uses a seed derived from SEED and r and is numbered r in the "
         "outputs. Passage frequency is then summed over runs and reach probability is "
         "reached / released over all runs; energy and height: max over runs, mean weighted by "
@@ -214,6 +218,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                ("BREAKAGES", "Breakages (all runs)"))
 
     RASTER_NODATA = -9999.0
+
+    #: Raster output -> (bands, GDAL data type, nodata) written there, for the format check
+    #: before the run (three bands do not fit a single-band format such as .asc or .sdat).
+    RASTER_LAYOUTS = {
+        PASSAGE_FREQUENCY: (1, gdal.GDT_Int32, -1),
+        KINETIC_ENERGY: (3, gdal.GDT_Float32, RASTER_NODATA),
+        PASSING_HEIGHT: (3, gdal.GDT_Float32, RASTER_NODATA),
+        REACH_PROBABILITY: (1, gdal.GDT_Float32, RASTER_NODATA),
+    }
 
     def __init__(self):
         super().__init__()
@@ -518,7 +531,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
                             self.KINETIC_ENERGY, self.PASSING_HEIGHT, self.REACH_PROBABILITY]
-                           + ([self.TRAJECTORIES] if trajectories_wanted else []))
+                           + ([self.TRAJECTORIES] if trajectories_wanted else []),
+                           rasters=self.RASTER_LAYOUTS)
 
         terrain = sio.prepare_terrain(grid, points, feedback)
 

@@ -5,16 +5,19 @@ that cannot be written (a folder that is a file, a folder without write permissi
 read-only file system, ``/proc``) is refused with a message naming the output before the
 simulation or analysis runs, and before any other output is created. The check creates and
 removes a hidden probe file in the destination folder: permissions alone do not tell (root may
-write anywhere the file system allows, and some file systems refuse everyone).
+write anywhere the file system allows, and some file systems refuse everyone). A raster
+destination is also refused if its format cannot hold the raster (an unknown extension, three
+bands as .asc).
 
 :func:`remove_outputs` deletes what a cancelled run had already written, so that a cancelled
-run leaves no output at all (outputs are written whole or not at all).
+run leaves no output at all (outputs are written whole or not at all), side files included.
 """
 
 import os
 import re
 import tempfile
 
+from osgeo import gdal
 from qgis.core import QgsProcessing, QgsProcessingException, QgsProcessingOutputLayerDefinition
 
 #: Destinations that are not plain files (provider URIs, memory layers) are not probed.
@@ -88,16 +91,27 @@ def _given_destination(parameters, key, context):
     return text
 
 
-def check_destinations(alg, parameters, context, keys, file_keys=()):
+def check_destinations(alg, parameters, context, keys, file_keys=(), rasters=None):
     """check_destination for the sink / raster destination parameters ``keys`` and the file
-    destination parameters ``file_keys`` of ``alg`` that are set to a file."""
+    destination parameters ``file_keys`` of ``alg`` that are set to a file.
+
+    Raster destinations are also checked for their format (raster_io.check_raster_format): an
+    extension no GDAL driver writes, or a format that cannot hold the output, is refused.
+    ``rasters`` maps a raster destination key to (band count, GDAL data type, nodata) of what
+    will be written there; keys not in it are taken as one band of 32-bit reals."""
+    rasters = rasters or {}
     for key in keys:
         destination = _given_destination(parameters, key, context)
         if destination is None:
             continue
         definition = alg.parameterDefinition(key)
-        creates = definition is not None and definition.type() == "rasterDestination"
-        check_destination(destination, key, creates)
+        is_raster = definition is not None and definition.type() == "rasterDestination"
+        check_destination(destination, key, is_raster)
+        path = file_path(destination)
+        if is_raster and path is not None:
+            from .raster_io import check_raster_format
+            n_bands, dtype, nodata = rasters.get(key, (1, gdal.GDT_Float32, None))
+            check_raster_format(path, key, n_bands, dtype, nodata)
     for key in file_keys:
         destination = _given_destination(parameters, key, context)
         if destination is not None:
@@ -121,6 +135,29 @@ def remove_outputs(destinations, context=None):
         path = file_path(dest)
         if path is None:
             continue
-        for name in (path, path + "-wal", path + "-shm", path + "-journal", path + ".aux.xml"):
+        names = [path, path + "-wal", path + "-shm", path + "-journal", path + ".aux.xml"]
+        names += _side_files(path)
+        for name in names:
             if os.path.isfile(name):
                 os.remove(name)
+
+
+def _side_files(path):
+    """The files GDAL counts as part of the dataset ``path`` (a .prj, .sgrd, .hdr, the .dbf
+    of a shapefile), or [] if GDAL cannot open it."""
+    if not os.path.isfile(path):
+        return []
+    was_on = gdal.GetUseExceptions()
+    gdal.DontUseExceptions()  # a file GDAL cannot open is no error here
+    try:
+        gdal.PushErrorHandler("CPLQuietErrorHandler")
+        try:
+            ds = gdal.OpenEx(path, gdal.OF_RASTER | gdal.OF_VECTOR)
+        finally:
+            gdal.PopErrorHandler()
+        files = list(ds.GetFileList() or []) if ds is not None else []
+        ds = None
+    finally:
+        if was_on:
+            gdal.UseExceptions()
+    return files

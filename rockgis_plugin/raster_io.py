@@ -1,18 +1,22 @@
 """Raster reading, warping and writing between GDAL and numpy.
 
 The model works on plain numpy arrays on a north-up grid (row 0 at the top). This module is
-the one place where rasters become arrays and arrays become GeoTIFFs:
+the one place where rasters become arrays and arrays become files:
 
 * :func:`read_raster` reads one band of a DEM (or any raster) into a :class:`RasterGrid`;
 * :func:`warp_to_grid` resamples another raster (a ground-cover map, say, with another cell
   size, CRS or extent) onto the cells of a :class:`RasterGrid`;
-* :func:`write_raster` writes bands on such a grid to a GeoTIFF atomically.
+* :func:`write_raster` writes bands on such a grid atomically, in the format the file's
+  extension names (GeoTIFF, Esri ASCII grid, SAGA, ...); :func:`check_raster_format` tells
+  before a run whether that format can hold the bands.
 
 Errors are ``QgsProcessingException`` naming the input at fault, so algorithms can let them
 through to the user.
 """
 
 import os
+import shutil
+import tempfile
 import uuid
 from contextlib import contextmanager
 
@@ -252,14 +256,162 @@ def warp_to_grid(source, target, resample="near", name="COVERAGE", band=1):
     return array, valid
 
 
-def write_raster(path, bands, band_names, grid, nodata=None, dtype=gdal.GDT_Float32):
-    """Write ``bands`` (2-D arrays of the shape of ``grid``) to the GeoTIFF ``path``.
+#: Extensions offered when an output cannot be written in the format its name asks for: the
+#: common formats a GIS reads, in this order (only those that can hold the output are named).
+COMMON_EXTENSIONS = ("tif", "img", "asc", "sdat", "bil")
 
-    Band ``i`` gets the description ``band_names[i]``. If ``nodata`` is given it is set on
-    every band, and cells that are non-finite or nodata in ``grid`` are written as ``nodata``.
-    The file is written next to ``path`` under a temporary name, then renamed onto ``path``,
-    so ``path`` never holds a half-written raster; on failure nothing is left behind and
-    QgsProcessingException is raised.
+#: Creation options of the GeoTIFFs (the default format, and the format of .tif / .tiff).
+_GTIFF_OPTIONS = ["COMPRESS=DEFLATE", "TILED=YES", "BIGTIFF=IF_SAFER"]
+
+_TYPE_NAMES = {gdal.GDT_Byte: "8-bit integers", gdal.GDT_Int16: "16-bit integers",
+               gdal.GDT_UInt16: "16-bit integers", gdal.GDT_Int32: "32-bit integers",
+               gdal.GDT_UInt32: "32-bit integers", gdal.GDT_Float32: "32-bit reals",
+               gdal.GDT_Float64: "64-bit reals"}
+
+
+def extension(path):
+    """The extension of ``path`` in lower case without the dot ("" for none)."""
+    return os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
+
+
+def raster_driver(path):
+    """The GDAL driver writing rasters named like ``path``, or None if no driver knows its
+    extension.
+
+    A path without an extension is written as GeoTIFF (what QGIS reads without one). Otherwise
+    the driver is the first GDAL raster driver (in GDAL's registration order, so GTiff for
+    .tif before COG) that lists the extension in DMD_EXTENSIONS and can create files (Create,
+    or CreateCopy only, as AAIGrid for .asc).
+    """
+    ext = extension(path)
+    if not ext:
+        return gdal.GetDriverByName("GTiff")
+    for i in range(gdal.GetDriverCount()):
+        driver = gdal.GetDriver(i)
+        meta = driver.GetMetadata() or {}
+        if meta.get(gdal.DCAP_RASTER) != "YES":
+            continue
+        if meta.get(gdal.DCAP_CREATE) != "YES" and meta.get(gdal.DCAP_CREATECOPY) != "YES":
+            continue
+        if ext in (meta.get(gdal.DMD_EXTENSIONS) or "").lower().split():
+            return driver
+    return None
+
+
+def _write_dataset(driver, filename, bands, band_names, grid, nodata, dtype):
+    """Write the bands with ``driver`` to ``filename`` (and the side files the format has).
+
+    Drivers that cannot Create (AAIGrid and other CreateCopy-only formats) get an in-memory
+    dataset copied with CreateCopy (strict: a format that cannot hold the bands, data type or
+    nodata fails rather than writing something else)."""
+    can_create = driver.GetMetadataItem(gdal.DCAP_CREATE) == "YES"
+    if can_create:
+        options = _GTIFF_OPTIONS if driver.ShortName == "GTiff" else []
+        ds = driver.Create(filename, grid.width, grid.height, len(bands), dtype,
+                           options=options)
+    else:
+        ds = gdal.GetDriverByName("MEM").Create("", grid.width, grid.height, len(bands), dtype)
+    if ds is None:
+        raise RuntimeError("{} could not create the file".format(driver.ShortName))
+    ds.SetGeoTransform(grid.geotransform)
+    if grid.crs_wkt:
+        ds.SetProjection(grid.crs_wkt)
+    for i, (data, band_name) in enumerate(zip(bands, band_names), start=1):
+        rb = ds.GetRasterBand(i)
+        rb.SetDescription(str(band_name))
+        if nodata is not None:
+            data = np.where(grid.nodata_mask | ~np.isfinite(data), nodata, data)
+            rb.SetNoDataValue(float(nodata))
+        rb.WriteArray(data)
+    if not can_create:
+        out = driver.CreateCopy(filename, ds, strict=1)
+        if out is None:
+            raise RuntimeError("{} could not write the file".format(driver.ShortName))
+        out.FlushCache()
+        out = None
+    ds.FlushCache()
+    ds = None  # closing the dataset is what writes the file completely
+
+
+def _format_name(driver, ext):
+    if not ext or "(." in driver.LongName:
+        return driver.LongName
+    return "{} (.{})".format(driver.LongName, ext)
+
+
+def _probe(driver, ext, n_bands, dtype, nodata):
+    """None if ``driver`` writes a small raster of ``n_bands`` bands of ``dtype`` that GDAL
+    reads back with as many bands, else the reason (GDAL's message)."""
+    grid = RasterGrid(np.zeros((3, 3)), (0.0, 1.0, 0.0, 3.0, 0.0, -1.0))
+    folder = tempfile.mkdtemp(prefix="rockgis-format-")
+    filename = os.path.join(folder, "probe" + ("." + ext if ext else ""))
+    try:
+        with _gdal_exceptions():
+            _write_dataset(driver, filename, [np.zeros((3, 3))] * n_bands,
+                           ["b{}".format(i) for i in range(n_bands)], grid, nodata, dtype)
+            back = gdal.Open(filename)
+            count = back.RasterCount
+            back = None
+        if count != n_bands:
+            return "it reads back {} band(s) instead of {}".format(count, n_bands)
+        return None
+    except (RuntimeError, TypeError, ValueError, AttributeError) as exc:
+        reason = str(exc).replace(filename + ": ", "").replace(filename, "the file")
+        return " ".join(reason.split()).rstrip(". ") or "GDAL failed"
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def formats_that_fit(n_bands, dtype=gdal.GDT_Float32, nodata=None):
+    """The COMMON_EXTENSIONS formats that can hold ``n_bands`` bands of ``dtype``, as a
+    readable list ("GeoTIFF (.tif), ...")."""
+    names = []
+    for ext in COMMON_EXTENSIONS:
+        driver = raster_driver("x." + ext)
+        if driver is not None and _probe(driver, ext, n_bands, dtype, nodata) is None:
+            names.append(_format_name(driver, ext))
+    return ", ".join(names)
+
+
+def check_raster_format(path, name, n_bands=1, dtype=gdal.GDT_Float32, nodata=None):
+    """Raise QgsProcessingException naming the output ``name`` unless the format that the
+    extension of ``path`` names can hold ``n_bands`` bands of ``dtype`` (with ``nodata``).
+
+    A dry run: a 3 x 3 raster is written in a temporary folder with the driver write_raster
+    will use, and read back. Called before any work, so an output the format cannot hold (the
+    three bands of the energy raster as .asc, a .png of real numbers) or an unknown extension
+    is refused before the run rather than after it."""
+    ext = extension(path)
+    driver = raster_driver(path)
+    bands_text = "{} band{} of {}".format(n_bands, "" if n_bands == 1 else "s",
+                                          _TYPE_NAMES.get(dtype, gdal.GetDataTypeName(dtype)))
+    if driver is None:
+        raise QgsProcessingException(
+            "{}: no raster format is known for the extension '.{}' of '{}'; name the file "
+            "with the extension of a format GDAL writes, such as {}.".format(
+                name, ext, path, formats_that_fit(n_bands, dtype, nodata)))
+    reason = _probe(driver, ext, n_bands, dtype, nodata)
+    if reason is not None:
+        raise QgsProcessingException(
+            "{}: the {} format cannot hold this output ({}): {}. Name '{}' with the extension "
+            "of a format that can, such as {}.".format(
+                name, _format_name(driver, ext), bands_text, reason, path,
+                formats_that_fit(n_bands, dtype, nodata)))
+
+
+def write_raster(path, bands, band_names, grid, nodata=None, dtype=gdal.GDT_Float32):
+    """Write ``bands`` (2-D arrays of the shape of ``grid``) to ``path``, in the format its
+    extension names (:func:`raster_driver`: GeoTIFF for .tif or no extension, Esri ASCII grid
+    for .asc, SAGA for .sdat, ...), with the format's side files (.prj, .sgrd, .aux.xml).
+
+    Band ``i`` gets the description ``band_names[i]`` and, if ``nodata`` is given, every band
+    gets that nodata value, where the format keeps them; cells that are non-finite or nodata in
+    ``grid`` are written as ``nodata``. The files are written in a temporary folder next to
+    ``path``, then renamed into place (the main file last), so ``path`` never holds a
+    half-written raster; on failure nothing is left behind and QgsProcessingException is
+    raised. An extension no GDAL driver writes, or a format that cannot hold the bands (several
+    bands as .asc), raises QgsProcessingException too (check_raster_format tells it before the
+    run).
     """
     bands = [np.asarray(b) for b in bands]
     band_names = list(band_names)
@@ -279,33 +431,30 @@ def write_raster(path, bands, band_names, grid, nodata=None, dtype=gdal.GDT_Floa
     except OSError as exc:
         raise QgsProcessingException("Cannot write the raster '{}' ({}).".format(
             path, exc)) from exc
-    # Same folder, so os.replace is an atomic rename; a name GDAL creates itself, so the file
-    # gets the usual permissions (mkstemp would make it private).
-    tmp = os.path.join(folder, ".{}.{}.tmp.tif".format(os.path.basename(path), uuid.uuid4().hex))
-    ds = None
+    driver = raster_driver(path)
+    if driver is None:
+        raise QgsProcessingException(
+            "Cannot write the raster '{}': no raster format is known for the extension '.{}'."
+            .format(path, extension(path)))
+    # Same folder, so os.replace is an atomic rename; names GDAL creates itself, so the files
+    # get the usual permissions (mkstemp would make them private). The folder keeps the
+    # basename, so the side files get the names they must have next to the main file.
+    tmp_folder = os.path.join(folder, ".{}.{}.tmp".format(os.path.basename(path),
+                                                          uuid.uuid4().hex))
     try:
+        os.mkdir(tmp_folder)
+        tmp = os.path.join(tmp_folder, os.path.basename(path))
         with _gdal_exceptions():
-            driver = gdal.GetDriverByName("GTiff")
-            ds = driver.Create(tmp, grid.width, grid.height, len(bands), dtype,
-                               options=["COMPRESS=DEFLATE", "TILED=YES", "BIGTIFF=IF_SAFER"])
-            ds.SetGeoTransform(grid.geotransform)
-            if grid.crs_wkt:
-                ds.SetProjection(grid.crs_wkt)
-            for i, (data, band_name) in enumerate(zip(bands, band_names), start=1):
-                rb = ds.GetRasterBand(i)
-                rb.SetDescription(str(band_name))
-                if nodata is not None:
-                    data = np.where(grid.nodata_mask | ~np.isfinite(data), nodata, data)
-                    rb.SetNoDataValue(float(nodata))
-                rb.WriteArray(data)
-            ds.FlushCache()
-            ds = None  # closing the dataset is what writes the file completely
-        os.replace(tmp, path)
-    except (RuntimeError, OSError, TypeError, ValueError) as exc:
-        ds = None
-        for leftover in (tmp, tmp + ".aux.xml"):
-            if os.path.exists(leftover):
-                os.remove(leftover)
+            _write_dataset(driver, tmp, bands, band_names, grid, nodata, dtype)
+        main = os.path.basename(path)
+        names = sorted(os.listdir(tmp_folder), key=lambda n: (n == main, n))
+        if main not in names:
+            raise RuntimeError("{} wrote no file named {}".format(driver.ShortName, main))
+        for name in names:
+            os.replace(os.path.join(tmp_folder, name), os.path.join(folder, name))
+        os.rmdir(tmp_folder)
+    except (RuntimeError, OSError, TypeError, ValueError, AttributeError) as exc:
+        shutil.rmtree(tmp_folder, ignore_errors=True)
         raise QgsProcessingException("Cannot write the raster '{}' ({}).".format(
-            path, exc)) from exc
+            path, " ".join(str(exc).split()))) from exc
     return path

@@ -54,6 +54,10 @@ Analysis algorithms (densitypolygons, depositstatistics, fitpowerlaw)
                                                   B test_qgis_process_analysis_errors
 Output paths that cannot be written (every algorithm; inputs untouched)
                                                   B test_unwritable_outputs_*
+Raster outputs in the format of their extension (.asc, .sdat written so; three bands to a
+    single-band format, unknown extension: refused before the run)
+                                                  B test_raster_outputs_in_the_format_asked,
+                                                  B test_raster_format_refused_before_the_run
 Fragments beyond memory (cap, warning, count, peak memory)
                                                   C test_fragment_cap_*
 Cancel during the kernel, the density polygons, the writing (every algorithm)
@@ -70,7 +74,7 @@ import pathlib
 import numpy as np
 import pytest
 from osgeo import gdal, ogr
-from qgis.core import QgsProcessingException, QgsRasterLayer
+from qgis.core import QgsCoordinateReferenceSystem, QgsProcessingException, QgsRasterLayer
 
 from rockgis.rockfall.coverage import CoverageTable
 from rockgis.rockfall.params import Params
@@ -447,3 +451,59 @@ def test_qgis_process_unwritable_output(qgis_process, good, tmp_path):
     assert res.returncode != 0
     assert "STOP_POINTS" in res.stderr and bad in res.stderr, res.stderr
     assert output_files(tmp_path) == []
+
+
+# --- raster outputs in the format their extension names ---------------------------------------
+
+def test_raster_outputs_in_the_format_asked(run_alg, good, tmp_path):
+    good["PASSAGE_FREQUENCY"] = str(tmp_path / "out_passage.asc")
+    good["REACH_PROBABILITY"] = str(tmp_path / "out_reach.sdat")
+    results = run_alg("simulaterockfall", good)
+    assert results["PASSAGE_FREQUENCY"] == good["PASSAGE_FREQUENCY"]
+    passage = gdal.Open(good["PASSAGE_FREQUENCY"])
+    assert passage.GetDriver().ShortName == "AAIGrid"
+    # (the type GDAL reads an .asc as is its choice: QGIS makes it Float64; the text is ints)
+    assert "." not in pathlib.Path(good["PASSAGE_FREQUENCY"]).read_text().split("NODATA")[1]
+    assert passage.GetRasterBand(1).GetNoDataValue() == -1
+    assert passage.GetRasterBand(1).ReadAsArray().max() > 0  # blocks passed
+    reach = gdal.Open(good["REACH_PROBABILITY"])
+    assert reach.GetDriver().ShortName == "SAGA"
+    assert reach.GetRasterBand(1).GetNoDataValue() == -9999.0
+    assert 0 < reach.GetRasterBand(1).ReadAsArray().max() <= 1
+    files = set(os.listdir(tmp_path))
+    assert {"out_passage.asc", "out_passage.prj", "out_reach.sdat", "out_reach.sgrd",
+            "out_reach.prj"} <= files, files
+    for ds in (passage, reach):
+        assert ds.GetProjection(), "the CRS went into the .prj"
+    assert not [f for f in files if f.startswith(".")], files
+    # the .tif outputs of the same run are GeoTIFFs as before
+    assert gdal.Open(results["KINETIC_ENERGY"]).GetDriver().ShortName == "GTiff"
+    assert gdal.Open(results["KINETIC_ENERGY"]).RasterCount == 3
+
+
+@pytest.mark.parametrize("key, name, words", [
+    ("KINETIC_ENERGY", "out_energy.asc", ["3 bands", "Arc/Info ASCII Grid", "GeoTIFF (.tif)"]),
+    ("PASSING_HEIGHT", "out_height.sdat", ["3 bands", "SAGA", "GeoTIFF (.tif)"]),
+    ("REACH_PROBABILITY", "out_reach.xyz1", ["no raster format", "'.xyz1'", "GeoTIFF (.tif)"]),
+    ("PASSAGE_FREQUENCY", "out_passage.png", ["32-bit integers", "Portable Network Graphics"]),
+])
+def test_raster_format_refused_before_the_run(run_alg, good, tmp_path, feedback, key, name,
+                                              words):
+    good[key] = str(tmp_path / name)
+    assert_fails(run_alg, "simulaterockfall", good, tmp_path, key, str(tmp_path / name),
+                 *words)
+    assert "Run 1/1" not in feedback.text()  # refused before the simulation
+
+
+def test_cancelled_outputs_take_their_side_files(tmp_path):
+    """remove_outputs (a cancelled run) deletes the .prj / .sgrd a raster was written with."""
+    from rockgis.rockgis_plugin.outputs import remove_outputs
+    from rockgis.rockgis_plugin.raster_io import RasterGrid, write_raster
+
+    grid = RasterGrid(np.ones((3, 4)), (400000.0, 10.0, 0.0, 4700030.0, 0.0, -10.0),
+                      crs_wkt=QgsCoordinateReferenceSystem("EPSG:25831").toWkt())
+    written = [write_raster(tmp_path / "out_a.asc", [np.ones((3, 4))], ["a"], grid),
+               write_raster(tmp_path / "out_b.sdat", [np.ones((3, 4))], ["b"], grid)]
+    assert len(os.listdir(tmp_path)) >= 5
+    remove_outputs(written)
+    assert os.listdir(tmp_path) == []

@@ -292,3 +292,83 @@ def test_raster_grid_validates():
     np.testing.assert_array_equal(grid.nodata_mask, [[False, True]])
     assert grid.extent() == (0.0, 8.0, 4.0, 10.0)
     assert raster_io.RasterGrid is RasterGrid
+
+
+# --- formats by extension -------------------------------------------------------------------
+
+@pytest.mark.parametrize("ext, driver, side_files", [
+    ("asc", "AAIGrid", ["{}.prj"]),
+    ("sdat", "SAGA", ["{}.sgrd", "{}.prj"]),
+    ("img", "HFA", []),
+])
+def test_write_in_the_format_of_the_extension(tmp_path, dem_path, ext, driver, side_files):
+    grid = read_raster(dem_path)
+    passage = np.arange(20, dtype=np.int32).reshape(4, 5)
+    out = tmp_path / "out" / ("passage." + ext)
+    assert write_raster(out, [passage], ["passage_frequency"], grid, nodata=-1,
+                        dtype=gdal.GDT_Int32) == str(out)
+    ds = gdal.Open(str(out))
+    assert ds.GetDriver().ShortName == driver
+    assert ds.RasterCount == 1
+    assert ds.GetGeoTransform() == pytest.approx(grid.geotransform)
+    assert osr.SpatialReference(wkt=ds.GetProjection()).GetUTMZone() == 31  # via the .prj
+    band = ds.GetRasterBand(1)
+    assert band.GetNoDataValue() == -1
+    expected = np.where(grid.nodata_mask, -1, passage)
+    np.testing.assert_array_equal(band.ReadAsArray(), expected)
+    ds = None
+    files = set(os.listdir(out.parent))
+    for side in side_files:
+        assert side.format("passage") in files, files
+    assert not [f for f in files if "tmp" in f or f.startswith(".")], files
+
+
+def test_write_tif_unchanged(tmp_path, dem_path):
+    grid = read_raster(dem_path)
+    out = write_raster(tmp_path / "e.tif", [np.ones((4, 5))] * 3, ["max", "mean", "p95"], grid,
+                       nodata=-9999.0)
+    ds = gdal.Open(out)
+    assert ds.GetDriver().ShortName == "GTiff"
+    assert ds.GetMetadata("IMAGE_STRUCTURE").get("COMPRESSION") == "DEFLATE"
+    assert [ds.GetRasterBand(i).GetDescription() for i in (1, 2, 3)] == ["max", "mean", "p95"]
+    assert sorted(os.listdir(tmp_path)) == ["dem.tif", "e.tif"]
+
+
+def test_write_without_extension_is_geotiff(tmp_path, dem_path):
+    grid = read_raster(dem_path)
+    out = write_raster(tmp_path / "noext", [np.ones((4, 5))], ["a"], grid)
+    assert gdal.Open(out).GetDriver().ShortName == "GTiff"
+
+
+def test_write_refuses_what_the_format_cannot_hold(tmp_path, dem_path):
+    grid = read_raster(dem_path)
+    with pytest.raises(QgsProcessingException, match="1 band"):
+        write_raster(tmp_path / "e.asc", [np.ones((4, 5))] * 3, ["a", "b", "c"], grid)
+    with pytest.raises(QgsProcessingException, match="extension '.foo'"):
+        write_raster(tmp_path / "e.foo", [np.ones((4, 5))], ["a"], grid)
+    assert sorted(os.listdir(tmp_path)) == ["dem.tif"]
+
+
+def test_raster_driver_by_extension():
+    assert raster_io.raster_driver("a.tif").ShortName == "GTiff"
+    assert raster_io.raster_driver("a.TIFF").ShortName == "GTiff"
+    assert raster_io.raster_driver("a.asc").ShortName == "AAIGrid"
+    assert raster_io.raster_driver("a.sdat").ShortName == "SAGA"
+    assert raster_io.raster_driver("a.foo") is None
+
+
+def test_check_raster_format(tmp_path):
+    raster_io.check_raster_format(str(tmp_path / "e.tif"), "KINETIC_ENERGY", 3)
+    raster_io.check_raster_format(str(tmp_path / "p.asc"), "PASSAGE_FREQUENCY", 1,
+                                  gdal.GDT_Int32, -1)
+    with pytest.raises(QgsProcessingException) as info:
+        raster_io.check_raster_format(str(tmp_path / "e.asc"), "KINETIC_ENERGY", 3)
+    message = str(info.value)
+    for word in ("KINETIC_ENERGY", "3 bands", ".asc", "GeoTIFF (.tif)", "Erdas Imagine"):
+        assert word.lower() in message.lower(), message
+    assert "(.asc)," not in message.split("such as")[1]  # .asc is not offered for 3 bands
+    with pytest.raises(QgsProcessingException, match="PASSAGE.*'.foo'.*GeoTIFF"):
+        raster_io.check_raster_format(str(tmp_path / "p.foo"), "PASSAGE", 1)
+    with pytest.raises(QgsProcessingException, match="Portable Network Graphics"):
+        raster_io.check_raster_format(str(tmp_path / "p.png"), "PASSAGE", 1)
+    assert os.listdir(tmp_path) == []  # the dry run leaves nothing
