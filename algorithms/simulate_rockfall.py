@@ -263,8 +263,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                        extension="csv", optional=True),
             "Optional CSV with header class,name,rn,rt,friction: the normal and tangential "
             "restitution coefficients (0-1) and the rolling friction coefficient of every "
-            "class. Default: the paper's Table 1 (1 forest 0.20/0.40, 2 talus deposit "
-            "0.37/0.50, 3 bare rock 0.52/0.70).")
+            "class. Columns separated by commas, or by semicolons or tabs (then decimal commas "
+            "such as 0,37 are read too). Default: the paper's Table 1 (1 forest 0.20/0.40, 2 "
+            "talus deposit 0.37/0.50, 3 bare rock 0.52/0.70).")
         self._number(self.DEFAULT_CLASS, "Default ground-cover class", integer, 2,
                      "Class code used where there is no coverage raster or it has no data "
                      "(default 2, talus deposit of the default table).", advanced=True)

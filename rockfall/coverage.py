@@ -12,6 +12,25 @@ import numpy as np
 
 COLUMNS = ("class", "name", "rn", "rt", "friction")
 
+#: Column separators of a coverage table, as error messages name them.
+_SEPARATORS = {",": "commas", ";": "semicolons", "\t": "tabs"}
+
+
+def _delimiter(header_line):
+    """The separator of a table from its header line: the first of comma, semicolon, tab that
+    gives the required columns; failing that, the one that splits the line into most fields
+    (so that the error names the columns as the user will see them)."""
+    required = ("class", "name", "rn", "rt")
+    best, best_count = ",", 0
+    for delimiter in _SEPARATORS:
+        fields = [f.strip().lower() for f in next(csv.reader([header_line],
+                                                             delimiter=delimiter))]
+        if all(c in fields for c in required):
+            return delimiter
+        if len(fields) > best_count:
+            best, best_count = delimiter, len(fields)
+    return best
+
 
 class CoverageTable:
     """class code -> name, rn, rt, friction. Arrays are indexed by table position."""
@@ -51,7 +70,11 @@ class CoverageTable:
     def from_csv(cls, path):
         """Read a CSV with header class,name,rn,rt,friction (friction optional).
 
-        Errors name the file, the line and the column at fault.
+        The columns may be separated by commas, semicolons or tabs (the header line tells
+        which: the separator that gives the required columns). With semicolons or tabs, the
+        usual choice where the decimal separator is a comma, numbers may have a decimal comma
+        ("0,37"). Errors name the file, the separator it was read with, the line and the
+        column at fault.
         """
         path = str(path)
         try:
@@ -59,17 +82,19 @@ class CoverageTable:
         except OSError as exc:
             raise ValueError(f"coverage table {path}: cannot be read ({exc.strerror})") from exc
         with handle:
-            reader = csv.reader(handle)
-            try:
-                header = next(reader)
-            except StopIteration:
-                raise ValueError(f"coverage table {path}: the file is empty") from None
-            header = [h.strip().lower() for h in header]
+            first = handle.readline()
+            if not first.strip():
+                raise ValueError(f"coverage table {path}: the file is empty")
+            delimiter = _delimiter(first)
+            where = f"coverage table {path} (read as separated by {_SEPARATORS[delimiter]})"
+            handle.seek(0)
+            reader = csv.reader(handle, delimiter=delimiter)
+            header = [h.strip().lower() for h in next(reader)]
             missing = [c for c in ("class", "name", "rn", "rt") if c not in header]
             if missing:
-                raise ValueError(f"coverage table {path}, line 1: missing column(s) "
+                raise ValueError(f"{where}, line 1: missing column(s) "
                                  f"{', '.join(missing)}; the header must be "
-                                 f"{','.join(COLUMNS)}")
+                                 f"{','.join(COLUMNS)} (or the same separated by ';' or tabs)")
             idx = {c: header.index(c) for c in COLUMNS if c in header}
             codes, names, rn, rt, fr = [], [], [], [], []
             default_friction = dict(zip(cls.default().codes.tolist(),
@@ -80,35 +105,38 @@ class CoverageTable:
                 if not row or all(not c.strip() for c in row):
                     continue
                 if len(row) < len(header):
-                    raise ValueError(f"coverage table {path}, line {line}: expected "
+                    raise ValueError(f"{where}, line {line}: expected "
                                      f"{len(header)} columns, found {len(row)}")
 
                 def number(col, kind=float, row=row, line=line):
                     text = row[idx[col]].strip()
+                    # a decimal comma, where commas do not separate the columns
+                    parsed = (text.replace(",", ".", 1) if delimiter != ","
+                              and text.count(",") == 1 and "." not in text else text)
                     try:
-                        value = kind(text)
+                        value = kind(parsed)
                     except ValueError:
-                        raise ValueError(f"coverage table {path}, line {line}, column "
+                        raise ValueError(f"{where}, line {line}, column "
                                          f"'{col}': '{text}' is not a number") from None
                     if kind is float and not math.isfinite(value):
-                        raise ValueError(f"coverage table {path}, line {line}, column "
+                        raise ValueError(f"{where}, line {line}, column "
                                          f"'{col}': '{text}' is not a finite number")
                     return value
 
                 code = number("class", int)
                 if code in first_line:
-                    raise ValueError(f"coverage table {path}, line {line}, column 'class': "
+                    raise ValueError(f"{where}, line {line}, column 'class': "
                                      f"class {code} already defined on line {first_line[code]}")
                 first_line[code] = line
                 r_n, r_t = number("rn"), number("rt")
                 for col, val in (("rn", r_n), ("rt", r_t)):
                     if not 0.0 <= val <= 1.0:
-                        raise ValueError(f"coverage table {path}, line {line}, column '{col}': "
+                        raise ValueError(f"{where}, line {line}, column '{col}': "
                                          f"{val} is outside [0, 1]")
                 if "friction" in idx and row[idx["friction"]].strip():
                     f = number("friction")
                     if f < 0:
-                        raise ValueError(f"coverage table {path}, line {line}, column "
+                        raise ValueError(f"{where}, line {line}, column "
                                          f"'friction': {f} must be >= 0")
                 else:
                     f = default_friction.get(code, 0.5)
@@ -118,7 +146,7 @@ class CoverageTable:
                 rt.append(r_t)
                 fr.append(f)
         if not codes:
-            raise ValueError(f"coverage table {path}: no classes below the header")
+            raise ValueError(f"{where}: no classes below the header")
         return cls(codes, names, rn, rt, fr)
 
     def __len__(self):

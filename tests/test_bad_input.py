@@ -28,6 +28,8 @@ Coverage table CSV (file, line, column)
                                                   B test_coverage_table_bad (missing rn)
     duplicate classes, rn/rt outside [0, 1],
     negative friction, short row ................ B test_coverage_table_bad
+    separated by ';' or tabs, decimal commas .... B test_coverage_table_semicolons_*,
+                                                  B test_coverage_table_errors_name_the_separator
 Release points
     outside the DEM / on nodata (feature ids) ... E test_release_outside_dem, E ..._on_nodata
     empty layer, null geometry, multipoint ...... E test_sources_empty, ..._null_geometry,
@@ -195,6 +197,43 @@ def test_coverage_table_bad(run_alg, good, tmp_path, text, words):
     csv.write_text(text)
     good["COVERAGE_TABLE"] = str(csv)
     assert_fails(run_alg, "simulaterockfall", good, tmp_path, "COVERAGE_TABLE", str(csv), *words)
+
+
+@pytest.mark.parametrize("text", [
+    "class;name;rn;rt;friction\n1;forest;0,2;0,4;0,45\n2;talus;0,37;0,5;\n",
+    "Class;Name;RN;RT\r\n1;forest;0.2;0.4\r\n2;talus;0.37;0.5\r\n",
+    "class\tname\trn\trt\tfriction\n1\tforest\t0,2\t0,4\t0,45\n2\ttalus\t0,37\t0,5\t\n",
+])
+def test_coverage_table_semicolons_and_decimal_commas(tmp_path, text):
+    path = tmp_path / "table.csv"
+    path.write_text(text, encoding="utf-8")
+    table = CoverageTable.from_csv(path)
+    assert table.codes.tolist() == [1, 2]
+    np.testing.assert_allclose(table.rn, [0.2, 0.37])
+    np.testing.assert_allclose(table.rt, [0.4, 0.5])
+    np.testing.assert_allclose(table.friction, [0.45, 0.40])  # empty: the default of class 2
+
+
+def test_coverage_table_semicolons_through_the_algorithm(run_alg, good, tmp_path):
+    path = tmp_path / "table.csv"
+    path.write_text("class;name;rn;rt;friction\n2;talus;0,37;0,5;0,4\n", encoding="utf-8")
+    good["COVERAGE_TABLE"] = str(path)
+    assert run_alg("simulaterockfall", good)["RELEASED_BLOCKS"] == 6
+
+
+@pytest.mark.parametrize("text, words", [
+    ("class;name;rt\n1;forest;0,4\n", ["line 1", "missing column(s) rn",
+                                         "separated by semicolons"]),
+    ("class;name;rn;rt\n1;forest;0,2;zero\n", ["line 2", "'rt'", "'zero'",
+                                                 "separated by semicolons"]),
+    ("class,name,rn,rt\n1,forest,0.2,x\n", ["line 2", "'rt'", "separated by commas"]),
+])
+def test_coverage_table_errors_name_the_separator(run_alg, good, tmp_path, text, words):
+    path = tmp_path / "table.csv"
+    path.write_text(text)
+    good["COVERAGE_TABLE"] = str(path)
+    assert_fails(run_alg, "simulaterockfall", good, tmp_path, "COVERAGE_TABLE", str(path),
+                 *words)
 
 
 # --- release points -----------------------------------------------------------------------------
