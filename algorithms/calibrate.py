@@ -221,6 +221,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         inventory_source = self.parameterAsSource(parameters, self.INVENTORY, context)
         if inventory_source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INVENTORY))
+        analysis_io.require_points(inventory_source, self.INVENTORY)
         volume_field = self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
         numeric = [(volume_field, self.INVENTORY_VOLUME_FIELD)] if volume_field else []
         ix, iy, values = analysis_io.read_points(inventory_source, context, self.INVENTORY,

@@ -16,7 +16,7 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QVariant
 
-from ..rockgis_plugin.analysis_io import read_points, require_projected
+from ..rockgis_plugin.analysis_io import read_points, require_points, require_projected
 from ..rockgis_plugin.density import density_polygons
 from ..rockgis_plugin.outputs import check_destinations
 from .base import RockGISAlgorithm
@@ -115,6 +115,7 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         bandwidth = self.parameterAsDouble(parameters, self.BANDWIDTH, context)
         percentages = parse_percentages(
             self.parameterAsString(parameters, self.PERCENTAGES, context))
+        require_points(source, "INPUT")
         require_projected(source.sourceCrs(), "INPUT")
         numeric = [(weight_field, self.WEIGHT_FIELD)] if weight_field else []
         x, y, values = read_points(source, context, "INPUT", numeric=numeric,

@@ -29,6 +29,7 @@ from ..rockgis_plugin.analysis_io import (
     no_crs,
     read_points,
     release_centroid,
+    require_points,
     require_projected,
 )
 from ..rockgis_plugin.density import density_polygons
@@ -278,6 +279,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         if stops is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.STOP_POINTS))
         crs = stops.sourceCrs()
+        require_points(stops, "STOP_POINTS")
         require_projected(crs, "STOP_POINTS")
         run_field = self._optional_field(parameters, self.RUN_FIELD, context, stops, "run",
                                          "STOP_POINTS")
@@ -326,6 +328,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                       "runout": values[runout_field][m] if runout_field else None}
                 for run, kind, m in groups}
         if inventory is not None:
+            require_points(inventory, "INVENTORY")
             require_projected(inventory.sourceCrs(), "INVENTORY")
             fx, fy, fvals = read_points(inventory, context, "INVENTORY",
                                         numeric=[(inv_field, self.INVENTORY_VOLUME_FIELD)],

@@ -1,8 +1,8 @@
 """Reading vector inputs of the analysis algorithms into numpy arrays, with clear errors.
 
 Every error names the parameter (layer) and the field at fault, in words a geologist reads:
-a missing field, a value that is not a number, an empty layer, a geographic CRS where
-distances in metres are needed.
+a missing field, a value that is not a number, an empty layer, a table without geometry
+where points are needed, a geographic CRS where distances in metres are needed.
 """
 
 import numpy as np
@@ -14,6 +14,23 @@ from qgis.core import (
     QgsUnitTypes,
     QgsWkbTypes,
 )
+
+
+def require_points(source, layer_name):
+    """Raise unless ``source`` has point geometries (a table without geometry has no CRS
+    either, and the CRS check would blame the CRS)."""
+    kind = QgsWkbTypes.geometryType(source.wkbType())
+    if kind == QgsWkbTypes.NullGeometry:
+        raise QgsProcessingException(
+            "{} is a table without geometry; a point layer is needed (for example the stop "
+            "points of Simulate rockfall, or a table of coordinates loaded as points with "
+            "Layer > Add Layer > Add Delimited Text Layer and its X and Y fields)."
+            .format(layer_name))
+    if kind in (QgsWkbTypes.LineGeometry, QgsWkbTypes.PolygonGeometry):
+        raise QgsProcessingException(
+            "{} is a {} layer; a point layer is needed (Vector geometry > Centroids turns "
+            "polygons into points).".format(
+                layer_name, "line" if kind == QgsWkbTypes.LineGeometry else "polygon"))
 
 
 def require_projected(crs, layer_name):

@@ -86,7 +86,9 @@ def check_dem_crs(crs, name="DEM"):
     hint = "reproject the DEM to a projected CRS in metres (for example a UTM zone)"
     if crs is None or not crs.isValid():
         raise QgsProcessingException(
-            "{} has no coordinate reference system: {}.".format(name, hint))
+            "{} has no coordinate reference system: assign the DEM its CRS (Layer Properties "
+            "> Source, or Raster > Projections > Assign Projection), a projected CRS in "
+            "metres such as a UTM zone.".format(name))
     if crs.isGeographic():
         raise QgsProcessingException("{} is in a geographic CRS ({}), in degrees: {}.".format(
             name, crs.authid() or crs.description(), hint))

@@ -50,7 +50,9 @@ Parameters out of range (Processing bounds and Params.validate)
                                                   B test_density_polygons_bad_inputs
 Analysis algorithms (densitypolygons, depositstatistics, fitpowerlaw)
     no / geographic CRS, empty layer, bad fields,
+    a table without geometry,
     out-of-range parameters ..................... B test_density_polygons_bad_inputs,
+                                                  B test_analysis_on_a_table_without_geometry,
                                                   B test_deposit_statistics_bad_inputs,
                                                   B test_fit_power_law_bad_inputs,
                                                   B test_qgis_process_analysis_errors
@@ -351,6 +353,8 @@ def analysis_inputs(tmp_path):
         "nocrs_shp": write_shapefile(tmp_path / "nocrs.shp", pts[:5]),
         "empty": write_points(gpkg, "empty", [], {"volume_m3": (ogr.OFTReal, [])}),
         "release": write_points(gpkg, "release", [(data.X0 + 100.0, data.Y0 - 5.0)]),
+        "table": write_points(gpkg, "table", None, {"volume_m3": (ogr.OFTReal, [1.0, 2.0])},
+                              epsg=None),
     }
 
 
@@ -378,6 +382,21 @@ def test_density_polygons_bad_inputs(run_alg, analysis_inputs, tmp_path, extra, 
              for k, v in extra.items()}
     assert_fails(run_alg, "densitypolygons", density_params(analysis_inputs, tmp_path, **extra),
                  tmp_path, *words)
+
+
+def test_analysis_on_a_table_without_geometry(run_alg, analysis_inputs, tmp_path):
+    """A table (no geometry, hence no CRS) is refused for what it is, not for its CRS."""
+    table = analysis_inputs["table"]
+    for alg, params, key in (
+            ("densitypolygons", density_params(analysis_inputs, tmp_path, INPUT=table),
+             "INPUT"),
+            ("depositstatistics", stats_params(analysis_inputs, tmp_path, STOP_POINTS=table),
+             "STOP_POINTS"),
+            ("depositstatistics", stats_params(analysis_inputs, tmp_path, INVENTORY=table),
+             "INVENTORY")):
+        message = assert_fails(run_alg, alg, params, tmp_path, key, "table without geometry",
+                               "point layer is needed")
+        assert "CRS" not in message and "coordinate reference" not in message, message
 
 
 def stats_params(inputs, tmp_path, **extra):

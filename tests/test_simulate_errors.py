@@ -32,7 +32,9 @@ def test_dem_geographic(run_alg, good, tmp_path):
 
 def test_dem_without_crs(run_alg, good, tmp_path):
     good["DEM"] = data.write_raster(tmp_path / "nocrs.tif", data.dem_array(), epsg=None)
-    assert_fails(run_alg, good, "DEM", "no coordinate reference system", "reproject")
+    message = assert_fails(run_alg, good, "DEM", "no coordinate reference system",
+                           "assign the DEM its CRS")
+    assert "reproject" not in message, message  # nothing to reproject from
 
 
 def test_dem_rotated(run_alg, good, tmp_path):
