@@ -172,6 +172,8 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
     one with several points is an error naming the feature (each point would need its own
     attributes). Returns a dict of arrays: x, y, fid, source_id, n_blocks, volume, height,
     vx, vy, vz; and the names of the fields used.
+    Z values of the points are ignored (with a warning on ``feedback``): blocks start at the
+    height above the DEM's ground given by the height field or default.
     Raises QgsProcessingException for an empty layer, features without geometry, multipoints,
     values that are not numbers, volumes <= 0, heights < 0 and n_blocks < 1.
     """
@@ -188,6 +190,7 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
     out = {k: [] for k in ("x", "y", "fid", "source_id", "n_blocks", "volume", "height", "vx",
                            "vy", "vz")}
     no_geometry, multi = [], []
+    has_z = QgsWkbTypes.hasZ(source.wkbType())
     fill = dict(defaults)
     fill.update(vx=0.0, vy=0.0, vz=0.0)
     for feature in source.getFeatures(request):
@@ -196,6 +199,7 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
         if geom is None or geom.isNull() or geom.isEmpty():
             no_geometry.append(fid)
             continue
+        has_z = has_z or QgsWkbTypes.hasZ(geom.wkbType())
         if QgsWkbTypes.isMultiType(geom.wkbType()):
             points = geom.asMultiPoint()
             if len(points) != 1:
@@ -229,6 +233,15 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
             .format(layer_name, _list_ids(multi)))
     if not out["x"]:
         raise QgsProcessingException("{} holds no release points.".format(layer_name))
+    if has_z and feedback is not None:
+        # The model starts a block at a height above the ground under it (the DEM's), so an
+        # absolute elevation in Z has no place; said once, so that no one expects it used.
+        height = ("its field '{}' (RELEASE_HEIGHT where it is empty)".format(present["height"])
+                  if "height" in present else
+                  "RELEASE_HEIGHT ({:g} m)".format(fill["height"]))
+        feedback.pushWarning(
+            "{}: the points have Z values; Z is ignored. Blocks start at the height above the "
+            "DEM's ground given by {}.".format(layer_name, height))
     arrays = {k: np.asarray(v, dtype=np.int64 if k in ("fid", "source_id", "n_blocks")
                             else np.float64) for k, v in out.items()}
     fid = arrays["fid"]

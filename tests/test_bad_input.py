@@ -38,6 +38,7 @@ Release points
     zero or negative, fractional n_blocks ....... E test_sources_bad_fields,
                                                   B test_sources_more_bad_fields
     negative default height ..................... E test_negative_default_height_is_refused...
+    PointZ (Z ignored, said once) ............... B test_pointz_releases_z_is_ignored
 IBSD: zero, negative, non-numeric, NULL volumes;
     empty; missing field ........................ E test_ibsd_bad, E test_ibsd_missing_field
 Parameters out of range (Processing bounds and Params.validate)
@@ -239,6 +240,31 @@ def test_coverage_table_errors_name_the_separator(run_alg, good, tmp_path, text,
 
 
 # --- release points -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("with_height_field", [False, True])
+def test_pointz_releases_z_is_ignored(run_alg, good, tmp_path, feedback, with_height_field):
+    """Z of PointZ release points is ignored, said once; the run equals the one in 2-D."""
+    RecordingFeedback = type(feedback)
+    fields = {"height": (ogr.OFTReal, [15.0, 15.0, 15.0])} if with_height_field else None
+    flat = dict(good, SOURCES=data.write_points(tmp_path, "flat.gpkg", fields=fields))
+    flat.update(data.outputs(tmp_path, "out_flat"))
+    flat_feedback = RecordingFeedback()
+    run_alg("simulaterockfall", flat, feedback=flat_feedback)
+    assert not [w for w in flat_feedback.warnings if "Z" in w]
+
+    zs = ["POINT Z ({} {} 5000)".format(x, y) for x, y in data.RELEASES]
+    with_z = dict(good, SOURCES=data.write_points(tmp_path, "z.gpkg", fields=fields,
+                                                  geometry_type=ogr.wkbPoint25D,
+                                                  geometries=zs))
+    feedback = RecordingFeedback()
+    run_alg("simulaterockfall", with_z, feedback=feedback)
+    said = [w for w in feedback.warnings if "Z is ignored" in w]
+    assert len(said) == 1, feedback.warnings
+    assert "SOURCES" in said[0]
+    assert ("field 'height'" if with_height_field else "RELEASE_HEIGHT (20 m)") in said[0]
+    assert (data.read_features(with_z["STOP_POINTS"])
+            == data.read_features(flat["STOP_POINTS"]))
+
 
 @pytest.mark.parametrize("field, ftype, values, words", [
     ("volume", ogr.OFTReal, [1.0, 2.0, -2.0], ["SOURCES", "'volume'", "> 0", "feature(s) 3",
