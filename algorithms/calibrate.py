@@ -32,6 +32,7 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QVariant
 
 from ..rockgis_plugin.compat import check_dependencies
+from ..rockgis_plugin.outputs import missing_as_null
 from .base import RockGISAlgorithm
 from .simulate_rockfall import PARAM_KEYS, SimulateRockfallAlgorithm
 
@@ -287,8 +288,9 @@ class CalibrateAlgorithm(RockGISAlgorithm):
             raise QgsProcessingException(self.invalidSinkError(parameters, self.TABLE))
         for i, row in enumerate(result.rows):
             feature = QgsFeature(fields)
-            feature.setAttributes([int(row[c]) if c == "set" else float(row[c])
-                                   for c in result.columns] + [rank[i]])
+            feature.setAttributes(missing_as_null(
+                [int(row[c]) if c == "set" else float(row[c]) for c in result.columns]
+                + [rank[i]]))
             sink.addFeature(feature, QgsFeatureSink.FastInsert)
         del sink
 

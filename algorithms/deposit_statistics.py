@@ -33,7 +33,7 @@ from ..rockgis_plugin.analysis_io import (
     require_projected,
 )
 from ..rockgis_plugin.density import density_polygons
-from ..rockgis_plugin.outputs import check_destinations
+from ..rockgis_plugin.outputs import check_destinations, missing_as_null
 from ..rockgis_plugin.report import (
     HtmlReport,
     plot_crossings,
@@ -436,7 +436,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         feature = QgsFeature(fields)
         if geometry is not None:
             feature.setGeometry(geometry)
-        feature.setAttributes(attributes)
+        feature.setAttributes(missing_as_null(attributes))
         sink.addFeature(feature, QgsFeatureSink.FastInsert)
 
     def _write_tables(self, parameters, context, crs, data, order, edges, lines):

@@ -20,7 +20,7 @@ from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall.powerlaw import cumulative_frequency, fit_power_law
 from ..rockgis_plugin.analysis_io import no_crs, read_values
-from ..rockgis_plugin.outputs import check_destinations, remove_outputs
+from ..rockgis_plugin.outputs import check_destinations, missing_as_null, remove_outputs
 from ..rockgis_plugin.report import HtmlReport, plot_power_law_fits
 from .base import RockGISAlgorithm
 
@@ -154,7 +154,7 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
             values = ([fit.n, fit.n_points, fit.c, fit.b, fit.r2, fit.v_min, fit.v_max]
                       if fit else [int(vols.size), 0, nan, nan, nan, nan, nan])
             feature = QgsFeature(fields)
-            feature.setAttributes([label] + values)
+            feature.setAttributes(missing_as_null([label] + values))
             if sink is not None:
                 sink.addFeature(feature, QgsFeatureSink.FastInsert)
             rows.append([label] + values)

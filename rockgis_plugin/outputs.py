@@ -13,6 +13,8 @@ bands as .asc).
 run leaves no output at all (outputs are written whole or not at all), side files included.
 """
 
+import math
+import numbers
 import os
 import re
 import tempfile
@@ -116,6 +118,14 @@ def check_destinations(alg, parameters, context, keys, file_keys=(), rasters=Non
         destination = _given_destination(parameters, key, context)
         if destination is not None:
             check_destination(destination, key, True)
+
+
+def missing_as_null(values):
+    """Attribute values for a feature sink with NaN (a missing value: no fit, no stopped
+    block in a group) as None, that is NULL: an empty cell in a CSV (OGR would write "nan"),
+    NULL in a GeoPackage."""
+    return [None if isinstance(v, numbers.Real) and not isinstance(v, numbers.Integral)
+            and math.isnan(v) else v for v in values]
 
 
 def remove_outputs(destinations, context=None):

@@ -12,6 +12,7 @@ running QGIS would close figures that other plugins hold open.
 
 import html
 import math
+import numbers
 import os
 import shutil
 import tempfile
@@ -24,7 +25,11 @@ FIELD_COLOUR = "black"
 
 
 def _cell(value, float_format):
-    if isinstance(value, float):
+    """A table cell: a dash for a missing value (None, NaN), floats (numpy's too) formatted."""
+    if value is None:
+        return "&ndash;"
+    if isinstance(value, numbers.Real) and not isinstance(value, numbers.Integral):
+        value = float(value)
         if math.isnan(value):
             return "&ndash;"
         return html.escape(float_format.format(value))

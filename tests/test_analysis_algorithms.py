@@ -474,3 +474,38 @@ def test_simulated_stop_points_through_deposit_statistics(qgis_process, tmp_path
     # Blocks do reach the run-out beyond the toe of the slope, so the count above was tested.
     assert crossed_total > 0
     check_report(res["REPORT"], min_images=4)
+
+
+# --- CSV outputs: a missing value is an empty cell ----------------------------------------------
+
+def read_csv(path):
+    import csv
+    with open(path, newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_csv_outputs_leave_missing_values_empty(run_alg, deposit, tmp_path):
+    """No "nan" in a CSV output: a group without a fit, a summary without field data."""
+    v = np.concatenate([eq6(0.02, 1.0, 500, 1), [0.5, 0.7]])
+    table = write_layer(tmp_path / "frag.gpkg", "fragments", None,
+                        {"volume_m3": v, "block": ["a"] * 500 + ["tiny"] * 2})
+    res = run_alg("fitpowerlaw", {"INPUT": table, "VOLUME_FIELD": "volume_m3",
+                                  "GROUP_FIELD": "block", "OUTPUT": str(tmp_path / "fit.csv"),
+                                  "REPORT": str(tmp_path / "fit.html")})
+    rows = {r["group"]: r for r in read_csv(res["OUTPUT"])}
+    assert rows["tiny"]["n"] == "2" and rows["tiny"]["b"] == "" and rows["tiny"]["c"] == ""
+    assert float(rows["a"]["b"]) > 0
+    text = pathlib.Path(res["OUTPUT"]).read_text().lower()
+    assert "nan" not in text, text
+
+    params = {"STOP_POINTS": deposit["STOP_POINTS"], "VOLUME_FIELD": "volume_m3",
+              "CELL_SIZE": 1.0, "BANDWIDTH": 2.0, "REPORT": str(tmp_path / "bare.html")}
+    for key in ("COG", "RUNOUT_HISTOGRAM", "VOLUME_DISTRIBUTION", "CROSSINGS", "SUMMARY"):
+        params[key] = str(tmp_path / "bare_{}.csv".format(key.lower()))
+    res = run_alg("depositstatistics", params)
+    summary = read_csv(res["SUMMARY"])
+    assert summary and any(value == "" for row in summary for value in row.values()), summary
+    for key in ("COG", "RUNOUT_HISTOGRAM", "VOLUME_DISTRIBUTION", "CROSSINGS", "SUMMARY"):
+        text = pathlib.Path(res[key]).read_text().lower()
+        assert "nan" not in text, (key, text)
+    assert "nan" not in pathlib.Path(res["REPORT"]).read_text().lower()
