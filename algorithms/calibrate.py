@@ -165,13 +165,15 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         return axes, sets
 
     def checkParameterValues(self, parameters, context):
-        ok, message = super().checkParameterValues(parameters, context)
+        sim = self._simulation()
+        ok, message = super().checkParameterValues(sim.generic_check_values(parameters),
+                                                   context)
         if not ok:
             return ok, message
-        sim = self._simulation()
         try:
             params = sim._params(parameters, context)
             table = sim._table(parameters, context)
+            sim._ibsd(parameters, context, text_only=True)
             self._sweep(parameters, context, params, table)
         except QgsProcessingException as err:
             return False, str(err)
@@ -213,11 +215,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
                     "height": self.parameterAsDouble(parameters, "RELEASE_HEIGHT", context)}
         points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
                                                feedback=feedback)
-        ibsd_source = self.parameterAsSource(parameters, "IBSD", context)
-        ibsd = None
-        if ibsd_source is not None:
-            ibsd_field = self.parameterAsString(parameters, "IBSD_FIELD", context) or "volume"
-            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+        ibsd = sim._ibsd(parameters, context, feedback)
 
         inventory_source = self.parameterAsSource(parameters, self.INVENTORY, context)
         if inventory_source is None:

@@ -292,9 +292,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterFeatureSource(
                 self.IBSD, self.tr("In situ block size distribution (IBSD)"),
                 [QgsProcessing.SourceType.TypeVector], optional=True),
-            "Optional table or layer with one block volume (m3) per feature. When given, each "
-            "block is assigned to a random release point, anew for every run (seed), and "
-            "N_BLOCKS, n_blocks and the volumes of the release points are ignored.")
+            "Optional table or layer with one block volume (m3) per feature, or a one-column "
+            ".csv or .txt file: one volume per line, after an optional header line naming the "
+            "column (IBSD_FIELD is not needed then). When given, each block is assigned to a "
+            "random release point, anew for every run (seed), and N_BLOCKS, n_blocks and the "
+            "volumes of the release points are ignored.")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.IBSD_FIELD, self.tr("IBSD volume field (m3)"), defaultValue="volume",
@@ -460,8 +462,42 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         except ValueError as err:
             raise QgsProcessingException("COVERAGE_TABLE: {}".format(err)) from err
 
+    def generic_check_values(self, parameters):
+        """The parameters for QgsProcessingAlgorithm.checkParameterValues: without IBSD when it
+        is a one-column text file, which the generic check refuses as a layer it cannot load
+        (read_ibsd_file reads it, _ibsd checks it)."""
+        from ..rockgis_plugin import simulation_io as sio
+
+        if sio.ibsd_text_file(parameters.get(self.IBSD)) is None:
+            return parameters
+        return {k: v for k, v in parameters.items() if k != self.IBSD}
+
+    def _ibsd(self, parameters, context, feedback=None, text_only=False):
+        """The IBSD block volumes (m3), or None without an IBSD: from a one-column text file
+        (read_ibsd_file), otherwise from the table or layer (read_ibsd, field IBSD_FIELD;
+        not with ``text_only``: checkParameterValues checks the file the generic check
+        skipped, and leaves a layer to processAlgorithm)."""
+        from ..rockgis_plugin import simulation_io as sio
+
+        path = sio.ibsd_text_file(parameters.get(self.IBSD))
+        if path is not None:
+            volumes, header = sio.read_ibsd_file(path)
+            if feedback is not None:
+                feedback.pushInfo("IBSD: {} block volume(s) read from the one-column file {}{}."
+                                  .format(volumes.size, path,
+                                          " (column '{}')".format(header) if header else ""))
+            return volumes
+        if text_only:
+            return None
+        source = self.parameterAsSource(parameters, self.IBSD, context)
+        if source is None:
+            return None
+        field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
+        return sio.read_ibsd(source, field)
+
     def checkParameterValues(self, parameters, context):
-        ok, message = super().checkParameterValues(parameters, context)
+        ok, message = super().checkParameterValues(self.generic_check_values(parameters),
+                                                   context)
         if not ok:
             return ok, message
         try:
@@ -469,6 +505,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                                      context))
             self._params(parameters, context)
             self._table(parameters, context)
+            self._ibsd(parameters, context, text_only=True)
         except QgsProcessingException as err:
             return False, str(err)
         return True, ""
@@ -516,11 +553,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     "height": self.parameterAsDouble(parameters, self.RELEASE_HEIGHT, context)}
         points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
                                                feedback=feedback)
-        ibsd_source = self.parameterAsSource(parameters, self.IBSD, context)
-        ibsd = None
-        if ibsd_source is not None:
-            ibsd_field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
-            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+        ibsd = self._ibsd(parameters, context, feedback)
         n_per_run = int(ibsd.size if ibsd is not None else points["n_blocks"].sum())
 
         trajectories_wanted = bool(self.parameterAsOutputLayer(parameters, self.TRAJECTORIES,

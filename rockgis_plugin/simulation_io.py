@@ -7,7 +7,8 @@ Reading (every error a QgsProcessingException naming the layer, field, feature o
 * :func:`read_sources` - release points transformed to the DEM's CRS, with their optional
   fields (``n_blocks``, ``volume``, ``height``, ``vx``, ``vy``, ``vz``, matched by name without
   regard to case) type-checked value by value;
-* :func:`read_ibsd` - the block volumes of an IBSD table or layer;
+* :func:`read_ibsd` - the block volumes of an IBSD table or layer; :func:`read_ibsd_file`
+  those of a one-column text file (which QGIS cannot load as a layer);
 * :func:`prepare_coverage` - the coverage raster resampled onto the DEM grid (nearest), the
   share of DEM cells it leaves uncovered, and the class check against the table.
 
@@ -18,6 +19,8 @@ Writing: :func:`stop_fields`, :func:`stop_features`, :func:`trajectory_fields`,
 package name (see its docstring: a numba cache written under another package name cannot be
 read back).
 """
+import os
+
 import numpy as np
 from qgis.core import (
     QgsFeature,
@@ -28,6 +31,7 @@ from qgis.core import (
     QgsLineString,
     QgsPoint,
     QgsProcessingException,
+    QgsProcessingFeatureSourceDefinition,
     QgsUnitTypes,
     QgsWkbTypes,
 )
@@ -323,6 +327,86 @@ def read_ibsd(source, field, layer_name="IBSD", parameter_name="IBSD_FIELD"):
         raise QgsProcessingException("{} holds no blocks: the block size distribution is "
                                      "empty.".format(layer_name))
     return np.asarray(volumes, dtype=np.float64)
+
+
+#: Extensions of IBSD files read here as plain text when they hold one column: GDAL's CSV
+#: reader needs two columns, so QGIS cannot load the simplest file a user has.
+IBSD_TEXT_EXTENSIONS = (".csv", ".txt")
+
+
+def ibsd_text_file(value):
+    """The path of an IBSD parameter value that is a one-column text file (.csv or .txt whose
+    first line holds no comma, semicolon or tab), else None. read_ibsd_file reads those."""
+    if isinstance(value, QgsProcessingFeatureSourceDefinition):
+        value = value.source.staticValue()
+    if not isinstance(value, str) or not value:
+        return None
+    path = value.split("|", 1)[0]
+    if os.path.splitext(path)[1].lower() not in IBSD_TEXT_EXTENSIONS or not os.path.isfile(path):
+        return None
+    try:
+        with open(path, encoding="utf-8-sig", errors="replace") as handle:
+            for line in handle:
+                if line.strip():
+                    return None if any(sep in line for sep in ",;\t") else path
+    except OSError:
+        return path  # read_ibsd_file says why it cannot be read
+    return path  # empty: read_ibsd_file says it holds no blocks
+
+
+def _ibsd_number(text):
+    """float of one IBSD value; a decimal comma ("1,5") is read too (the file has one column,
+    so a comma cannot separate columns). ValueError if it is not a number."""
+    if text.count(",") == 1 and "." not in text:
+        text = text.replace(",", ".")
+    return float(text)
+
+
+def read_ibsd_file(path, layer_name="IBSD"):
+    """Block volumes (m3) of a one-column text file: an optional header line naming the column
+    (any text that is not a number), then one volume per line; blank lines are skipped.
+
+    Returns (volumes as a float64 array, the header or None). Raises QgsProcessingException
+    naming the line at fault for a value that is not a finite number or not > 0, and for a
+    file without volumes, as read_ibsd does for a layer.
+    """
+    where = "{} file {}".format(layer_name, path)
+    volumes, bad, header = [], [], None
+    try:
+        with open(path, encoding="utf-8-sig", newline="") as handle:
+            for number, raw in enumerate(handle, start=1):
+                text = raw.strip().strip("\"'").strip()
+                if not text:
+                    continue
+                try:
+                    value = _ibsd_number(text)
+                except ValueError:
+                    if header is None and not volumes and not bad:
+                        header = text
+                        continue
+                    raise QgsProcessingException(
+                        "{}, line {}: '{}' is not a number; give one block volume (m3) per "
+                        "line.".format(where, number, text)) from None
+                if not np.isfinite(value):
+                    raise QgsProcessingException("{}, line {}: '{}' is not a finite number."
+                                                 .format(where, number, text))
+                if value <= 0:
+                    bad.append((number, value))
+                volumes.append(value)
+    except OSError as exc:
+        raise QgsProcessingException("{}: cannot be read ({}).".format(
+            where, exc.strerror or exc)) from exc
+    except UnicodeDecodeError:
+        raise QgsProcessingException("{}: not a text file (UTF-8); give a CSV or text file "
+                                     "with one block volume (m3) per line.".format(where)) from None
+    if bad:
+        raise QgsProcessingException(
+            "{}: block volumes must be > 0 m3; line(s) {} hold {:g}.".format(
+                where, _list_ids([n for n, _v in bad]), bad[0][1]))
+    if not volumes:
+        raise QgsProcessingException("{} holds no blocks: the block size distribution is "
+                                     "empty.".format(where))
+    return np.asarray(volumes, dtype=np.float64), header
 
 
 # --- coverage -----------------------------------------------------------------------------------

@@ -41,6 +41,9 @@ Release points
     PointZ (Z ignored, said once) ............... B test_pointz_releases_z_is_ignored
 IBSD: zero, negative, non-numeric, NULL volumes;
     empty; missing field ........................ E test_ibsd_bad, E test_ibsd_missing_field
+IBSD as a one-column .csv/.txt (accepted; bad
+    lines named; calibrate, qgis_process) ....... E test_ibsd_one_column_file*,
+                                                  E test_qgis_process_ibsd_one_column_file
 Parameters out of range (Processing bounds and Params.validate)
     P_br > 1, cone > 180, c = 0, others ......... E test_parameters_out_of_range
     negative threshold, P_br < 0, b <= 0, c < 0,

@@ -135,6 +135,82 @@ def test_ibsd_missing_field(run_alg, good, tmp_path):
     assert_fails(run_alg, good, "IBSD", "no field 'volume'", "size")
 
 
+# --- IBSD as a one-column text file (GDAL's CSV reader needs two columns) ---------------------
+
+IBSD_VOLUMES = [0.5, 1.5, 2.0, 0.25, 3.0]
+
+
+def stop_volumes(path):
+    return sorted(round(f[2]["volume_m3"], 9) for f in data.read_features(path))
+
+
+@pytest.mark.parametrize("name, text", [
+    ("ibsd.csv", "volume\n0.5\n1.5\n2\n0.25\n3\n"),
+    ("ibsd.csv", "Size (m3)\r\n0.5\r\n1.5\r\n\r\n2.0\r\n0.25\r\n3\r\n"),
+    ("blocks.txt", "0.5\n1.5\n2\n0.25\n3\n"),
+    ("blocks.txt", "\"volume\"\n0,5\n1,5\n2\n0,25\n3\n"),
+])
+def test_ibsd_one_column_file(run_alg, good, tmp_path, feedback, name, text):
+    """The one-column file gives the run of the same volumes given as a table."""
+    table = dict(good, IBSD=data.write_table(tmp_path, "ibsd.gpkg", "volume", IBSD_VOLUMES))
+    table.update(data.outputs(tmp_path, "table"))
+    expected = run_alg("simulaterockfall", table)
+    path = tmp_path / name
+    path.write_bytes(text.encode("utf-8"))
+    good["IBSD"] = str(path)
+    results = run_alg("simulaterockfall", good)
+    assert results["RELEASED_BLOCKS"] == 5
+    assert results["RELEASED_VOLUME"] == pytest.approx(sum(IBSD_VOLUMES))
+    assert results["DEPOSITED_VOLUME"] == pytest.approx(expected["DEPOSITED_VOLUME"])
+    assert (data.read_features(results["STOP_POINTS"])
+            == data.read_features(expected["STOP_POINTS"]))
+    assert "5 block volume(s) read from the one-column file" in feedback.text()
+
+
+@pytest.mark.parametrize("text, words", [
+    ("volume\n1\nabc\n2\n", ["IBSD", "line 3", "'abc'", "not a number"]),
+    ("1\n0\n2\n-3\n", ["IBSD", "> 0", "line(s) 2, 4", "0"]),
+    ("volume\n1\ninf\n", ["IBSD", "line 3", "not a finite number"]),
+    ("volume\n\n", ["IBSD", "no blocks", "empty"]),
+    ("", ["IBSD", "no blocks"]),
+])
+def test_ibsd_one_column_file_bad(run_alg, good, tmp_path, text, words):
+    path = tmp_path / "ibsd.csv"
+    path.write_text(text)
+    good["IBSD"] = str(path)
+    message = assert_fails(run_alg, good, str(path), *words)
+    assert "not found" not in message and "Could not load" not in message, message
+
+
+def test_ibsd_one_column_file_in_calibrate(registry, processing_context, good, tmp_path):
+    """calibrate takes the IBSD parameter too: its check accepts the file, and names a bad
+    line."""
+    alg = registry.createAlgorithmById("rockgis:calibrate")
+    params = {k: v for k, v in good.items() if alg.parameterDefinition(k) is not None}
+    params.update(INVENTORY=good["SOURCES"], SWEEP="ROCK_DENSITY=2600,2700",
+                  TABLE=str(tmp_path / "out_table.gpkg"),
+                  REPORT=str(tmp_path / "out_report.html"))
+    path = tmp_path / "ibsd.csv"
+    path.write_text("volume\n1.0\n2.0\n")
+    ok, message = alg.checkParameterValues(dict(params, IBSD=str(path)), processing_context)
+    assert ok, message
+    path.write_text("volume\n1.0\nlarge\n")
+    ok, message = alg.checkParameterValues(dict(params, IBSD=str(path)), processing_context)
+    assert not ok and "line 3" in message and "'large'" in message, message
+
+
+def test_qgis_process_ibsd_one_column_file(qgis_process, good, tmp_path):
+    path = tmp_path / "ibsd.csv"
+    path.write_text("volume\n0.5\n1.5\n2\n")
+    doc = qgis_process.run("simulaterockfall", **dict(good, IBSD=str(path)))
+    assert doc["results"]["RELEASED_BLOCKS"] == 3
+    assert doc["results"]["RELEASED_VOLUME"] == pytest.approx(4.0)
+    path.write_text("volume\n0.5\n-1.5\n")
+    res = qgis_process.run_raw("simulaterockfall", **dict(good, IBSD=str(path)))
+    assert res.returncode != 0
+    assert "line(s) 3" in res.stderr and "> 0" in res.stderr, res.stderr
+
+
 # --- coverage -------------------------------------------------------------------------------
 
 def test_coverage_class_missing_from_table(run_alg, good, tmp_path):
