@@ -125,16 +125,25 @@ class _StageFeedback:
 
 
 class _LoadStyle(QgsProcessingLayerPostProcessorInterface):
-    """Applies a QML style to an output layer when QGIS loads it."""
+    """Applies a QML style to an output layer when QGIS loads it, and names the band line of
+    a raster's legend ``band_label`` (else QGIS shows "Band 1: ... (Gray)")."""
 
-    def __init__(self, qml_path):
+    def __init__(self, qml_path, band_label=None):
         super().__init__()
         self.qml_path = qml_path
+        self.band_label = band_label
 
     def postProcessLayer(self, layer, context, feedback):
         if layer is not None and layer.isValid() and os.path.exists(self.qml_path):
             layer.loadNamedStyle(self.qml_path)
             layer.triggerRepaint()
+        project = context.project() if layer is not None else None
+        if self.band_label and project is not None:
+            from ..rockgis_plugin.legend import label_band_line
+
+            node = project.layerTreeRoot().findLayer(layer.id())
+            if node is not None:
+                label_band_line(node, self.band_label)
 
 
 class SimulateRockfallAlgorithm(RockGISAlgorithm):
@@ -218,6 +227,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                ("BREAKAGES", "Breakages (all runs)"))
 
     RASTER_NODATA = -9999.0
+
+    #: Raster output -> the name of what its style draws (band 1): the band line of its legend
+    #: when QGIS loads it, and the band description of the single-band rasters.
+    LEGEND_LABELS = {
+        PASSAGE_FREQUENCY: "Passage frequency (blocks)",
+        KINETIC_ENERGY: "Kinetic energy, max (kJ)",
+        PASSING_HEIGHT: "Passing height, max (m)",
+        REACH_PROBABILITY: "Reach probability (0-1)",
+    }
 
     #: Raster output -> (bands, GDAL data type, nodata) written there, for the format check
     #: before the run (three bands do not fit a single-band format such as .asc or .sdat).
@@ -694,14 +712,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             feedback.pushWarning("Run {}: {}.".format(run, s["warning"]))
 
     # ------------------------------------------------------------------------------------
-    def _style(self, context, dest_id, qml_name, name=None):
-        """Apply resources/styles/<qml_name> when QGIS loads the output ``dest_id``."""
+    def _style(self, context, dest_id, qml_name, name=None, band_label=None):
+        """Apply resources/styles/<qml_name> when QGIS loads the output ``dest_id`` (and name
+        the band line of a raster's legend ``band_label``)."""
         if not dest_id or not context.willLoadLayerOnCompletion(dest_id):
             return
         details = context.layerToLoadOnCompletionDetails(dest_id)
         if name:
             details.name = name
-        processor = _LoadStyle(os.path.join(_STYLES_DIR, qml_name))
+        processor = _LoadStyle(os.path.join(_STYLES_DIR, qml_name), band_label)
         self._post_processors.append(processor)
         details.setPostProcessor(processor)
 
@@ -786,14 +805,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         for _run, _seed, rel, res in runs:
             acc.add(res, len(rel))
         rasters = (
-            (self.PASSAGE_FREQUENCY, [acc.passage], ["passage_frequency"], gdal.GDT_Int32, -1,
-             "passage_frequency.qml"),
+            (self.PASSAGE_FREQUENCY, [acc.passage], [self.LEGEND_LABELS[self.PASSAGE_FREQUENCY]],
+             gdal.GDT_Int32, -1, "passage_frequency.qml"),
             (self.KINETIC_ENERGY, acc.bands("energy"), ["max", "mean", "p95"],
              gdal.GDT_Float32, self.RASTER_NODATA, "kinetic_energy.qml"),
             (self.PASSING_HEIGHT, acc.bands("height"), ["max", "mean", "p95"],
              gdal.GDT_Float32, self.RASTER_NODATA, "passing_height.qml"),
-            (self.REACH_PROBABILITY, [acc.reach_probability()], ["reach_probability"],
-             gdal.GDT_Float32, self.RASTER_NODATA, "reach_probability.qml"),
+            (self.REACH_PROBABILITY, [acc.reach_probability()],
+             [self.LEGEND_LABELS[self.REACH_PROBABILITY]], gdal.GDT_Float32,
+             self.RASTER_NODATA, "reach_probability.qml"),
         )
         for key, bands, names, dtype, nodata, qml in rasters:
             path = self.parameterAsOutputLayer(parameters, key, context)
@@ -855,7 +875,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                          (self.REACH_PROBABILITY, "reach_probability.qml"),
                          (self.DENSITY_POLYGONS, "density_polygons.qml")):
             if key in results:
-                self._style(context, results[key], qml)
+                self._style(context, results[key], qml,
+                            band_label=self.LEGEND_LABELS.get(key))
         return results
 
     def _numbers(self, feedback, runs, results, t_start):

@@ -36,6 +36,8 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QSize, Qt
 from qgis.PyQt.QtGui import QColor, QFont
 
+from .legend import hide_band_line
+
 STYLE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                          "resources", "styles")
 
@@ -233,6 +235,10 @@ def render_map(png_path, layers, extent=None, width=1600, height=1600, title=Non
         # The legend lists the styled layers only (the hillshade explains itself).
         for layer in styled:
             project.addMapLayer(layer, True)
+            if isinstance(layer, QgsRasterLayer):
+                # its name says what it is: no "Band 1 (Gray)" line above the colour ramp
+                hide_band_line(project.layerTreeRoot(),
+                               project.layerTreeRoot().findLayer(layer.id()))
         if hillshade is not None:
             project.addMapLayer(hillshade, False)
         crs = (hillshade or map_layers[0]).crs()

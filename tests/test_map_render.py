@@ -157,8 +157,104 @@ def test_every_style_loads_onto_its_kind_of_layer(site, repo_root, qml):
     else:
         layer = QgsVectorLayer(source, "v", "ogr")
         expected = {"stop_points.qml": "categorizedSymbol",
-                    "density_polygons.qml": "categorizedSymbol"}.get(qml, "singleSymbol")
+                    "density_polygons.qml": "graduatedSymbol"}.get(qml, "singleSymbol")
     assert layer.isValid()
     message, ok = layer.loadNamedStyle(str(path))
     assert ok, message
     assert layer.renderer().type() == expected
+
+
+# --- legends and symbols users see ----------------------------------------------------------------
+
+def test_density_style_draws_any_percentage(repo_root):
+    """Not only 50/80/90/96/99: every percentage in (0, 100] gets a symbol and a legend entry,
+    and the default ones keep a colour of their own."""
+    from qgis.core import (QgsFeature, QgsGeometry, QgsRenderContext, QgsVectorLayer)
+
+    layer = QgsVectorLayer("Polygon?crs=EPSG:25831&field=percent:double&field=area_m2:double",
+                           "density", "memory")
+    percents = [25.0, 62.5, 97.0, 0.5, 100.0, 50.0, 80.0, 90.0, 96.0, 99.0]
+    features = []
+    for k, percent in enumerate(percents):
+        feature = QgsFeature(layer.fields())
+        feature.setAttributes([percent, 1.0])
+        feature.setGeometry(QgsGeometry.fromWkt(
+            "POLYGON(({0} 0, {0} 1, {1} 1, {1} 0, {0} 0))".format(k, k + 1)))
+        features.append(feature)
+    layer.dataProvider().addFeatures(features)
+    message, ok = layer.loadNamedStyle(str(repo_root / "resources" / "styles"
+                                           / "density_polygons.qml"))
+    assert ok, message
+    renderer = layer.renderer()
+    context = QgsRenderContext()
+    renderer.startRender(context, layer.fields())
+    try:
+        colours, keys = {}, {}
+        for feature in layer.getFeatures():
+            percent = feature["percent"]
+            symbol = renderer.symbolForFeature(feature, context)
+            assert symbol is not None, percent
+            keys[percent] = renderer.legendKeysForFeature(feature, context)
+            assert keys[percent], percent
+            colours[percent] = symbol.symbolLayer(0).strokeColor().name()
+    finally:
+        renderer.stopRender(context)
+    assert len({colours[p] for p in (25.0, 62.5, 97.0)}) == 3
+    assert len({colours[p] for p in (50.0, 80.0, 90.0, 96.0, 99.0)}) == 5
+    assert len({tuple(keys[p]) for p in (50.0, 80.0, 90.0, 96.0, 99.0)}) == 5
+
+
+def _legend_lines(project, layer):
+    from qgis.core import QgsLayerTreeModel
+
+    model = QgsLayerTreeModel(project.layerTreeRoot())
+    node = project.layerTreeRoot().findLayer(layer.id())
+    return [n.data(0) for n in model.layerLegendNodes(node)]
+
+
+def test_passage_raster_legend_is_named(tmp_path, repo_root):
+    from qgis.core import QgsProcessingContext, QgsProcessingFeedback, QgsProject, QgsRasterLayer
+
+    from rockgis.algorithms.simulate_rockfall import SimulateRockfallAlgorithm, _LoadStyle
+    from rockgis.rockgis_plugin.raster_io import RasterGrid, write_raster
+
+    label = SimulateRockfallAlgorithm.LEGEND_LABELS["PASSAGE_FREQUENCY"]
+    assert label == "Passage frequency (blocks)"
+    grid = RasterGrid(np.zeros((4, 5)), (X0, CELL, 0.0, Y0, 0.0, -CELL),
+                      crs_wkt=_srs().ExportToWkt())
+    path = write_raster(tmp_path / "passage.tif", [np.arange(20).reshape(4, 5)], [label], grid,
+                        nodata=-1, dtype=gdal.GDT_Int32)
+    qml = str(repo_root / "resources" / "styles" / "passage_frequency.qml")
+    project = QgsProject()
+
+    # loaded by hand: the band line carries the band's description
+    plain = QgsRasterLayer(path, "passage", "gdal")
+    plain.loadNamedStyle(qml)
+    project.addMapLayer(plain)
+    assert label in _legend_lines(project, plain)[0]
+
+    # loaded by Processing: the band line is the name alone
+    layer = QgsRasterLayer(path, "Passage frequency", "gdal")
+    project.addMapLayer(layer)
+    context = QgsProcessingContext()
+    context.setProject(project)
+    _LoadStyle(qml, label).postProcessLayer(layer, context, QgsProcessingFeedback())
+    lines = _legend_lines(project, layer)
+    assert lines[0] == label, lines
+    assert not any("Band" in str(line) for line in lines), lines
+    assert layer.renderer().type() == "singlebandpseudocolor"
+
+
+def test_map_legend_leaves_out_the_band_line(site, repo_root):
+    from qgis.core import QgsProject, QgsRasterLayer
+
+    from rockgis.rockgis_plugin.legend import hide_band_line
+
+    project = QgsProject()
+    layer = QgsRasterLayer(site["passage_frequency"], "Passage frequency (blocks)", "gdal")
+    layer.loadNamedStyle(str(repo_root / "resources" / "styles" / "passage_frequency.qml"))
+    project.addMapLayer(layer)
+    assert str(_legend_lines(project, layer)[0]).startswith("Band 1")
+    hide_band_line(project.layerTreeRoot(), project.layerTreeRoot().findLayer(layer.id()))
+    lines = _legend_lines(project, layer)
+    assert len(lines) == 1 and not str(lines[0]).startswith("Band"), lines

@@ -102,7 +102,7 @@ def test_no_fragmentation_registry(run_alg, site, tmp_path, feedback):
         assert attrs["runout_m"] > 0
     assert {r[2]["source_id"] for r in stops} == {1, 2, 3}      # GeoPackage fids
     passage, pnames, gt = data.read_bands(res["PASSAGE_FREQUENCY"])
-    assert pnames == ["passage_frequency"] and passage[0].shape == (data.ROWS, data.COLS)
+    assert pnames == ["Passage frequency (blocks)"] and passage[0].shape == (data.ROWS, data.COLS)
     for x, y in data.RELEASES:
         row, col = release_cells(x, y)
         assert passage[0][row, col] >= 1

@@ -21,8 +21,9 @@ Styles (file -> the output it is meant for):
 * ``kinetic_energy.qml``: band 1 (``max``) in kJ, 1 - 100,000 kJ log-like ramp, 0 transparent.
 * ``passing_height.qml``: band 1 in m, 0.5 - 20 m, 0 transparent.
 * ``reach_probability.qml``: 0 - 1, 0 transparent.
-* ``density_polygons.qml``: categorized on ``percent`` (50, 80, 90, 96, 99), outlines with a
-  light fill, labelled "<percent> %" along the outline.
+* ``density_polygons.qml``: graduated on ``percent`` in ranges covering 0-100 (up to 50,
+  50-80, 80-90, 90-96, 96-99, 99-100 %), so any percentage is drawn; outlines with a light
+  fill, labelled "<percent> %" along the outline.
 * ``reference_line.qml``: the reference line (e.g. the forest road), a dashed red line on a white
   casing.
 * ``cog.qml``: centre-of-gravity points, a red cross-in-circle marker.
@@ -42,6 +43,7 @@ from qgis.core import (
     QgsFeatureRequest,
     QgsFillSymbol,
     QgsGradientColorRamp,
+    QgsGraduatedSymbolRenderer,
     QgsLineSymbol,
     QgsMarkerSymbol,
     QgsPalLayerSettings,
@@ -50,6 +52,7 @@ from qgis.core import (
     QgsRasterShader,
     QgsRasterTransparency,
     QgsRendererCategory,
+    QgsRendererRange,
     QgsSimpleLineSymbolLayer,
     QgsSingleBandPseudoColorRenderer,
     QgsSingleSymbolRenderer,
@@ -69,9 +72,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 STATUS_COLOURS = (("stopped", "#8c510a", "stopped"),
                   ("left_dem", "#7f7f7f", "left the DEM"),
                   ("limit", "#7b3294", "safety limit reached"))
-#: percent -> outline colour of the density polygons (inner regions warm)
+#: upper bound of a range of percent -> outline colour of the density polygons (inner regions
+#: warm). The ranges cover 0-100, so any percentage has a colour; the default percentages
+#: (50, 80, 90, 96, 99) fall in ranges of their own.
 DENSITY_COLOURS = ((50, "#b2182b"), (80, "#ef8a62"), (90, "#e6c229"), (96, "#67a9cf"),
-                   (99, "#2166ac"))
+                   (99, "#2166ac"), (100, "#053061"))
 GREEN_YELLOW_RED = ("#1a9641", "#a6d96a", "#ffffbf", "#fdae61", "#d7191c")
 
 
@@ -172,19 +177,23 @@ def stop_points_style(path):
 
 def density_polygons_style(path):
     layer = _memory_layer("Polygon", [("percent", "double"), ("area_m2", "double")])
-    categories = []
-    for percent, colour in DENSITY_COLOURS:
+    ranges = []
+    lower = 0.0
+    for upper, colour in DENSITY_COLOURS:
         fill = QColor(colour)
         fill.setAlpha(28)
         symbol = QgsFillSymbol.createSimple({
             "color": fill.name(QColor.HexArgb), "outline_color": colour, "outline_width": "0.6",
             "style": "solid"})
         symbol.setColor(fill)
-        categories.append(QgsRendererCategory(percent, symbol, "{} %".format(percent)))
-    layer.setRenderer(QgsCategorizedSymbolRenderer("percent", categories))
+        label = "up to {:g} %".format(upper) if lower == 0 else "{:g} - {:g} %".format(lower,
+                                                                                        upper)
+        ranges.append(QgsRendererRange(lower, upper, symbol, label))
+        lower = upper
+    layer.setRenderer(QgsGraduatedSymbolRenderer("percent", ranges))
 
     settings = QgsPalLayerSettings()
-    settings.fieldName = "format_number(\"percent\", 0) || ' %'"
+    settings.fieldName = "to_string(round(\"percent\", 2)) || ' %'"
     settings.isExpression = True
     settings.placement = QgsPalLayerSettings.Line
     text = QgsTextFormat()
