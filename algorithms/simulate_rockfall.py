@@ -295,8 +295,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "without regard to case: n_blocks, volume (m3), height (release height above "
             "ground, m), vx, vy, vz (initial velocity, m/s); an integer source_id numbers them "
             "in the outputs. Multipoints with several points are refused: split them first. Z "
-            "values of the points are ignored (with a warning): blocks start the height field "
-            "or RELEASE_HEIGHT above the DEM's ground.")
+            "values of the points are ignored (with a warning): blocks start at the value of "
+            "the height field, or RELEASE_HEIGHT, above the DEM's ground.")
         self._number(self.N_BLOCKS, "Blocks per release point", integer, 10,
                      "Blocks released from every point without an n_blocks value (ignored "
                      "with an IBSD).", minimum=1)

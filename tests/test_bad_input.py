@@ -228,10 +228,10 @@ def test_coverage_table_semicolons_through_the_algorithm(run_alg, good, tmp_path
 
 
 @pytest.mark.parametrize("text, words", [
-    ("class;name;rt\n1;forest;0,4\n", ["line 1", "missing column(s) rn",
-                                         "separated by semicolons"]),
-    ("class;name;rn;rt\n1;forest;0,2;zero\n", ["line 2", "'rt'", "'zero'",
-                                                 "separated by semicolons"]),
+    ("class;name;rt\n1;forest;0,4\n",
+     ["line 1", "missing column(s) rn", "separated by semicolons"]),
+    ("class;name;rn;rt\n1;forest;0,2;zero\n",
+     ["line 2", "'rt'", "'zero'", "separated by semicolons"]),
     ("class,name,rn,rt\n1,forest,0.2,x\n", ["line 2", "'rt'", "separated by commas"]),
 ])
 def test_coverage_table_errors_name_the_separator(run_alg, good, tmp_path, text, words):

@@ -186,8 +186,10 @@ def density_polygons_style(path):
             "color": fill.name(QColor.HexArgb), "outline_color": colour, "outline_width": "0.6",
             "style": "solid"})
         symbol.setColor(fill)
-        label = "up to {:g} %".format(upper) if lower == 0 else "{:g} - {:g} %".format(lower,
-                                                                                        upper)
+        if lower == 0:
+            label = "up to {:g} %".format(upper)
+        else:
+            label = "{:g} - {:g} %".format(lower, upper)
         ranges.append(QgsRendererRange(lower, upper, symbol, label))
         lower = upper
     layer.setRenderer(QgsGraduatedSymbolRenderer("percent", ranges))
