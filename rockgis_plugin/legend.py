@@ -15,6 +15,7 @@ def label_band_line(node, label):
     """Show ``label`` instead of the band line, the first legend entry of the layer tree layer
     ``node``."""
     QgsMapLayerLegendUtils.setLegendNodeUserLabel(node, 0, label)
+    _refresh(node)
 
 
 def hide_band_line(root, node):
@@ -23,3 +24,12 @@ def hide_band_line(root, node):
     count = len(model.layerOriginalLegendNodes(node))
     if count > 1:
         QgsMapLayerLegendUtils.setLegendNodeOrder(node, list(range(1, count)))
+        _refresh(node)
+
+
+def _refresh(node):
+    """Have the layer tree models that show ``node`` (the Layers panel) rebuild its legend: a
+    layer tree model does not watch these node properties, only the layer's legendChanged."""
+    layer = node.layer()
+    if layer is not None:
+        layer.legendChanged.emit()

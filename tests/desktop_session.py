@@ -175,6 +175,13 @@ def layer_signature(layer):
     renderer = layer.renderer()
     sig = {"type": renderer.type(), "opacity": round(renderer.opacity(), 6),
            "bands": layer.bandCount()}
+    # the legend as the Layers panel shows it (text lines; the colour ramp has none)
+    view = qgis.utils.iface.layerTreeView()
+    node = QgsProject.instance().layerTreeRoot().findLayer(layer.id())
+    if view is not None and node is not None:
+        sig["legend"] = [str(n.data(Qt.DisplayRole)) for n in
+                         view.layerTreeModel().layerLegendNodes(node)
+                         if n.data(Qt.DisplayRole)]
     if hasattr(renderer, "classificationMin"):
         sig["min"] = renderer.classificationMin()
         sig["max"] = renderer.classificationMax()

@@ -243,6 +243,10 @@ def test_run_from_the_dialog_adds_styled_layers(session):
     assert run["results"]["RELEASED_BLOCKS"] == released
     assert outputs["DENSITY_POLYGONS"]["style"]["features"] == 5
     assert outputs["KINETIC_ENERGY"]["style"]["bands"] == 3
+    # the legend names what the raster holds, not "Band 1 (Gray)"
+    assert outputs["PASSAGE_FREQUENCY"]["style"]["legend"][0] == "Passage frequency (blocks)"
+    assert not any("Band" in line for out in outputs.values()
+                   for line in out["style"].get("legend", [])), outputs
 
 
 def test_run_is_a_background_task_with_a_moving_progress_bar(session):

@@ -213,7 +213,8 @@ def _legend_lines(project, layer):
 
 
 def test_passage_raster_legend_is_named(tmp_path, repo_root):
-    from qgis.core import QgsProcessingContext, QgsProcessingFeedback, QgsProject, QgsRasterLayer
+    from qgis.core import (QgsLayerTreeModel, QgsProcessingContext, QgsProcessingFeedback,
+                           QgsProject, QgsRasterLayer)
 
     from rockgis.algorithms.simulate_rockfall import SimulateRockfallAlgorithm, _LoadStyle
     from rockgis.rockgis_plugin.raster_io import RasterGrid, write_raster
@@ -233,12 +234,17 @@ def test_passage_raster_legend_is_named(tmp_path, repo_root):
     project.addMapLayer(plain)
     assert label in _legend_lines(project, plain)[0]
 
-    # loaded by Processing: the band line is the name alone
+    # loaded by Processing: the band line is the name alone, also in a model (the Layers
+    # panel) that showed the layer before
     layer = QgsRasterLayer(path, "Passage frequency", "gdal")
     project.addMapLayer(layer)
+    panel = QgsLayerTreeModel(project.layerTreeRoot())
+    node = project.layerTreeRoot().findLayer(layer.id())
+    assert str(panel.layerLegendNodes(node)[0].data(0)).startswith("Band 1")
     context = QgsProcessingContext()
     context.setProject(project)
     _LoadStyle(qml, label).postProcessLayer(layer, context, QgsProcessingFeedback())
+    assert panel.layerLegendNodes(node)[0].data(0) == label
     lines = _legend_lines(project, layer)
     assert lines[0] == label, lines
     assert not any("Band" in str(line) for line in lines), lines
