@@ -32,6 +32,7 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QVariant
 
 from ..rockgis_plugin.compat import check_dependencies
+from ..rockgis_plugin.outputs import missing_as_null
 from .base import RockGISAlgorithm
 from .simulate_rockfall import PARAM_KEYS, SimulateRockfallAlgorithm
 
@@ -164,13 +165,15 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         return axes, sets
 
     def checkParameterValues(self, parameters, context):
-        ok, message = super().checkParameterValues(parameters, context)
+        sim = self._simulation()
+        ok, message = super().checkParameterValues(sim.generic_check_values(parameters),
+                                                   context)
         if not ok:
             return ok, message
-        sim = self._simulation()
         try:
             params = sim._params(parameters, context)
             table = sim._table(parameters, context)
+            sim._ibsd(parameters, context, text_only=True)
             self._sweep(parameters, context, params, table)
         except QgsProcessingException as err:
             return False, str(err)
@@ -212,15 +215,12 @@ class CalibrateAlgorithm(RockGISAlgorithm):
                     "height": self.parameterAsDouble(parameters, "RELEASE_HEIGHT", context)}
         points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
                                                feedback=feedback)
-        ibsd_source = self.parameterAsSource(parameters, "IBSD", context)
-        ibsd = None
-        if ibsd_source is not None:
-            ibsd_field = self.parameterAsString(parameters, "IBSD_FIELD", context) or "volume"
-            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+        ibsd = sim._ibsd(parameters, context, feedback)
 
         inventory_source = self.parameterAsSource(parameters, self.INVENTORY, context)
         if inventory_source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INVENTORY))
+        analysis_io.require_points(inventory_source, self.INVENTORY)
         volume_field = self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
         numeric = [(volume_field, self.INVENTORY_VOLUME_FIELD)] if volume_field else []
         ix, iy, values = analysis_io.read_points(inventory_source, context, self.INVENTORY,
@@ -286,8 +286,9 @@ class CalibrateAlgorithm(RockGISAlgorithm):
             raise QgsProcessingException(self.invalidSinkError(parameters, self.TABLE))
         for i, row in enumerate(result.rows):
             feature = QgsFeature(fields)
-            feature.setAttributes([int(row[c]) if c == "set" else float(row[c])
-                                   for c in result.columns] + [rank[i]])
+            feature.setAttributes(missing_as_null(
+                [int(row[c]) if c == "set" else float(row[c]) for c in result.columns]
+                + [rank[i]]))
             sink.addFeature(feature, QgsFeatureSink.FastInsert)
         del sink
 

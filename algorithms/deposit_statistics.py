@@ -29,10 +29,11 @@ from ..rockgis_plugin.analysis_io import (
     no_crs,
     read_points,
     release_centroid,
+    require_points,
     require_projected,
 )
 from ..rockgis_plugin.density import density_polygons
-from ..rockgis_plugin.outputs import check_destinations
+from ..rockgis_plugin.outputs import check_destinations, missing_as_null
 from ..rockgis_plugin.report import (
     HtmlReport,
     plot_crossings,
@@ -279,6 +280,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         if stops is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.STOP_POINTS))
         crs = stops.sourceCrs()
+        require_points(stops, "STOP_POINTS")
         require_projected(crs, "STOP_POINTS", stops.sourceExtent())
         run_field = self._optional_field(parameters, self.RUN_FIELD, context, stops, "run",
                                          "STOP_POINTS")
@@ -327,6 +329,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                       "runout": values[runout_field][m] if runout_field else None}
                 for run, kind, m in groups}
         if inventory is not None:
+            require_points(inventory, "INVENTORY")
             require_projected(inventory.sourceCrs(), "INVENTORY")
             fx, fy, fvals = read_points(inventory, context, "INVENTORY",
                                         numeric=[(inv_field, self.INVENTORY_VOLUME_FIELD)],
@@ -434,7 +437,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         feature = QgsFeature(fields)
         if geometry is not None:
             feature.setGeometry(geometry)
-        feature.setAttributes(attributes)
+        feature.setAttributes(missing_as_null(attributes))
         sink.addFeature(feature, QgsFeatureSink.FastInsert)
 
     def _write_tables(self, parameters, context, crs, data, order, edges, lines):

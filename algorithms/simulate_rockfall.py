@@ -125,16 +125,25 @@ class _StageFeedback:
 
 
 class _LoadStyle(QgsProcessingLayerPostProcessorInterface):
-    """Applies a QML style to an output layer when QGIS loads it."""
+    """Applies a QML style to an output layer when QGIS loads it, and names the band line of
+    a raster's legend ``band_label`` (else QGIS shows "Band 1: ... (Gray)")."""
 
-    def __init__(self, qml_path):
+    def __init__(self, qml_path, band_label=None):
         super().__init__()
         self.qml_path = qml_path
+        self.band_label = band_label
 
     def postProcessLayer(self, layer, context, feedback):
         if layer is not None and layer.isValid() and os.path.exists(self.qml_path):
             layer.loadNamedStyle(self.qml_path)
             layer.triggerRepaint()
+        project = context.project() if layer is not None else None
+        if self.band_label and project is not None:
+            from ..rockgis_plugin.legend import label_band_line
+
+            node = project.layerTreeRoot().findLayer(layer.id())
+            if node is not None:
+                label_band_line(node, self.band_label)
 
 
 class SimulateRockfallAlgorithm(RockGISAlgorithm):
@@ -156,7 +165,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         "Outputs: stop points of every final block or fragment; passage frequency, kinetic "
         "energy, passing height (bands max, mean, p95) and reach probability rasters on the "
         "DEM grid; density polygons holding given shares of the stopped blocks; optionally "
-        "the trajectories (small runs only).<br>"
+        "the trajectories (small runs only). Rasters are written in the format their file "
+        "extension names (.tif GeoTIFF, .asc Esri ASCII grid with its .prj, .sdat SAGA grid, "
+        ".img, ...; no extension: GeoTIFF); the energy and height rasters have three bands and "
+        "need a multi-band format such as .tif or .img. An extension no format has, or a "
+        "format that cannot hold the raster, is refused before the run.<br>"
         "Repetitions: run r uses a seed derived from SEED and r and is numbered r in the "
         "outputs. Passage frequency is then summed over runs and reach probability is "
         "reached / released over all runs; energy and height: max over runs, mean weighted by "
@@ -218,6 +231,24 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
     RASTER_NODATA = -9999.0
 
+    #: Raster output -> the name of what its style draws (band 1): the band line of its legend
+    #: when QGIS loads it, and the band description of the single-band rasters.
+    LEGEND_LABELS = {
+        PASSAGE_FREQUENCY: "Passage frequency (blocks)",
+        KINETIC_ENERGY: "Kinetic energy, max (kJ)",
+        PASSING_HEIGHT: "Passing height, max (m)",
+        REACH_PROBABILITY: "Reach probability (0-1)",
+    }
+
+    #: Raster output -> (bands, GDAL data type, nodata) written there, for the format check
+    #: before the run (three bands do not fit a single-band format such as .asc or .sdat).
+    RASTER_LAYOUTS = {
+        PASSAGE_FREQUENCY: (1, gdal.GDT_Int32, -1),
+        KINETIC_ENERGY: (3, gdal.GDT_Float32, RASTER_NODATA),
+        PASSING_HEIGHT: (3, gdal.GDT_Float32, RASTER_NODATA),
+        REACH_PROBABILITY: (1, gdal.GDT_Float32, RASTER_NODATA),
+    }
+
     def __init__(self):
         super().__init__()
         # Post-processors must outlive processAlgorithm (else Python frees them: PyQGIS trap).
@@ -257,8 +288,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                        extension="csv", optional=True),
             "Optional CSV with header class,name,rn,rt,friction: the normal and tangential "
             "restitution coefficients (0-1) and the rolling friction coefficient of every "
-            "class. Default: the paper's Table 1 (1 forest 0.20/0.40, 2 talus deposit "
-            "0.37/0.50, 3 bare rock 0.52/0.70).")
+            "class. Columns separated by commas, or by semicolons or tabs (then decimal commas "
+            "such as 0,37 are read too). Default: the paper's Table 1 (1 forest 0.20/0.40, 2 "
+            "talus deposit 0.37/0.50, 3 bare rock 0.52/0.70).")
         self._number(self.DEFAULT_CLASS, "Default ground-cover class", integer, 2,
                      "Class code used where there is no coverage raster or it has no data "
                      "(default 2, talus deposit of the default table).", advanced=True)
@@ -269,7 +301,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "Release points, in any CRS (transformed to the DEM's). Optional fields, matched "
             "without regard to case: n_blocks, volume (m3), height (release height above "
             "ground, m), vx, vy, vz (initial velocity, m/s); an integer source_id numbers them "
-            "in the outputs. Multipoints with several points are refused: split them first.")
+            "in the outputs. Multipoints with several points are refused: split them first. Z "
+            "values of the points are ignored (with a warning): blocks start at the value of "
+            "the height field, or RELEASE_HEIGHT, above the DEM's ground.")
         self._number(self.N_BLOCKS, "Blocks per release point", integer, 10,
                      "Blocks released from every point without an n_blocks value (ignored "
                      "with an IBSD).", minimum=1)
@@ -283,9 +317,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterFeatureSource(
                 self.IBSD, self.tr("In situ block size distribution (IBSD)"),
                 [QgsProcessing.SourceType.TypeVector], optional=True),
-            "Optional table or layer with one block volume (m3) per feature. When given, each "
-            "block is assigned to a random release point, anew for every run (seed), and "
-            "N_BLOCKS, n_blocks and the volumes of the release points are ignored.")
+            "Optional table or layer with one block volume (m3) per feature, or a one-column "
+            ".csv or .txt file: one volume per line, after an optional header line naming the "
+            "column (IBSD_FIELD is not needed then). When given, each block is assigned to a "
+            "random release point, anew for every run (seed), and N_BLOCKS, n_blocks and the "
+            "volumes of the release points are ignored.")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.IBSD_FIELD, self.tr("IBSD volume field (m3)"), defaultValue="volume",
@@ -452,8 +488,42 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         except ValueError as err:
             raise QgsProcessingException("COVERAGE_TABLE: {}".format(err)) from err
 
+    def generic_check_values(self, parameters):
+        """The parameters for QgsProcessingAlgorithm.checkParameterValues: without IBSD when it
+        is a one-column text file, which the generic check refuses as a layer it cannot load
+        (read_ibsd_file reads it, _ibsd checks it)."""
+        from ..rockgis_plugin import simulation_io as sio
+
+        if sio.ibsd_text_file(parameters.get(self.IBSD)) is None:
+            return parameters
+        return {k: v for k, v in parameters.items() if k != self.IBSD}
+
+    def _ibsd(self, parameters, context, feedback=None, text_only=False):
+        """The IBSD block volumes (m3), or None without an IBSD: from a one-column text file
+        (read_ibsd_file), otherwise from the table or layer (read_ibsd, field IBSD_FIELD;
+        not with ``text_only``: checkParameterValues checks the file the generic check
+        skipped, and leaves a layer to processAlgorithm)."""
+        from ..rockgis_plugin import simulation_io as sio
+
+        path = sio.ibsd_text_file(parameters.get(self.IBSD))
+        if path is not None:
+            volumes, header = sio.read_ibsd_file(path)
+            if feedback is not None:
+                feedback.pushInfo("IBSD: {} block volume(s) read from the one-column file {}{}."
+                                  .format(volumes.size, path,
+                                          " (column '{}')".format(header) if header else ""))
+            return volumes
+        if text_only:
+            return None
+        source = self.parameterAsSource(parameters, self.IBSD, context)
+        if source is None:
+            return None
+        field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
+        return sio.read_ibsd(source, field)
+
     def checkParameterValues(self, parameters, context):
-        ok, message = super().checkParameterValues(parameters, context)
+        ok, message = super().checkParameterValues(self.generic_check_values(parameters),
+                                                   context)
         if not ok:
             return ok, message
         try:
@@ -461,6 +531,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                                      context))
             self._params(parameters, context)
             self._table(parameters, context)
+            self._ibsd(parameters, context, text_only=True)
         except QgsProcessingException as err:
             return False, str(err)
         return True, ""
@@ -508,11 +579,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     "height": self.parameterAsDouble(parameters, self.RELEASE_HEIGHT, context)}
         points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
                                                feedback=feedback)
-        ibsd_source = self.parameterAsSource(parameters, self.IBSD, context)
-        ibsd = None
-        if ibsd_source is not None:
-            ibsd_field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
-            ibsd = sio.read_ibsd(ibsd_source, ibsd_field)
+        ibsd = self._ibsd(parameters, context, feedback)
         n_per_run = int(ibsd.size if ibsd is not None else points["n_blocks"].sum())
 
         trajectories_wanted = bool(self.parameterAsOutputLayer(parameters, self.TRAJECTORIES,
@@ -528,7 +595,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
                             self.KINETIC_ENERGY, self.PASSING_HEIGHT, self.REACH_PROBABILITY]
-                           + ([self.TRAJECTORIES] if trajectories_wanted else []))
+                           + ([self.TRAJECTORIES] if trajectories_wanted else []),
+                           rasters=self.RASTER_LAYOUTS)
 
         terrain = sio.prepare_terrain(grid, points, feedback)
 
@@ -716,14 +784,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             feedback.pushWarning("Run {}: {}.".format(run, s["warning"]))
 
     # ------------------------------------------------------------------------------------
-    def _style(self, context, dest_id, qml_name, name=None):
-        """Apply resources/styles/<qml_name> when QGIS loads the output ``dest_id``."""
+    def _style(self, context, dest_id, qml_name, name=None, band_label=None):
+        """Apply resources/styles/<qml_name> when QGIS loads the output ``dest_id`` (and name
+        the band line of a raster's legend ``band_label``)."""
         if not dest_id or not context.willLoadLayerOnCompletion(dest_id):
             return
         details = context.layerToLoadOnCompletionDetails(dest_id)
         if name:
             details.name = name
-        processor = _LoadStyle(os.path.join(_STYLES_DIR, qml_name))
+        processor = _LoadStyle(os.path.join(_STYLES_DIR, qml_name), band_label)
         self._post_processors.append(processor)
         details.setPostProcessor(processor)
 
@@ -806,14 +875,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         for _run, _seed, rel, res in runs:
             acc.add(res, len(rel))
         rasters = (
-            (self.PASSAGE_FREQUENCY, [acc.passage], ["passage_frequency"], gdal.GDT_Int32, -1,
-             "passage_frequency.qml"),
+            (self.PASSAGE_FREQUENCY, [acc.passage], [self.LEGEND_LABELS[self.PASSAGE_FREQUENCY]],
+             gdal.GDT_Int32, -1, "passage_frequency.qml"),
             (self.KINETIC_ENERGY, acc.bands("energy"), ["max", "mean", "p95"],
              gdal.GDT_Float32, self.RASTER_NODATA, "kinetic_energy.qml"),
             (self.PASSING_HEIGHT, acc.bands("height"), ["max", "mean", "p95"],
              gdal.GDT_Float32, self.RASTER_NODATA, "passing_height.qml"),
-            (self.REACH_PROBABILITY, [acc.reach_probability()], ["reach_probability"],
-             gdal.GDT_Float32, self.RASTER_NODATA, "reach_probability.qml"),
+            (self.REACH_PROBABILITY, [acc.reach_probability()],
+             [self.LEGEND_LABELS[self.REACH_PROBABILITY]], gdal.GDT_Float32,
+             self.RASTER_NODATA, "reach_probability.qml"),
         )
         for key, bands, names, dtype, nodata, qml in rasters:
             path = self.parameterAsOutputLayer(parameters, key, context)
@@ -875,7 +945,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                          (self.REACH_PROBABILITY, "reach_probability.qml"),
                          (self.DENSITY_POLYGONS, "density_polygons.qml")):
             if key in results:
-                self._style(context, results[key], qml)
+                self._style(context, results[key], qml,
+                            band_label=self.LEGEND_LABELS.get(key))
         return results
 
     def _numbers(self, feedback, runs, results, t_start):

@@ -30,6 +30,8 @@ Coverage table CSV (file, line, column)
                                                   B test_coverage_table_bad (missing rn)
     duplicate classes, rn/rt outside [0, 1],
     negative friction, short row ................ B test_coverage_table_bad
+    separated by ';' or tabs, decimal commas .... B test_coverage_table_semicolons_*,
+                                                  B test_coverage_table_errors_name_the_separator
 Release points
     outside the DEM / on nodata (feature ids) ... E test_release_outside_dem, E ..._on_nodata
     empty layer, null geometry, multipoint ...... E test_sources_empty, ..._null_geometry,
@@ -38,8 +40,12 @@ Release points
     zero or negative, fractional n_blocks ....... E test_sources_bad_fields,
                                                   B test_sources_more_bad_fields
     negative default height ..................... E test_negative_default_height_is_refused...
+    PointZ (Z ignored, said once) ............... B test_pointz_releases_z_is_ignored
 IBSD: zero, negative, non-numeric, NULL volumes;
     empty; missing field ........................ E test_ibsd_bad, E test_ibsd_missing_field
+IBSD as a one-column .csv/.txt (accepted; bad
+    lines named; calibrate, qgis_process) ....... E test_ibsd_one_column_file*,
+                                                  E test_qgis_process_ibsd_one_column_file
 Parameters out of range (Processing bounds and Params.validate)
     P_br > 1, cone > 180, c = 0, others ......... E test_parameters_out_of_range
     negative threshold, P_br < 0, b <= 0, c < 0,
@@ -50,12 +56,18 @@ Parameters out of range (Processing bounds and Params.validate)
                                                   B test_density_polygons_bad_inputs
 Analysis algorithms (densitypolygons, depositstatistics, fitpowerlaw)
     no / geographic CRS, empty layer, bad fields,
+    a table without geometry,
     out-of-range parameters ..................... B test_density_polygons_bad_inputs,
+                                                  B test_analysis_on_a_table_without_geometry,
                                                   B test_deposit_statistics_bad_inputs,
                                                   B test_fit_power_law_bad_inputs,
                                                   B test_qgis_process_analysis_errors
 Output paths that cannot be written (every algorithm; inputs untouched)
                                                   B test_unwritable_outputs_*
+Raster outputs in the format of their extension (.asc, .sdat written so; three bands to a
+    single-band format, unknown extension: refused before the run)
+                                                  B test_raster_outputs_in_the_format_asked,
+                                                  B test_raster_format_refused_before_the_run
 Fragments beyond memory (cap, warning, count, peak memory)
                                                   C test_fragment_cap_*
 Cancel during the kernel, the density polygons, the writing (every algorithm)
@@ -72,7 +84,7 @@ import pathlib
 import numpy as np
 import pytest
 from osgeo import gdal, ogr
-from qgis.core import QgsProcessingException, QgsRasterLayer
+from qgis.core import QgsCoordinateReferenceSystem, QgsProcessingException, QgsRasterLayer
 
 from rockgis.rockfall.coverage import CoverageTable
 from rockgis.rockfall.params import Params
@@ -223,7 +235,69 @@ def test_coverage_table_bad(run_alg, good, tmp_path, text, words):
     assert_fails(run_alg, "simulaterockfall", good, tmp_path, "COVERAGE_TABLE", str(csv), *words)
 
 
+@pytest.mark.parametrize("text", [
+    "class;name;rn;rt;friction\n1;forest;0,2;0,4;0,45\n2;talus;0,37;0,5;\n",
+    "Class;Name;RN;RT\r\n1;forest;0.2;0.4\r\n2;talus;0.37;0.5\r\n",
+    "class\tname\trn\trt\tfriction\n1\tforest\t0,2\t0,4\t0,45\n2\ttalus\t0,37\t0,5\t\n",
+])
+def test_coverage_table_semicolons_and_decimal_commas(tmp_path, text):
+    path = tmp_path / "table.csv"
+    path.write_text(text, encoding="utf-8")
+    table = CoverageTable.from_csv(path)
+    assert table.codes.tolist() == [1, 2]
+    np.testing.assert_allclose(table.rn, [0.2, 0.37])
+    np.testing.assert_allclose(table.rt, [0.4, 0.5])
+    np.testing.assert_allclose(table.friction, [0.45, 0.40])  # empty: the default of class 2
+
+
+def test_coverage_table_semicolons_through_the_algorithm(run_alg, good, tmp_path):
+    path = tmp_path / "table.csv"
+    path.write_text("class;name;rn;rt;friction\n2;talus;0,37;0,5;0,4\n", encoding="utf-8")
+    good["COVERAGE_TABLE"] = str(path)
+    assert run_alg("simulaterockfall", good)["RELEASED_BLOCKS"] == 6
+
+
+@pytest.mark.parametrize("text, words", [
+    ("class;name;rt\n1;forest;0,4\n",
+     ["line 1", "missing column(s) rn", "separated by semicolons"]),
+    ("class;name;rn;rt\n1;forest;0,2;zero\n",
+     ["line 2", "'rt'", "'zero'", "separated by semicolons"]),
+    ("class,name,rn,rt\n1,forest,0.2,x\n", ["line 2", "'rt'", "separated by commas"]),
+])
+def test_coverage_table_errors_name_the_separator(run_alg, good, tmp_path, text, words):
+    path = tmp_path / "table.csv"
+    path.write_text(text)
+    good["COVERAGE_TABLE"] = str(path)
+    assert_fails(run_alg, "simulaterockfall", good, tmp_path, "COVERAGE_TABLE", str(path),
+                 *words)
+
+
 # --- release points -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("with_height_field", [False, True])
+def test_pointz_releases_z_is_ignored(run_alg, good, tmp_path, feedback, with_height_field):
+    """Z of PointZ release points is ignored, said once; the run equals the one in 2-D."""
+    RecordingFeedback = type(feedback)
+    fields = {"height": (ogr.OFTReal, [15.0, 15.0, 15.0])} if with_height_field else None
+    flat = dict(good, SOURCES=data.write_points(tmp_path, "flat.gpkg", fields=fields))
+    flat.update(data.outputs(tmp_path, "out_flat"))
+    flat_feedback = RecordingFeedback()
+    run_alg("simulaterockfall", flat, feedback=flat_feedback)
+    assert not [w for w in flat_feedback.warnings if "Z" in w]
+
+    zs = ["POINT Z ({} {} 5000)".format(x, y) for x, y in data.RELEASES]
+    with_z = dict(good, SOURCES=data.write_points(tmp_path, "z.gpkg", fields=fields,
+                                                  geometry_type=ogr.wkbPoint25D,
+                                                  geometries=zs))
+    feedback = RecordingFeedback()
+    run_alg("simulaterockfall", with_z, feedback=feedback)
+    said = [w for w in feedback.warnings if "Z is ignored" in w]
+    assert len(said) == 1, feedback.warnings
+    assert "SOURCES" in said[0]
+    assert ("field 'height'" if with_height_field else "RELEASE_HEIGHT (20 m)") in said[0]
+    assert (data.read_features(with_z["STOP_POINTS"])
+            == data.read_features(flat["STOP_POINTS"]))
+
 
 @pytest.mark.parametrize("field, ftype, values, words", [
     ("volume", ogr.OFTReal, [1.0, 2.0, -2.0], ["SOURCES", "'volume'", "> 0", "feature(s) 3",
@@ -342,6 +416,8 @@ def analysis_inputs(tmp_path):
         "mercator": write_points(gpkg, "mercator", [(222640.0 + dx, 5160980.0 + dy)
                                                     for dx, dy in ((0, 0), (50, 20), (90, 70))],
                                  {"volume_m3": (ogr.OFTReal, [1.0, 2.0, 3.0])}, epsg=3857),
+        "table": write_points(gpkg, "table", None, {"volume_m3": (ogr.OFTReal, [1.0, 2.0])},
+                              epsg=None),
     }
 
 
@@ -371,6 +447,21 @@ def test_density_polygons_bad_inputs(run_alg, analysis_inputs, tmp_path, extra, 
              for k, v in extra.items()}
     assert_fails(run_alg, "densitypolygons", density_params(analysis_inputs, tmp_path, **extra),
                  tmp_path, *words)
+
+
+def test_analysis_on_a_table_without_geometry(run_alg, analysis_inputs, tmp_path):
+    """A table (no geometry, hence no CRS) is refused for what it is, not for its CRS."""
+    table = analysis_inputs["table"]
+    for alg, params, key in (
+            ("densitypolygons", density_params(analysis_inputs, tmp_path, INPUT=table),
+             "INPUT"),
+            ("depositstatistics", stats_params(analysis_inputs, tmp_path, STOP_POINTS=table),
+             "STOP_POINTS"),
+            ("depositstatistics", stats_params(analysis_inputs, tmp_path, INVENTORY=table),
+             "INVENTORY")):
+        message = assert_fails(run_alg, alg, params, tmp_path, key, "table without geometry",
+                               "point layer is needed")
+        assert "CRS" not in message and "coordinate reference" not in message, message
 
 
 def stats_params(inputs, tmp_path, **extra):
@@ -484,3 +575,59 @@ def test_qgis_process_unwritable_output(qgis_process, good, tmp_path):
     assert res.returncode != 0
     assert "STOP_POINTS" in res.stderr and bad in res.stderr, res.stderr
     assert output_files(tmp_path) == []
+
+
+# --- raster outputs in the format their extension names ---------------------------------------
+
+def test_raster_outputs_in_the_format_asked(run_alg, good, tmp_path):
+    good["PASSAGE_FREQUENCY"] = str(tmp_path / "out_passage.asc")
+    good["REACH_PROBABILITY"] = str(tmp_path / "out_reach.sdat")
+    results = run_alg("simulaterockfall", good)
+    assert results["PASSAGE_FREQUENCY"] == good["PASSAGE_FREQUENCY"]
+    passage = gdal.Open(good["PASSAGE_FREQUENCY"])
+    assert passage.GetDriver().ShortName == "AAIGrid"
+    # (the type GDAL reads an .asc as is its choice: QGIS makes it Float64; the text is ints)
+    assert "." not in pathlib.Path(good["PASSAGE_FREQUENCY"]).read_text().split("NODATA")[1]
+    assert passage.GetRasterBand(1).GetNoDataValue() == -1
+    assert passage.GetRasterBand(1).ReadAsArray().max() > 0  # blocks passed
+    reach = gdal.Open(good["REACH_PROBABILITY"])
+    assert reach.GetDriver().ShortName == "SAGA"
+    assert reach.GetRasterBand(1).GetNoDataValue() == -9999.0
+    assert 0 < reach.GetRasterBand(1).ReadAsArray().max() <= 1
+    files = set(os.listdir(tmp_path))
+    assert {"out_passage.asc", "out_passage.prj", "out_reach.sdat", "out_reach.sgrd",
+            "out_reach.prj"} <= files, files
+    for ds in (passage, reach):
+        assert ds.GetProjection(), "the CRS went into the .prj"
+    assert not [f for f in files if f.startswith(".")], files
+    # the .tif outputs of the same run are GeoTIFFs as before
+    assert gdal.Open(results["KINETIC_ENERGY"]).GetDriver().ShortName == "GTiff"
+    assert gdal.Open(results["KINETIC_ENERGY"]).RasterCount == 3
+
+
+@pytest.mark.parametrize("key, name, words", [
+    ("KINETIC_ENERGY", "out_energy.asc", ["3 bands", "Arc/Info ASCII Grid", "GeoTIFF (.tif)"]),
+    ("PASSING_HEIGHT", "out_height.sdat", ["3 bands", "SAGA", "GeoTIFF (.tif)"]),
+    ("REACH_PROBABILITY", "out_reach.xyz1", ["no raster format", "'.xyz1'", "GeoTIFF (.tif)"]),
+    ("PASSAGE_FREQUENCY", "out_passage.png", ["32-bit integers", "Portable Network Graphics"]),
+])
+def test_raster_format_refused_before_the_run(run_alg, good, tmp_path, feedback, key, name,
+                                              words):
+    good[key] = str(tmp_path / name)
+    assert_fails(run_alg, "simulaterockfall", good, tmp_path, key, str(tmp_path / name),
+                 *words)
+    assert "Run 1/1" not in feedback.text()  # refused before the simulation
+
+
+def test_cancelled_outputs_take_their_side_files(tmp_path):
+    """remove_outputs (a cancelled run) deletes the .prj / .sgrd a raster was written with."""
+    from rockgis.rockgis_plugin.outputs import remove_outputs
+    from rockgis.rockgis_plugin.raster_io import RasterGrid, write_raster
+
+    grid = RasterGrid(np.ones((3, 4)), (400000.0, 10.0, 0.0, 4700030.0, 0.0, -10.0),
+                      crs_wkt=QgsCoordinateReferenceSystem("EPSG:25831").toWkt())
+    written = [write_raster(tmp_path / "out_a.asc", [np.ones((3, 4))], ["a"], grid),
+               write_raster(tmp_path / "out_b.sdat", [np.ones((3, 4))], ["b"], grid)]
+    assert len(os.listdir(tmp_path)) >= 5
+    remove_outputs(written)
+    assert os.listdir(tmp_path) == []
