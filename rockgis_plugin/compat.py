@@ -128,4 +128,3 @@ def make_fields(spec):
     for name, kind in spec:
         fields.append(make_field(name, kind))
     return fields
-

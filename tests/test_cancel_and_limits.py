@@ -4,8 +4,9 @@ cases and the file each lives in is the docstring of tests/test_bad_input.py.
 Cancel: the user cancels during the kernel (from a timer thread), during the density polygons
 and during the writing (from the progress reports of that stage); the run fails with
 "Cancelled by the user" (so qgis_process exits non-zero: a script can tell it from a finished
-run), and no file exists at any output path afterwards. The time from cancel() to the return is recorded as the
-test property ``cancel_latency_s`` (see ``--junitxml``), not asserted: no timed assertions.
+run), and no file exists at any output path afterwards. The time from cancel() to the return
+is recorded as the test property ``cancel_latency_s`` (see ``--junitxml``), not asserted: no
+timed assertions.
 Caps: a per-block MAX_FRAGMENTS cap and the run-wide guard (config.MAX_PIECES_TOTAL) are
 reported with a warning and a count; the peak memory of a run with huge fragmentation is
 measured in a child process. Limits: impacts, simulated time and path length stop a piece with
