@@ -16,7 +16,6 @@ from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsProcessing,
     QgsProcessingException,
@@ -29,9 +28,8 @@ from qgis.core import (
     QgsProcessingParameterString,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
-from ..rockgis_plugin.compat import check_dependencies
+from ..rockgis_plugin.compat import check_dependencies, make_field
 from ..rockgis_plugin.outputs import missing_as_null
 from .base import RockGISAlgorithm
 from .simulate_rockfall import PARAM_KEYS, SimulateRockfallAlgorithm
@@ -277,9 +275,8 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         rank = {i: k + 1 for k, i in enumerate(order)}
         fields = QgsFields()
         for column in result.columns:
-            fields.append(QgsField(column, QVariant.Int if column == "set"
-                                   else QVariant.Double))
-        fields.append(QgsField("rank", QVariant.Int))
+            fields.append(make_field(column, "int" if column == "set" else "double"))
+        fields.append(make_field("rank", "int"))
         sink, dest = self.parameterAsSink(parameters, self.TABLE, context, fields,
                                           QgsWkbTypes.NoGeometry, dem_crs)
         if sink is None:

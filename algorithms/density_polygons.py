@@ -3,7 +3,6 @@
 from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsProcessing,
     QgsProcessingException,
@@ -14,9 +13,9 @@ from qgis.core import (
     QgsProcessingParameterString,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
 from ..rockgis_plugin.analysis_io import read_points, require_points, require_projected
+from ..rockgis_plugin.compat import make_field
 from ..rockgis_plugin.density import density_polygons
 from ..rockgis_plugin.outputs import check_destinations
 from .base import RockGISAlgorithm
@@ -140,9 +139,9 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             raise self.cancelled()
 
         fields = QgsFields()
-        fields.append(QgsField("percent", QVariant.Double))
-        fields.append(QgsField("points_pct", QVariant.Double))
-        fields.append(QgsField("area_m2", QVariant.Double))
+        fields.append(make_field("percent", "double"))
+        fields.append(make_field("points_pct", "double"))
+        fields.append(make_field("area_m2", "double"))
         sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
                                              QgsWkbTypes.MultiPolygon, source.sourceCrs())
         if sink is None:

@@ -6,7 +6,6 @@ import numpy as np
 from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsGeometry,
     QgsPointXY,
@@ -21,7 +20,6 @@ from qgis.core import (
     QgsProcessingParameterNumber,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import statistics as st
 from ..rockgis_plugin.analysis_io import (
@@ -32,6 +30,7 @@ from ..rockgis_plugin.analysis_io import (
     require_points,
     require_projected,
 )
+from ..rockgis_plugin.compat import make_field
 from ..rockgis_plugin.density import density_polygons
 from ..rockgis_plugin.outputs import check_destinations, missing_as_null
 from ..rockgis_plugin.report import (
@@ -48,30 +47,30 @@ NAN = float("nan")
 
 #: Output tables: name -> [(field, type)]. Field names are API (models refer to them).
 TABLES = {
-    "COG": [("run", QVariant.String), ("kind", QVariant.String), ("x", QVariant.Double),
-            ("y", QVariant.Double), ("blocks", QVariant.Int), ("volume_m3", QVariant.Double),
-            ("distance_to_field_m", QVariant.Double)],
-    "RUNOUT_HISTOGRAM": [("run", QVariant.String), ("kind", QVariant.String),
-                         ("bin_from_m", QVariant.Double), ("bin_to_m", QVariant.Double),
-                         ("blocks", QVariant.Int), ("share_pct", QVariant.Double),
-                         ("volume_m3", QVariant.Double)],
-    "VOLUME_DISTRIBUTION": [("run", QVariant.String), ("kind", QVariant.String),
-                            ("volume_m3", QVariant.Double), ("n_at_least", QVariant.Int),
-                            ("share_at_least", QVariant.Double)],
-    "CROSSINGS": [("run", QVariant.String), ("kind", QVariant.String),
-                  ("total_crossing", QVariant.Int), ("crossing_above_cut", QVariant.Int),
-                  ("total_blocks", QVariant.Int), ("crossing_pct_above_cut", QVariant.Double),
-                  ("crossing_volume_m3", QVariant.Double),
-                  ("crossing_volume_above_cut_m3", QVariant.Double),
-                  ("volume_variation_pct", QVariant.Double)],
-    "SUMMARY": [("run", QVariant.String), ("kind", QVariant.String), ("blocks", QVariant.Int),
-                ("blocks_above_cut", QVariant.Int), ("volume_m3", QVariant.Double),
-                ("cog_x", QVariant.Double), ("cog_y", QVariant.Double),
-                ("cog_runout_m", QVariant.Double), ("cog_distance_m", QVariant.Double),
-                ("mean_runout_m", QVariant.Double), ("max_runout_m", QVariant.Double),
-                ("lateral_std_m", QVariant.Double), ("lateral_width_m", QVariant.Double),
-                ("longitudinal_std_m", QVariant.Double), ("extent_area_m2", QVariant.Double),
-                ("extent_iou", QVariant.Double)],
+    "COG": [("run", "string"), ("kind", "string"), ("x", "double"),
+            ("y", "double"), ("blocks", "int"), ("volume_m3", "double"),
+            ("distance_to_field_m", "double")],
+    "RUNOUT_HISTOGRAM": [("run", "string"), ("kind", "string"),
+                         ("bin_from_m", "double"), ("bin_to_m", "double"),
+                         ("blocks", "int"), ("share_pct", "double"),
+                         ("volume_m3", "double")],
+    "VOLUME_DISTRIBUTION": [("run", "string"), ("kind", "string"),
+                            ("volume_m3", "double"), ("n_at_least", "int"),
+                            ("share_at_least", "double")],
+    "CROSSINGS": [("run", "string"), ("kind", "string"),
+                  ("total_crossing", "int"), ("crossing_above_cut", "int"),
+                  ("total_blocks", "int"), ("crossing_pct_above_cut", "double"),
+                  ("crossing_volume_m3", "double"),
+                  ("crossing_volume_above_cut_m3", "double"),
+                  ("volume_variation_pct", "double")],
+    "SUMMARY": [("run", "string"), ("kind", "string"), ("blocks", "int"),
+                ("blocks_above_cut", "int"), ("volume_m3", "double"),
+                ("cog_x", "double"), ("cog_y", "double"),
+                ("cog_runout_m", "double"), ("cog_distance_m", "double"),
+                ("mean_runout_m", "double"), ("max_runout_m", "double"),
+                ("lateral_std_m", "double"), ("lateral_width_m", "double"),
+                ("longitudinal_std_m", "double"), ("extent_area_m2", "double"),
+                ("extent_iou", "double")],
 }
 
 
@@ -85,7 +84,7 @@ def _run_sort_key(label):
 def _fields(name):
     fields = QgsFields()
     for field_name, kind in TABLES[name]:
-        fields.append(QgsField(field_name, kind))
+        fields.append(make_field(field_name, kind))
     return fields
 
 

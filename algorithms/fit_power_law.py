@@ -4,7 +4,6 @@ import numpy as np
 from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsProcessing,
     QgsProcessingException,
@@ -16,10 +15,10 @@ from qgis.core import (
     QgsProcessingParameterNumber,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall.powerlaw import cumulative_frequency, fit_power_law
 from ..rockgis_plugin.analysis_io import no_crs, read_values
+from ..rockgis_plugin.compat import make_field
 from ..rockgis_plugin.outputs import check_destinations, missing_as_null, remove_outputs
 from ..rockgis_plugin.report import HtmlReport, plot_power_law_fits
 from .base import RockGISAlgorithm
@@ -128,11 +127,11 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
         check_destinations(self, parameters, context, [self.OUTPUT], [self.REPORT])
 
         fields = QgsFields()
-        for name, kind in (("group", QVariant.String), ("n", QVariant.Int),
-                           ("n_points", QVariant.Int), ("c", QVariant.Double),
-                           ("b", QVariant.Double), ("r2", QVariant.Double),
-                           ("v_min_m3", QVariant.Double), ("v_max_m3", QVariant.Double)):
-            fields.append(QgsField(name, kind))
+        for name, kind in (("group", "string"), ("n", "int"),
+                           ("n_points", "int"), ("c", "double"),
+                           ("b", "double"), ("r2", "double"),
+                           ("v_min_m3", "double"), ("v_max_m3", "double")):
+            fields.append(make_field(name, kind))
         sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
                                              QgsWkbTypes.NoGeometry, no_crs())
         if sink is None and parameters.get(self.OUTPUT) is not None:

@@ -29,7 +29,6 @@ from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsProcessing,
     QgsProcessingException,
@@ -47,12 +46,11 @@ from qgis.core import (
     QgsProcessingParameterString,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import config
 from ..rockfall.coverage import CoverageTable
 from ..rockfall.params import Params
-from ..rockgis_plugin.compat import check_dependencies
+from ..rockgis_plugin.compat import check_dependencies, make_field
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from .base import RockGISAlgorithm
 
@@ -900,8 +898,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             feedback.pushWarning("DENSITY_POLYGONS: no block stopped on the DEM; the layer "
                                  "is empty.")
         poly_fields = QgsFields()
-        poly_fields.append(QgsField("percent", QVariant.Double))
-        poly_fields.append(QgsField("area_m2", QVariant.Double))
+        poly_fields.append(make_field("percent", "double"))
+        poly_fields.append(make_field("area_m2", "double"))
         sink, dest = self._sink(parameters, self.DENSITY_POLYGONS, context, poly_fields,
                                 QgsWkbTypes.MultiPolygon, dem_crs)
         written.append(dest)

@@ -128,3 +128,15 @@ def make_fields(spec):
     for name, kind in spec:
         fields.append(make_field(name, kind))
     return fields
+
+
+def is_text_field(field):
+    """True for a text (string) field, on every supported QGIS (``QgsField.metaType`` from
+    3.38, ``QgsField.type`` as a ``QVariant.Type`` before)."""
+    if hasattr(field, "metaType"):
+        from qgis.PyQt.QtCore import QMetaType
+
+        return field.metaType() == QMetaType.Type.QString
+    from qgis.PyQt.QtCore import QVariant
+
+    return field.type() == QVariant.String

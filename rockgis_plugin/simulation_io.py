@@ -25,7 +25,6 @@ import numpy as np
 from qgis.core import (
     QgsFeature,
     QgsFeatureRequest,
-    QgsField,
     QgsFields,
     QgsGeometry,
     QgsLineString,
@@ -35,10 +34,10 @@ from qgis.core import (
     QgsUnitTypes,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QVariant
 
 from ..rockfall import STATUS_NAMES
 from ..rockfall.warmup import COMPILE_TIME
+from .compat import is_text_field, make_field
 from .crs_scale import check_true_scale
 from .kernel_warmup import wait_for_warmup
 from .raster_io import read_raster
@@ -55,9 +54,6 @@ SOURCE_FIELDS = {
 
 #: The optional integer field of the release points that numbers them in the outputs.
 SOURCE_ID_FIELD = "source_id"
-
-_NUMERIC_TYPES = (QVariant.Int, QVariant.UInt, QVariant.LongLong, QVariant.ULongLong,
-                  QVariant.Double)
 
 
 def _list_ids(ids, limit=10):
@@ -145,7 +141,8 @@ def _field_map(fields):
 
 def _check_field_type(fields, name, layer_name):
     field = fields.field(fields.lookupField(name))
-    if field.type() in _NUMERIC_TYPES or field.type() == QVariant.String:
+    # numbers, or text holding numbers (checked value by value)
+    if field.isNumeric() or is_text_field(field):
         return
     raise QgsProcessingException(
         "{}: field '{}' is of type {}; it must be numeric ({}).".format(
@@ -493,21 +490,21 @@ def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COV
 
 # --- outputs ------------------------------------------------------------------------------------
 
-#: Stop-point fields (public API, in this order): name -> QVariant type.
+#: Stop-point fields (public API, in this order): name -> kind (compat.make_field).
 STOP_FIELDS = (
-    ("block_id", QVariant.LongLong), ("root_id", QVariant.LongLong),
-    ("parent_id", QVariant.LongLong), ("generation", QVariant.Int),
-    ("source_id", QVariant.LongLong), ("run", QVariant.Int), ("volume_m3", QVariant.Double),
-    ("mass_kg", QVariant.Double), ("runout_m", QVariant.Double),
-    ("max_energy_kj", QVariant.Double), ("impacts", QVariant.Int),
-    ("status", QVariant.String),
+    ("block_id", "int64"), ("root_id", "int64"),
+    ("parent_id", "int64"), ("generation", "int"),
+    ("source_id", "int64"), ("run", "int"), ("volume_m3", "double"),
+    ("mass_kg", "double"), ("runout_m", "double"),
+    ("max_energy_kj", "double"), ("impacts", "int"),
+    ("status", "string"),
 )
 
 
 def stop_fields():
     fields = QgsFields()
     for name, kind in STOP_FIELDS:
-        fields.append(QgsField(name, kind))
+        fields.append(make_field(name, kind))
     return fields
 
 
@@ -530,9 +527,9 @@ def stop_features(stops, run, fields):
 
 def trajectory_fields():
     fields = QgsFields()
-    for name, kind in (("block_id", QVariant.LongLong), ("root_id", QVariant.LongLong),
-                       ("source_id", QVariant.LongLong), ("run", QVariant.Int)):
-        fields.append(QgsField(name, kind))
+    for name, kind in (("block_id", "int64"), ("root_id", "int64"),
+                       ("source_id", "int64"), ("run", "int")):
+        fields.append(make_field(name, kind))
     return fields
 
 

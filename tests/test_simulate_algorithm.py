@@ -11,6 +11,7 @@ from qgis.core import (
     QgsPointXY,
     QgsProcessingContext,
     QgsProcessingFeedback,
+    QgsProcessingException,
     QgsProcessingOutputLayerDefinition,
     QgsProject,
 )
@@ -209,8 +210,8 @@ def test_cancel_leaves_no_output(registry, processing_context, site, tmp_path):
     params["SOURCES"] = data.write_points(tmp_path, "many.gpkg")   # 3 x 200 blocks
     alg = registry.createAlgorithmById("rockgis:simulaterockfall")
     feedback = CancelAtFirstProgress()
-    results, _ok = alg.run(params, processing_context, feedback, catchExceptions=False)
-    assert not results.get("STOP_POINTS")
+    with pytest.raises(QgsProcessingException, match="Cancelled by the user"):
+        alg.run(params, processing_context, feedback, catchExceptions=False)
     for key, path in data.outputs(tmp_path).items():
         assert not os.path.exists(path), key
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".")]
