@@ -24,8 +24,9 @@ GROUPS = {
 #: a model stops, instead of a cancelled run passing for a finished one with no outputs.
 CANCELLED = "Cancelled by the user: nothing was written."
 
-#: Where the documentation of each algorithm lives; the anchor is the algorithm id.
-HELP_BASE_URL = "https://github.com/rockgis/rockgis/blob/main/docs/algorithms.md"
+#: No help URL: the project has no public documentation page yet (the one once given did not
+#: exist), and the dialog's help panel shows the whole help of every algorithm and parameter.
+HELP_BASE_URL = ""
 
 _ICON_PATH = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "resources", "icons",
@@ -65,7 +66,9 @@ class RockGISAlgorithm(QgsProcessingAlgorithm):
         return self.tr(self.HELP)
 
     def helpUrl(self):
-        return "{}#{}".format(HELP_BASE_URL, self.ALG_ID)
+        """The algorithm's page under HELP_BASE_URL, or "" (QGIS then offers no Help button
+        that would open a page that does not exist)."""
+        return "{}#{}".format(HELP_BASE_URL, self.ALG_ID) if HELP_BASE_URL else ""
 
     def icon(self):
         return QIcon(_ICON_PATH)

@@ -111,8 +111,8 @@ def algorithm_problems(alg, groups):
         problems.append("{}: empty group name".format(alg_id))
     if not (alg.shortHelpString() or "").strip():
         problems.append("{}: empty help string".format(alg_id))
-    if not alg.helpUrl():
-        problems.append("{}: no help URL".format(alg_id))
+    if alg.helpUrl() and not alg.helpUrl().startswith("https://"):
+        problems.append("{}: help URL {!r} is not a web page".format(alg_id, alg.helpUrl()))
     instance = alg.createInstance()
     if type(instance) is not type(alg):
         problems.append("{}: createInstance returns {}".format(alg_id, type(instance)))
@@ -220,7 +220,7 @@ def test_base_class_contract(registry):
     assert alg.displayName() == "Good dummy"
     assert alg.group() == GROUPS["analysis"] == "Analysis"
     assert alg.groupId() == "analysis"
-    assert alg.helpUrl().endswith("#gooddummy")
+    assert alg.helpUrl() == ""          # no public page that would exist (HELP_BASE_URL)
     assert alg.tr("x") == "x"
     assert not alg.icon().isNull()
     seed = alg.parameterDefinition("SEED")
