@@ -6,9 +6,10 @@ PYTHON := /usr/bin/python3
 VERSION := $(shell sed -n 's/^version=//p' metadata.txt)
 DIST ?= dist
 
-# Debian packages the plugin and its tests need (Debian 12: QGIS 3.22, numba 0.56).
+# Debian packages the plugin and its tests need (Debian 12: QGIS 3.22, numba 0.56; Debian 13:
+# QGIS 3.40, numba 0.61). xauth: xvfb-run needs it (only a recommendation of xvfb).
 APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba python3-scipy \
-	python3-pytest python3-matplotlib python3-hypothesis python3-distributed xvfb flake8 \
+	python3-pytest python3-matplotlib python3-hypothesis python3-distributed xvfb xauth flake8 \
 	git make
 
 # The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.

@@ -431,7 +431,8 @@ def density_params(inputs, tmp_path, **extra):
 @pytest.mark.parametrize("extra, words", [
     ({"INPUT": "geographic"}, ["INPUT", "geographic CRS", "reproject"]),
     ({"INPUT": "nocrs_shp"}, ["INPUT", "no coordinate reference system", "assign"]),
-    ({"INPUT": "nocrs"}, ["INPUT", "undefined CRS", "assign"]),
+    # a GeoPackage layer without SRS: QGIS 3.22 reads "Undefined geographic SRS", 3.40 no CRS
+    ({"INPUT": "nocrs"}, ["INPUT", "assign", "CRS"]),
     ({"INPUT": "empty"}, ["INPUT", "no points"]),
     ({"INPUT": "mercator"}, ["INPUT", "EPSG:3857", "is 1.35", "UTM zone 31N",
                              "Reproject layer"]),
@@ -475,7 +476,7 @@ def stats_params(inputs, tmp_path, **extra):
 
 @pytest.mark.parametrize("extra, words", [
     ({"STOP_POINTS": "nocrs_shp"}, ["STOP_POINTS", "no coordinate reference system"]),
-    ({"STOP_POINTS": "nocrs"}, ["STOP_POINTS", "undefined CRS"]),
+    ({"STOP_POINTS": "nocrs"}, ["STOP_POINTS", "assign", "CRS"]),
     ({"STOP_POINTS": "empty"}, ["STOP_POINTS", "no points"]),
     ({"STOP_POINTS": "mercator"}, ["STOP_POINTS", "EPSG:3857", "is 1.35", "Reproject the layer"]),
     ({"VOLUME_FIELD": "neg"}, ["STOP_POINTS", "'neg'", "negative"]),
