@@ -61,6 +61,30 @@ PAGE_LONG_SIDE_MM = 270.0
 MARGIN_MM = 4.0
 
 
+def _set_font(item, style, size, bold):
+    """The font of a layout label (style None) or of a legend style, in points: through
+    QgsTextFormat where QGIS has it (the QFont setters are deprecated from 3.30/3.40 and warn),
+    through the QFont setters on older QGIS."""
+    from qgis.core import QgsTextFormat
+
+    font = QFont(QFont().family(), size, QFont.Bold if bold else QFont.Normal)
+    fmt = QgsTextFormat()
+    fmt.setFont(font)
+    fmt.setSize(size)
+    if style is None:
+        if hasattr(item, "setTextFormat"):
+            item.setTextFormat(fmt)
+        else:
+            item.setFont(font)
+        return
+    component = item.style(style)          # a copy: set it back
+    if hasattr(component, "setTextFormat"):
+        component.setTextFormat(fmt)
+        item.setStyle(style, component)
+    else:
+        item.setStyleFont(style, font)
+
+
 def _load(key, kind, name, path, style):
     if kind == "raster":
         layer = QgsRasterLayer(str(path), name, "gdal")
@@ -144,7 +168,7 @@ def _build_layout(project, map_layers, legend_layers, crs, extent, width, height
     if title:
         label = QgsLayoutItemLabel(layout)
         label.setText(title)
-        label.setFont(QFont(label.font().family(), 16, QFont.Bold))
+        _set_font(label, None, 16, True)
         label.setHAlign(Qt.AlignHCenter)
         layout.addLayoutItem(label)
         label.attemptMove(QgsLayoutPoint(MARGIN_MM, MARGIN_MM, QgsUnitTypes.LayoutMillimeters))
@@ -173,9 +197,9 @@ def _build_layout(project, map_layers, legend_layers, crs, extent, width, height
         legend.setTitle("Legend")
         legend.setBackgroundColor(QColor(255, 255, 255, 225))
         legend.setFrameEnabled(True)
-        legend.setStyleFont(QgsLegendStyle.Title, QFont(QFont().family(), 11, QFont.Bold))
-        legend.setStyleFont(QgsLegendStyle.Subgroup, QFont(QFont().family(), 9, QFont.Bold))
-        legend.setStyleFont(QgsLegendStyle.SymbolLabel, QFont(QFont().family(), 8))
+        _set_font(legend, QgsLegendStyle.Title, 11, True)
+        _set_font(legend, QgsLegendStyle.Subgroup, 9, True)
+        _set_font(legend, QgsLegendStyle.SymbolLabel, 8, False)
         layout.addLayoutItem(legend)
         legend.attemptMove(QgsLayoutPoint(MARGIN_MM + 2.0, top + 2.0,
                                           QgsUnitTypes.LayoutMillimeters))

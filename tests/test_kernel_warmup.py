@@ -97,9 +97,12 @@ def test_simulation_started_meanwhile_waits_and_compiles_nothing(cold):
     assert cold["task_started_while_running"] is True
     task = cold["task"]
     assert task["done"] is True, task["messages"]
-    first = task["messages"][0]
-    assert "compiled in the background" in first and "waiting for it" in first
-    assert "about a minute on a 2-core machine" in first
+    [waiting] = [m for m in task["messages"] if "compiled in the background" in m]
+    assert "waiting for it" in waiting
+    assert "about a minute on a 2-core machine" in waiting
+    # it waits before the simulation starts: no run report before it
+    assert not any(m.startswith("Run 1/") for m in task["messages"][
+        :task["messages"].index(waiting)])
     assert any(m.startswith("The simulation kernel is ready") for m in task["messages"])
     assert not any("Compiling the simulation kernel" in m for m in task["messages"])
     # the task loaded every kernel from the cache the warm-up wrote, and compiled none

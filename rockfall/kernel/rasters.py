@@ -435,8 +435,10 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_r
         band_start[b] += 1
     done, n_over = _merge_segments(state[ST_RESUME], order, seg, rec_cell, rec_e, rec_h,
                                    cell_row, recs, state[ST_ROWS], over, state[ST_OVER],
-                                   1.0 / e_quantum,
-                                   1.0 / h_quantum, int(np.round(np.log2(e_min))),
+                                   # float64 also without the JIT: under numpy 2 a float32
+                                   # times a Python float stays float32 (NEP 50)
+                                   np.float64(1.0 / e_quantum),
+                                   np.float64(1.0 / h_quantum), int(np.round(np.log2(e_min))),
                                    int(np.round(np.log2(h_min))), n_e, over.shape[1] - n_e)
     state[ST_OVER] = n_over
     if done < n_seg:
