@@ -7,6 +7,11 @@ ones a user may want to change are exposed as fields of :class:`rockfall.Params`
 #: Gravitational acceleration (m/s2).
 GRAVITY = 9.81
 
+#: Joules per kilojoule. Energies are kJ for the user (Params, outputs) and J inside the
+#: kernel; rockfall.simulate._param_vector converts the one parameter in kJ (the threshold of
+#: Eq. 4). The kernel converts its own energies back to kJ for the outputs.
+J_PER_KJ = 1e3
+
 # --- Map scale --------------------------------------------------------------------------
 #: A DEM whose CRS has map units of metres but a scale at the DEM's centre farther from true
 #: than this factor (either way, east or north; 1/cos(lat) for Mercator: 1.35 at 42 deg) is

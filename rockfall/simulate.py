@@ -86,7 +86,8 @@ def _param_vector(params, terrain):
     prm[k.P_VSTOP] = params.stop_velocity
     prm[k.P_ROLLING] = 1.0 if params.rolling else 0.0
     prm[k.P_FRAGMENTATION] = 1.0 if params.fragmentation else 0.0
-    prm[k.P_ETHRESHOLD_J] = params.energy_threshold_kj * 1e3
+    # the one unit conversion of the parameters: kJ (Params) -> J (kernel)
+    prm[k.P_ETHRESHOLD_J] = params.energy_threshold_kj * config.J_PER_KJ
     prm[k.P_PBR] = params.survival_probability
     prm[k.P_CB] = params.breakage_energy_loss
     prm[k.P_C] = params.power_law_c

@@ -54,14 +54,11 @@ def write_coverage_csv(path, table):
     _replace_atomically(path, write)
 
 
-def simulation_parameters(params, param_keys, seed, repetitions, default_class):
-    """rockgis:simulaterockfall keys -> values of a Params (``param_keys``: key -> field)."""
-    out = {}
-    for key, name in param_keys.items():
-        value = getattr(params, name)
-        out[key] = int(value) if name == "max_fragments" else float(value)
-    out["ROLLING"] = bool(params.rolling)
-    out["FRAGMENTATION"] = bool(params.fragmentation)
+def simulation_parameters(params, seed, repetitions, default_class):
+    """rockgis:simulaterockfall keys -> values of a Params (Params.to_keys: the keys of the
+    one table of parameters, integers as int) and of the run's DEFAULT_CLASS, SEED and
+    REPETITIONS."""
+    out = params.to_keys()
     out["DEFAULT_CLASS"] = int(default_class)
     out["SEED"] = int(seed)
     out["REPETITIONS"] = int(repetitions)

@@ -49,17 +49,14 @@ SITE = REPO_ROOT / "resources" / "example" / "vilanova_like"
 PACKAGE_NAME = "rockgis"
 MARKER = ".rockgis-demo"
 
-#: rockgis:simulaterockfall parameters besides the inputs: the paper's Table 1.
-SIMULATION_PARAMETERS = {
-    "FRAGMENTATION": True,
-    "ENERGY_THRESHOLD": 8000.0,
-    "SURVIVAL_PROBABILITY": 0.7,
-    "POWER_LAW_C": 0.02,
-    "POWER_LAW_B": 1.0,
-    "CONE_ANGLE": 10.0,
-    "RESTITUTION_VARIATION": 0.15,
-    "SEED": 1,
-}
+
+def simulation_parameters():
+    """rockgis:simulaterockfall parameters besides the inputs: the paper's values (Table 1 and
+    text: fragmentation on, E_threshold, P_br, c, b, cone angle, restitution variation) and
+    seed 1, from the one table of parameters (rockfall.params.paper_values)."""
+    register_package()
+    from rockgis.rockfall.params import paper_values
+    return paper_values()
 
 #: The volume cut of the paper's Table 2 (m3).
 VOLUME_CUT = 0.5
@@ -189,7 +186,7 @@ def simulate(qp, out):
         PASSING_HEIGHT=out["passing_height"],
         REACH_PROBABILITY=out["reach_probability"],
     )
-    params.update(SIMULATION_PARAMETERS)
+    params.update(simulation_parameters())
     start = time.perf_counter()
     doc = qp.run("simulaterockfall", **params)
     return doc["results"], doc.get("log", {}).get("info", []), time.perf_counter() - start
@@ -350,7 +347,7 @@ def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
             cog_runout = number(row.get("cog_runout_m"))
     crossing = next((row for row in crossing_rows if row.get("kind") == "simulated"), {})
     lines = [
-        "RockGIS demo (example site vilanova_like, seed {})".format(SIMULATION_PARAMETERS["SEED"]),
+        "RockGIS demo (example site vilanova_like, seed {})".format(simulation_parameters()["SEED"]),
         "  released blocks:        {:d} ({:.6g} m3)".format(
             int(sim["RELEASED_BLOCKS"]), sim["RELEASED_VOLUME"]),
         "  final pieces:           {:d}".format(int(sim["FINAL_BLOCKS"])),
