@@ -7,6 +7,7 @@ fixed-point int64 sums, float32 maxima, per-cell histograms with fixed logarithm
 
 ``RasterMerge`` adds the summaries of windows of the grid (one per distributed task) into the
 whole grid, or into one output tile, exactly: the order of the additions does not matter.
+``RunRasters`` combines the published rasters of several runs (repetitions) of one site.
 """
 import time as _time
 
@@ -215,3 +216,42 @@ class RasterMerge:
         out["e_hist"] = self.s["e_hist"][:self.rows_used]
         out["h_hist"] = self.s["h_hist"][:self.rows_used]
         return out
+
+
+class RunRasters:
+    """The rasters of several runs (repetitions with their own seeds) of one site, combined.
+
+    passage: sum over runs; reach probability: blocks that reached a cell over blocks released
+    in all runs; energy and height: max over runs, mean weighted by the passages of each run,
+    p95 the largest of the runs' p95 (exact for one run, an upper bound otherwise).
+    """
+
+    def __init__(self, shape):
+        self.passage = np.zeros(shape, np.int64)
+        self.reach = np.zeros(shape, np.int64)
+        self.released = 0
+        self.values = {}
+        for q in ("energy", "height"):
+            self.values[q] = {"max": np.zeros(shape), "sum": np.zeros(shape),
+                              "p95": np.zeros(shape)}
+
+    def add(self, result, released):
+        """Add a run: its SimulationResult and the number of blocks it released."""
+        passage = np.asarray(result.passage, dtype=np.int64)
+        self.passage += passage
+        self.reach += np.asarray(result.reach, dtype=np.int64)
+        self.released += int(released)
+        for q in ("energy", "height"):
+            acc = self.values[q]
+            np.maximum(acc["max"], getattr(result, q + "_max"), out=acc["max"])
+            acc["sum"] += getattr(result, q + "_mean") * passage
+            np.maximum(acc["p95"], getattr(result, q + "_p95"), out=acc["p95"])
+
+    def bands(self, quantity):
+        """[max, mean, p95] arrays of "energy" (kJ) or "height" (m)."""
+        acc = self.values[quantity]
+        mean = np.where(self.passage > 0, acc["sum"] / np.maximum(self.passage, 1), 0.0)
+        return [acc["max"], mean, acc["p95"]]
+
+    def reach_probability(self):
+        return self.reach / float(max(self.released, 1))

@@ -72,6 +72,7 @@ from . import density as _density
 from .coverage import CoverageTable
 from .params import Params
 from .simulate import Cancelled
+from .statistics import weighted_centre
 from .streams import derive_seed
 
 #: Largest number of parameter sets a sweep may have (each set is `repetitions` runs).
@@ -286,11 +287,6 @@ def ks_statistic(a, b):
     return float(np.max(np.abs(fa - fb)))
 
 
-def _weighted_cog(x, y, w):
-    total = w.sum()
-    return float(np.dot(w, x) / total), float(np.dot(w, y) / total)
-
-
 def inside_shares(sim_x, sim_y, field_x, field_y, cell, bandwidth,
                   percentages=INSIDE_PERCENTAGES):
     """Share (0-1) of the field points inside each simulated density region, and the
@@ -355,11 +351,11 @@ def score_stops(stops_list, inventory, release_xy, cell, bandwidth=None, weights
     field_w = fv if has_volume else np.ones(fx.size)
     field_runout = np.hypot(fx - rx, fy - ry)
     ref_length = float(np.dot(field_w, field_runout) / field_w.sum())
-    extra = {"field_cog": _weighted_cog(fx, fy, field_w), "ref_length_m": ref_length,
+    extra = {"field_cog": weighted_centre(fx, fy, field_w), "ref_length_m": ref_length,
              "sim_cog": None}
     if sx.size:
         sim_w = sv if has_volume else np.ones(sx.size)
-        cog = _weighted_cog(sx, sy, sim_w)
+        cog = weighted_centre(sx, sy, sim_w)
         extra["sim_cog"] = cog
         raw["cog_distance_m"] = math.hypot(cog[0] - extra["field_cog"][0],
                                            cog[1] - extra["field_cog"][1])
@@ -496,8 +492,7 @@ class CalibrationResult:
 
 def release_centroid(releases):
     """Volume-weighted centroid (x, y) of released blocks (a rockfall.Releases)."""
-    w = releases.volume
-    return float(np.dot(w, releases.x) / w.sum()), float(np.dot(w, releases.y) / w.sum())
+    return weighted_centre(releases.x, releases.y, releases.volume)
 
 
 def calibrate(terrain, releases, inventory, sweep, params=None, table=None, coverage=None,

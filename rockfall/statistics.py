@@ -7,6 +7,7 @@ blocks crossing a reference line (Table 2). Coordinates are in metres of a proje
 volumes in m3.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,27 @@ def _weights(weights, n, name="weights"):
     return w
 
 
+def weighted_centre(x, y, weights):
+    """(x, y) of the points weighted by ``weights`` (arrays of one length, the weights summing
+    to more than 0): the one computation of every centre of gravity and release centroid."""
+    w = np.asarray(weights, dtype=np.float64)
+    total = w.sum()
+    return float(np.dot(w, x) / total), float(np.dot(w, y) / total)
+
+
+def deposit_runout(stops, releases):
+    """(x, y, distance) of the mass-weighted centre of gravity of the pieces that stopped on
+    the DEM (``stops``: a SimulationResult.stops) and its horizontal distance (m) from the
+    volume-weighted centroid of ``releases`` (a rockfall.Releases); None if none stopped."""
+    keep = stops["status"] == 0
+    mass = stops["mass_kg"][keep]
+    if not mass.size or not mass.sum() > 0:
+        return None
+    cx, cy = weighted_centre(stops["x"][keep], stops["y"][keep], mass)
+    rx, ry = weighted_centre(releases.x, releases.y, releases.volume)
+    return cx, cy, math.hypot(cx - rx, cy - ry)
+
+
 def centre_of_gravity(x, y, weights=None):
     """Mass-weighted centre of gravity (x, y) of the stop points.
 
@@ -52,7 +74,7 @@ def centre_of_gravity(x, y, weights=None):
     total = w.sum()
     if not total > 0:
         raise ValueError("the weights (volumes) sum to zero: no centre of gravity")
-    return float(np.dot(w, x) / total), float(np.dot(w, y) / total)
+    return weighted_centre(x, y, w)
 
 
 def runout(stop_x, stop_y, release_x, release_y):

@@ -24,6 +24,22 @@ COMPILE_TIME = "about a minute on a 2-core machine"
 DONE_LINE = "rockgis-kernel-warmup: done"
 
 
+# The public entry points of the kernel cache: the adapters use these, never rockfall.kernel
+# (private). Each imports numba, so call them only where a simulation is about to run.
+
+def load_kernels():
+    """Import the numba kernels (each package name has its own numba cache folder: see
+    rockfall/kernel/__init__.py); nothing is compiled before a kernel's first call."""
+    from . import kernel  # noqa: F401  (importing it loads the kernels)
+
+
+def kernel_cache_is_cold():
+    """True when no compiled kernel of this package name is cached yet (the next run
+    compiles, for about COMPILE_TIME)."""
+    from . import kernel
+    return kernel.cache_is_cold()
+
+
 def compile_kernels():
     """Run a tiny simulation (a 12 x 12 m slope, two blocks, fragmentation on) so that numba
     compiles and caches every kernel a simulation uses. Returns the SimulationResult."""
