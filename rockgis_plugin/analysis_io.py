@@ -11,11 +11,11 @@ from qgis.core import (
     QgsFeatureRequest,
     QgsGeometry,
     QgsProcessingException,
-    QgsUnitTypes,
     QgsWkbTypes,
 )
 
-from .crs_scale import check_true_scale
+from .attributes import attribute_number
+from .crs_scale import require_metric_crs
 
 
 def require_points(source, layer_name):
@@ -36,26 +36,9 @@ def require_points(source, layer_name):
 
 
 def require_projected(crs, layer_name, extent=None):
-    """Raise unless ``crs`` is a valid projected CRS (distances, areas need metres) whose scale
-    at the centre of ``extent`` (if given) is true within config.MAX_MAP_SCALE_FACTOR."""
-    if not crs.isValid():
-        raise QgsProcessingException(
-            "{} has no coordinate reference system. Distances and areas are computed in "
-            "metres: assign a projected CRS (for example a UTM zone) to the layer."
-            .format(layer_name))
-    if crs.isGeographic():
-        raise QgsProcessingException(
-            "{} is in a geographic CRS ({}), in degrees. Distances and areas are computed in "
-            "metres: reproject the layer to a projected CRS (for example a UTM zone) first."
-            .format(layer_name, crs.authid() or crs.description()))
-    if crs.mapUnits() in (QgsUnitTypes.DistanceDegrees, QgsUnitTypes.DistanceUnknownUnit):
-        # e.g. a GeoPackage layer without SRS, which QGIS reads as "Undefined geographic SRS"
-        raise QgsProcessingException(
-            "{} has an undefined CRS ({}) whose units are not metres. Distances and areas "
-            "are computed in metres: assign the layer its projected CRS (for example a UTM "
-            "zone).".format(layer_name, crs.description() or "no name"))
-    if extent is not None:
-        check_true_scale(crs, extent, layer_name)
+    """Raise unless ``crs`` passes the CRS rule of RockGIS (crs_scale.require_metric_crs:
+    distances and areas need a projected CRS in metres with true scale)."""
+    require_metric_crs(crs, layer_name, extent, "layer")
 
 
 def field_index(source, field, layer_name, parameter_name):
@@ -74,20 +57,6 @@ def _request(crs, context):
     if crs is not None:
         request.setDestinationCrs(crs, context.transformContext())
     return request
-
-
-def _number(value, layer_name, field, fid):
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise QgsProcessingException(
-            "{}: field '{}' of feature {} is not a number ({!r}); fill in or remove that "
-            "feature.".format(layer_name, field, fid, value)) from None
-    if not np.isfinite(number):
-        raise QgsProcessingException(
-            "{}: field '{}' of feature {} is not a finite number ({})."
-            .format(layer_name, field, fid, number))
-    return number
 
 
 def read_points(source, context, layer_name, numeric=(), text=(), crs=None, feedback=None):
@@ -113,7 +82,7 @@ def read_points(source, context, layer_name, numeric=(), text=(), crs=None, feed
             points = geom.asMultiPoint()
         else:
             points = [geom.asPoint()]
-        nums = [_number(feature[i], layer_name, f, feature.id()) for f, i in numeric_idx]
+        nums = [attribute_number(feature[i], layer_name, f, feature.id()) for f, i in numeric_idx]
         texts = [str(feature[i]) for _f, i in text_idx]
         for point in points:
             xs.append(point.x())
@@ -143,7 +112,7 @@ def read_values(source, context, layer_name, field, parameter_name, group_field=
     request = QgsFeatureRequest().setFlags(QgsFeatureRequest.NoGeometry)
     values, groups = [], []
     for feature in source.getFeatures(request):
-        values.append(_number(feature[idx], layer_name, field, feature.id()))
+        values.append(attribute_number(feature[idx], layer_name, field, feature.id()))
         if gidx is not None:
             groups.append(str(feature[gidx]))
     if not values:

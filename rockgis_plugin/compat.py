@@ -74,8 +74,6 @@ def _enum(*candidates):
 
 FLAG_ADVANCED = _enum("QgsProcessingParameterDefinition.Flag.FlagAdvanced",
                       "Qgis.ProcessingParameterFlag.Advanced")
-FLAG_OPTIONAL = _enum("QgsProcessingParameterDefinition.Flag.FlagOptional",
-                      "Qgis.ProcessingParameterFlag.Optional")
 NUMBER_DOUBLE = _enum("QgsProcessingParameterNumber.Type.Double",
                       "Qgis.ProcessingNumberParameterType.Double")
 NUMBER_INTEGER = _enum("QgsProcessingParameterNumber.Type.Integer",
@@ -86,8 +84,25 @@ SOURCE_POLYGON = _enum("QgsProcessing.SourceType.TypeVectorPolygon",
                        "Qgis.ProcessingSourceType.VectorPolygon")
 SOURCE_LINE = _enum("QgsProcessing.SourceType.TypeVectorLine",
                     "Qgis.ProcessingSourceType.VectorLine")
-SOURCE_RASTER = _enum("QgsProcessing.SourceType.TypeRaster",
-                      "Qgis.ProcessingSourceType.Raster")
+SOURCE_VECTOR = _enum("QgsProcessing.SourceType.TypeVector",
+                      "Qgis.ProcessingSourceType.Vector")
+FIELD_NUMERIC = _enum("QgsProcessingParameterField.DataType.Numeric",
+                      "Qgis.ProcessingFieldParameterDataType.Numeric")
+#: Geometry types of the output layers (QgsWkbTypes.Type became Qgis.WkbType in 3.30).
+GEOMETRY_POINT_Z = _enum("QgsWkbTypes.Type.PointZ", "Qgis.WkbType.PointZ")
+GEOMETRY_LINESTRING_Z = _enum("QgsWkbTypes.Type.LineStringZ", "Qgis.WkbType.LineStringZ")
+GEOMETRY_MULTIPOLYGON = _enum("QgsWkbTypes.Type.MultiPolygon", "Qgis.WkbType.MultiPolygon")
+GEOMETRY_NONE = _enum("QgsWkbTypes.Type.NoGeometry", "Qgis.WkbType.NoGeometry")
+#: Geometry kinds of input layers (QgsWkbTypes.GeometryType became Qgis.GeometryType in 3.30).
+KIND_POINT = _enum("QgsWkbTypes.GeometryType.PointGeometry", "Qgis.GeometryType.Point")
+KIND_LINE = _enum("QgsWkbTypes.GeometryType.LineGeometry", "Qgis.GeometryType.Line")
+KIND_POLYGON = _enum("QgsWkbTypes.GeometryType.PolygonGeometry", "Qgis.GeometryType.Polygon")
+KIND_NONE = _enum("QgsWkbTypes.GeometryType.NullGeometry", "Qgis.GeometryType.Null")
+#: Distance units (QgsUnitTypes.DistanceUnit became Qgis.DistanceUnit in 3.30).
+UNIT_METRES = _enum("QgsUnitTypes.DistanceUnit.DistanceMeters", "Qgis.DistanceUnit.Meters")
+UNIT_DEGREES = _enum("QgsUnitTypes.DistanceUnit.DistanceDegrees", "Qgis.DistanceUnit.Degrees")
+UNIT_UNKNOWN = _enum("QgsUnitTypes.DistanceUnit.DistanceUnknownUnit",
+                     "Qgis.DistanceUnit.Unknown")
 
 
 #: Field kinds of the outputs -> the names of their Qt type (QMetaType and QVariant agree).

@@ -74,3 +74,43 @@ def check_true_scale(crs, extent, name, what="layer"):
             1.0 / factor, round(100.0 * (config.MAX_MAP_SCALE_FACTOR - 1.0), 6), what,
             utm_zone(lon, lat), "Raster > Projections > Warp" if what == "DEM"
             else "Processing: Reproject layer"))
+
+
+def require_metric_crs(crs, name, extent=None, what="layer"):
+    """The one CRS rule of RockGIS: raise QgsProcessingException unless ``crs`` is a valid,
+    projected CRS in metres whose scale at the centre of ``extent`` (if given) is true within
+    config.MAX_MAP_SCALE_FACTOR (check_true_scale). Every input whose distances, heights,
+    slopes or areas are used (the DEM, the analysed point layers) passes it.
+
+    ``name``: the parameter in the message; ``what``: the kind of input ("DEM", "layer").
+    A CRS whose units are unknown or degrees without being geographic (QGIS 3.22 reads a
+    GeoPackage layer without SRS as "Undefined geographic SRS") is told to be assigned; one in
+    other units (feet) to be reprojected.
+    """
+    from .compat import UNIT_DEGREES, UNIT_METRES, UNIT_UNKNOWN
+
+    the = "the " + what
+    assign = ("assign {} its CRS (Layer Properties > Source{}), a projected CRS in metres such "
+              "as a UTM zone".format(the, ", or Raster > Projections > Assign Projection"
+                                     if what == "DEM" else ""))
+    reproject = ("reproject {} to a projected CRS in metres (for example a UTM zone)"
+                 .format(the))
+    if crs is None or not crs.isValid():
+        raise QgsProcessingException("{} has no coordinate reference system: {}.".format(
+            name, assign))
+    if crs.isGeographic():
+        raise QgsProcessingException("{} is in a geographic CRS ({}), in degrees: {}.".format(
+            name, crs.authid() or crs.description(), reproject))
+    units = crs.mapUnits()
+    if units in (UNIT_DEGREES, UNIT_UNKNOWN):
+        raise QgsProcessingException(
+            "{} has an undefined CRS ({}) whose units are not metres: {}.".format(
+                name, crs.description() or "no name", assign))
+    if units != UNIT_METRES:
+        from qgis.core import QgsUnitTypes
+
+        raise QgsProcessingException("{} is in a CRS ({}) whose units are {}, not metres: {}."
+                                     .format(name, crs.authid() or crs.description(),
+                                             QgsUnitTypes.toString(units), reproject))
+    if extent is not None:
+        check_true_scale(crs, extent, name, what)

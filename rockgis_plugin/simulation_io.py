@@ -13,11 +13,9 @@ Reading (every error a QgsProcessingException naming the layer, field, feature o
   share of DEM cells it leaves uncovered, and the class check against the table.
 
 Writing: :func:`stop_fields`, :func:`stop_features`, :func:`trajectory_fields`,
-:func:`trajectory_features`, :class:`RasterAccumulator` (merges the rasters of several runs).
-
-:func:`import_kernels` imports the numba kernels with a cache folder of their own for this
-package name (see its docstring: a numba cache written under another package name cannot be
-read back).
+:func:`trajectory_features`. The rasters of several runs are combined by
+``rockfall.accumulate.RunRasters``; the kernels are loaded through ``rockfall.warmup`` (the
+model's public entry point of its numba cache).
 """
 import os
 
@@ -31,14 +29,14 @@ from qgis.core import (
     QgsPoint,
     QgsProcessingException,
     QgsProcessingFeatureSourceDefinition,
-    QgsUnitTypes,
     QgsWkbTypes,
 )
 
 from ..rockfall import STATUS_NAMES
-from ..rockfall.warmup import COMPILE_TIME
+from ..rockfall.warmup import COMPILE_TIME, kernel_cache_is_cold, load_kernels
 from .compat import is_text_field, make_field
-from .crs_scale import check_true_scale
+from .attributes import attribute_number
+from .crs_scale import require_metric_crs
 from .kernel_warmup import wait_for_warmup
 from .raster_io import read_raster
 
@@ -62,46 +60,11 @@ def _list_ids(ids, limit=10):
     return text + (" and {} more".format(len(ids) - limit) if len(ids) > limit else "")
 
 
-# --- numba cache ------------------------------------------------------------------------------
-
-def kernel_cache_dir():
-    """Folder of the numba cache of this plugin's kernels (one per package name)."""
-    from ..rockfall import kernel
-    return kernel.cache_dir()
-
-
-def kernel_cache_is_cold():
-    """True when no compiled kernel of this package name is cached yet (first run compiles)."""
-    from ..rockfall import kernel
-    return kernel.cache_is_cold()
-
-
-def import_kernels():
-    """Import rockfall's numba kernels (each package name has its own numba cache: see
-    rockfall/kernel/__init__.py)."""
-    from ..rockfall import kernel  # noqa: F401  (importing it loads the kernels)
-
-
 # --- DEM ------------------------------------------------------------------------------------
 
 def check_dem_crs(crs, name="DEM", extent=None):
-    """Raise unless ``crs`` is a valid projected CRS in metres whose scale at the centre of
-    ``extent`` (if given) is true within config.MAX_MAP_SCALE_FACTOR (crs_scale)."""
-    hint = "reproject the DEM to a projected CRS in metres (for example a UTM zone)"
-    if crs is None or not crs.isValid():
-        raise QgsProcessingException(
-            "{} has no coordinate reference system: assign the DEM its CRS (Layer Properties "
-            "> Source, or Raster > Projections > Assign Projection), a projected CRS in "
-            "metres such as a UTM zone.".format(name))
-    if crs.isGeographic():
-        raise QgsProcessingException("{} is in a geographic CRS ({}), in degrees: {}.".format(
-            name, crs.authid() or crs.description(), hint))
-    if crs.mapUnits() != QgsUnitTypes.DistanceMeters:
-        raise QgsProcessingException("{} is in a CRS ({}) whose units are {}, not metres: {}."
-                                     .format(name, crs.authid() or crs.description(),
-                                             QgsUnitTypes.toString(crs.mapUnits()), hint))
-    if extent is not None:
-        check_true_scale(crs, extent, name, "DEM")
+    """Raise unless ``crs`` passes the CRS rule of RockGIS (crs_scale.require_metric_crs)."""
+    require_metric_crs(crs, name, extent, "DEM")
 
 
 def read_dem(layer, name="DEM"):
@@ -151,24 +114,8 @@ def _check_field_type(fields, name, layer_name):
 
 
 def _value(raw, kind, layer_name, field, fid):
-    """A number from an attribute value, or None for NULL; errors name feature and field."""
-    if raw is None or (hasattr(raw, "isNull") and raw.isNull()):
-        return None
-    if isinstance(raw, str) and not raw.strip():
-        return None
-    try:
-        number = float(raw)
-    except (TypeError, ValueError):
-        raise QgsProcessingException(
-            "{}: field '{}' of feature {} is not a number ({!r}).".format(
-                layer_name, field, fid, raw)) from None
-    if not np.isfinite(number):
-        raise QgsProcessingException("{}: field '{}' of feature {} is not a finite number."
-                                     .format(layer_name, field, fid))
-    if kind == "int" and number != round(number):
-        raise QgsProcessingException("{}: field '{}' of feature {} must be a whole number "
-                                     "(got {:g}).".format(layer_name, field, fid, number))
-    return number
+    """A number from an attribute value, or None for NULL (attributes.attribute_number)."""
+    return attribute_number(raw, layer_name, field, fid, kind=kind, allow_null=True)
 
 
 def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedback=None):
@@ -273,7 +220,7 @@ def prepare_terrain(grid, points, feedback):
     # for it rather than compile them a second time in parallel
     wait_for_warmup(feedback)
     cold = kernel_cache_is_cold()
-    import_kernels()
+    load_kernels()
     if cold:
         feedback.pushInfo("Compiling the simulation kernel, once (first run on this computer; "
                           "{}).".format(COMPILE_TIME))
@@ -490,8 +437,9 @@ def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COV
 
 # --- outputs ------------------------------------------------------------------------------------
 
-#: Stop-point fields (public API, in this order): name -> kind (compat.make_field).
-STOP_FIELDS = (
+#: Fields of the stop-point layer (public API, in this order): name -> kind (compat.make_field).
+#: (rockfall.accumulate.STOP_FIELDS are the raw arrays of the model, not these.)
+STOP_POINT_FIELDS = (
     ("block_id", "int64"), ("root_id", "int64"),
     ("parent_id", "int64"), ("generation", "int"),
     ("source_id", "int64"), ("run", "int"), ("volume_m3", "double"),
@@ -503,7 +451,7 @@ STOP_FIELDS = (
 
 def stop_fields():
     fields = QgsFields()
-    for name, kind in STOP_FIELDS:
+    for name, kind in STOP_POINT_FIELDS:
         fields.append(make_field(name, kind))
     return fields
 
@@ -541,41 +489,3 @@ def trajectory_features(lines, source_ids, run, fields):
         feature.setGeometry(QgsGeometry(line))
         feature.setAttributes([int(block_id), int(root), int(source_ids[root]), int(run)])
         yield feature
-
-
-class RasterAccumulator:
-    """Merges the rasters of several runs.
-
-    passage: sum over runs; reach probability: blocks that reached a cell over blocks released
-    in all runs; energy and height: max over runs, mean weighted by the passages of each run,
-    p95 the largest of the runs' p95 (exact for one run, an upper bound otherwise).
-    """
-
-    def __init__(self, shape):
-        self.passage = np.zeros(shape, np.int64)
-        self.reach = np.zeros(shape, np.int64)
-        self.released = 0
-        self.values = {}
-        for q in ("energy", "height"):
-            self.values[q] = {"max": np.zeros(shape), "sum": np.zeros(shape),
-                              "p95": np.zeros(shape)}
-
-    def add(self, result, released):
-        passage = np.asarray(result.passage, dtype=np.int64)
-        self.passage += passage
-        self.reach += np.asarray(result.reach, dtype=np.int64)
-        self.released += int(released)
-        for q in ("energy", "height"):
-            acc = self.values[q]
-            np.maximum(acc["max"], getattr(result, q + "_max"), out=acc["max"])
-            acc["sum"] += getattr(result, q + "_mean") * passage
-            np.maximum(acc["p95"], getattr(result, q + "_p95"), out=acc["p95"])
-
-    def bands(self, quantity):
-        """[max, mean, p95] arrays of "energy" (kJ) or "height" (m)."""
-        acc = self.values[quantity]
-        mean = np.where(self.passage > 0, acc["sum"] / np.maximum(self.passage, 1), 0.0)
-        return [acc["max"], mean, acc["p95"]]
-
-    def reach_probability(self):
-        return self.reach / float(max(self.released, 1))
