@@ -1,23 +1,20 @@
 """rockgis:calibrate - parameter sweep against a field inventory of stops (paper section 4.2).
 
-Orchestration only: the simulation inputs are the parameters of rockgis:simulaterockfall
-(their definitions are cloned from that algorithm, so both offer the same keys, defaults,
-bounds and help), read with ``rockgis_plugin.simulation_io``; the sweep, the criteria and the
-combined score are ``rockfall.calibration`` (its docstring documents them); the parameter file
-and the report are ``rockgis_plugin.calibration_io``.
+Orchestration only: the simulation inputs are those of rockgis:simulaterockfall, declared and
+read by the same code (``rockgis_plugin.simulation_inputs``, from the one table of parameters
+``rockfall.params``), so both offer the same keys, defaults, bounds and help; the sweep, the
+criteria and the combined score are ``rockfall.calibration`` (its docstring documents them);
+the parameter file and the report are ``rockgis_plugin.calibration_io``.
 """
 
-import functools
 import json
 import time
 
 import numpy as np
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingOutputString,
@@ -26,21 +23,16 @@ from qgis.core import (
     QgsProcessingParameterField,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterString,
-    QgsWkbTypes,
 )
 
-from ..rockgis_plugin.compat import check_dependencies, make_field
+from ..rockfall.params import MODEL_KEYS
+from ..rockgis_plugin.compat import (FIELD_NUMERIC, GEOMETRY_NONE, SOURCE_POINT, SOURCE_VECTOR,
+                                     check_dependencies, make_field)
 from ..rockgis_plugin.outputs import missing_as_null
+from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
+                                                generic_check_values, read_inputs,
+                                                read_params, read_table)
 from .base import RockGISAlgorithm
-from .simulate_rockfall import PARAM_KEYS, SimulateRockfallAlgorithm
-
-#: Parameters of rockgis:simulaterockfall that rockgis:calibrate offers unchanged (cloned).
-SIMULATION_KEYS = ("DEM", "COVERAGE", "COVERAGE_TABLE", "DEFAULT_CLASS", "SOURCES", "N_BLOCKS",
-                   "BLOCK_VOLUME", "RELEASE_HEIGHT", "IBSD", "IBSD_FIELD", "ROCK_DENSITY",
-                   "RESTITUTION_VARIATION", "STOP_VELOCITY", "ROLLING", "FRAGMENTATION",
-                   "ENERGY_THRESHOLD", "SURVIVAL_PROBABILITY", "BREAKAGE_ENERGY_LOSS",
-                   "POWER_LAW_C", "POWER_LAW_B", "CONE_ANGLE", "MAX_FRAGMENTS", "SEED",
-                   "REPETITIONS")
 
 #: Runs per set by default (the paper ran five simulations of its calibrated set).
 DEFAULT_REPETITIONS = 5
@@ -83,40 +75,24 @@ class CalibrateAlgorithm(RockGISAlgorithm):
     BEST_PARAMETERS = "BEST_PARAMETERS"
     REPORT = "REPORT"
 
-    def __init__(self):
-        super().__init__()
-        self._sim = None
-
-    def _simulation(self):
-        """An initialised rockgis:simulaterockfall: the source of the shared definitions and
-        of the parameter reading (Params, coverage table)."""
-        if self._sim is None:
-            self._sim = SimulateRockfallAlgorithm()
-            self._sim.initAlgorithm()
-        return self._sim
-
     def initAlgorithm(self, config_=None):
-        sim = self._simulation()
-        for key in SIMULATION_KEYS:
-            param = sim.parameterDefinition(key).clone()
-            if key == "REPETITIONS":
-                param.setDefaultValue(DEFAULT_REPETITIONS)
-                param.setHelp(self.tr(
-                    "Runs per parameter set, each with its own seed derived from SEED (the "
-                    "same seeds for every set). More runs make the scores steadier and the "
-                    "sweep slower (sets x runs simulations)."))
-            self.addParameter(param)
+        added = add_simulation_parameters(self)
+        added["REPETITIONS"].setDefaultValue(DEFAULT_REPETITIONS)
+        added["REPETITIONS"].setHelp(self.tr(
+            "Runs per parameter set, each with its own seed derived from SEED (the same seeds "
+            "for every set). More runs make the scores steadier and the sweep slower (sets x "
+            "runs simulations)."))
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.INVENTORY, self.tr("Field inventory of stopping points"),
-                [QgsProcessing.SourceType.TypeVectorPoint]),
+                [SOURCE_POINT]),
             "Where blocks stopped in the field (points, any CRS: transformed to the DEM's). "
             "Multipoints give one stop per part.")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.INVENTORY_VOLUME_FIELD, self.tr("Inventory volume field (m3)"),
                 parentLayerParameterName=self.INVENTORY, optional=True,
-                type=QgsProcessingParameterField.Numeric),
+                type=FIELD_NUMERIC),
             "Optional field of INVENTORY with the block volumes (m3). With it the centres of "
             "gravity are volume-weighted and the stopped volume and block volume distribution "
             "are compared; without it those criteria are left out.")
@@ -129,7 +105,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
             "CONE_ANGLE. Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1; CONE_ANGLE:10:40:10.")
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.TABLE, self.tr("Calibration table"),
-                                              QgsProcessing.SourceType.TypeVector),
+                                              SOURCE_VECTOR),
             "One row per parameter set (no geometry): set, the swept values, every criterion "
             "(cog_distance_m, runout_ks, inside_50/80/95, count_diff, volume_diff, rbsd_ks) "
             "and score; rank 1 is the best set.")
@@ -154,7 +130,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         text = self.parameterAsString(parameters, self.SWEEP, context)
         try:
-            axes = cal.parse_sweep(text, aliases=PARAM_KEYS)
+            axes = cal.parse_sweep(text, aliases=MODEL_KEYS)
             sets = cal.parameter_grid(axes)
             for values in sets:
                 cal.apply_set(axes, values, params, table)
@@ -163,65 +139,30 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         return axes, sets
 
     def checkParameterValues(self, parameters, context):
-        sim = self._simulation()
-        ok, message = super().checkParameterValues(sim.generic_check_values(parameters),
-                                                   context)
+        ok, message = super().checkParameterValues(generic_check_values(parameters), context)
         if not ok:
             return ok, message
         try:
-            params = sim._params(parameters, context)
-            table = sim._table(parameters, context)
-            sim._ibsd(parameters, context, text_only=True)
-            self._sweep(parameters, context, params, table)
+            check_inputs(self, parameters, context)
+            self._sweep(parameters, context, read_params(self, parameters, context),
+                        read_table(self, parameters, context))
         except QgsProcessingException as err:
             return False, str(err)
         return True, ""
 
-    def processAlgorithm(self, parameters, context, feedback):
-        check_dependencies()
+    def _inventory(self, parameters, context, dem_crs, feedback):
+        """The field inventory (rockfall.calibration.Inventory) in the DEM's CRS, and the
+        name of its volume field ("" without)."""
         from ..rockfall import calibration as cal
-        from ..rockfall import Cancelled, Releases
         from ..rockgis_plugin import analysis_io
-        from ..rockgis_plugin import calibration_io as cio
-        from ..rockgis_plugin import simulation_io as sio
 
-        t_start = time.perf_counter()
-        sim = self._simulation()
-        # ---- read and check everything before any work -----------------------------------
-        params = sim._params(parameters, context)
-        table = sim._table(parameters, context)
-        axes, sets = self._sweep(parameters, context, params, table)
-        default_class = self.parameterAsInt(parameters, "DEFAULT_CLASS", context)
-        seed = self.parameterAsInt(parameters, "SEED", context)
-        repetitions = self.parameterAsInt(parameters, "REPETITIONS", context)
-
-        dem_layer = self.parameterAsRasterLayer(parameters, "DEM", context)
-        if dem_layer is None:
-            raise QgsProcessingException(self.invalidRasterError(parameters, "DEM"))
-        grid = sio.read_dem(dem_layer)
-        dem_crs = QgsCoordinateReferenceSystem.fromWkt(grid.crs_wkt)
-        if not dem_crs.isValid():
-            dem_crs = dem_layer.crs()
-        coverage_layer = self.parameterAsRasterLayer(parameters, "COVERAGE", context)
-        coverage = sio.prepare_coverage(coverage_layer, grid, table, default_class, feedback)
-
-        sources = self.parameterAsSource(parameters, "SOURCES", context)
-        if sources is None:
-            raise QgsProcessingException(self.invalidSourceError(parameters, "SOURCES"))
-        defaults = {"n_blocks": self.parameterAsInt(parameters, "N_BLOCKS", context),
-                    "volume": self.parameterAsDouble(parameters, "BLOCK_VOLUME", context),
-                    "height": self.parameterAsDouble(parameters, "RELEASE_HEIGHT", context)}
-        points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
-                                               feedback=feedback)
-        ibsd = sim._ibsd(parameters, context, feedback)
-
-        inventory_source = self.parameterAsSource(parameters, self.INVENTORY, context)
-        if inventory_source is None:
+        source = self.parameterAsSource(parameters, self.INVENTORY, context)
+        if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INVENTORY))
-        analysis_io.require_points(inventory_source, self.INVENTORY)
+        analysis_io.require_points(source, self.INVENTORY)
         volume_field = self.parameterAsString(parameters, self.INVENTORY_VOLUME_FIELD, context)
         numeric = [(volume_field, self.INVENTORY_VOLUME_FIELD)] if volume_field else []
-        ix, iy, values = analysis_io.read_points(inventory_source, context, self.INVENTORY,
+        ix, iy, values = analysis_io.read_points(source, context, self.INVENTORY,
                                                  numeric=numeric, crs=dem_crs,
                                                  feedback=feedback)
         try:
@@ -229,25 +170,30 @@ class CalibrateAlgorithm(RockGISAlgorithm):
                                       else None)
         except ValueError as err:
             raise QgsProcessingException("INVENTORY: {}".format(err)) from err
+        return inventory, volume_field
 
-        try:
-            if ibsd is not None:
-                releases = functools.partial(
-                    Releases.from_ibsd, ibsd, points["x"], points["y"], points["height"],
-                    vx=points["vx"], vy=points["vy"], vz=points["vz"],
-                    source_id=points["source_id"])
-                releases(seed)
-            else:
-                releases = Releases.from_sources(points["x"], points["y"], points["height"],
-                                                 points["volume"], points["n_blocks"],
-                                                 points["vx"], points["vy"], points["vz"],
-                                                 points["source_id"])
-        except ValueError as err:
-            raise QgsProcessingException("SOURCES: {}".format(err)) from err
+    def processAlgorithm(self, parameters, context, feedback):
+        check_dependencies()
+        from ..rockfall import calibration as cal
+        from ..rockfall import Cancelled
 
-        terrain = sio.prepare_terrain(grid, points, feedback)
-        if used_fields:
-            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))
+        t_start = time.perf_counter()
+        # ---- read and check everything before any work -----------------------------------
+        inputs = read_inputs(self, parameters, context, feedback)
+        params, table = inputs.params, inputs.table
+        axes, sets = self._sweep(parameters, context, params, table)
+        inventory, volume_field = self._inventory(parameters, context, inputs.dem_crs,
+                                                  feedback)
+        if inputs.ibsd is not None:
+            # the IBSD blocks go to the release points anew for every run's seed
+            releases = inputs.releases
+            releases(inputs.seed)  # the errors of the release points, before any work
+        else:
+            releases = inputs.releases(inputs.seed)
+        terrain = inputs.terrain(feedback)
+        repetitions = inputs.repetitions
+        if inputs.used_fields:
+            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(inputs.used_fields)))
         feedback.pushInfo("{} parameter set(s) x {} run(s) = {} simulations; inventory of {} "
                           "stop(s){}.".format(len(sets), repetitions, len(sets) * repetitions,
                                               len(inventory), " with volumes" if volume_field
@@ -260,9 +206,9 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         try:
             result = cal.calibrate(terrain, releases, inventory, axes, params=params,
-                                   table=table, coverage=coverage,
-                                   default_class=default_class, repetitions=repetitions,
-                                   seed=seed, progress=progress)
+                                   table=table, coverage=inputs.coverage,
+                                   default_class=inputs.default_class, repetitions=repetitions,
+                                   seed=inputs.seed, progress=progress)
         except Cancelled:
             raise self.cancelled("Cancelled by the user between parameter sets: nothing was "
                                  "written.") from None
@@ -271,59 +217,12 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         # ---- outputs -------------------------------------------------------------------
         best = result.best_row
-        order = sorted(range(len(result.rows)), key=lambda i: (result.rows[i]["score"], i))
-        rank = {i: k + 1 for k, i in enumerate(order)}
-        fields = QgsFields()
-        for column in result.columns:
-            fields.append(make_field(column, "int" if column == "set" else "double"))
-        fields.append(make_field("rank", "int"))
-        sink, dest = self.parameterAsSink(parameters, self.TABLE, context, fields,
-                                          QgsWkbTypes.NoGeometry, dem_crs)
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.TABLE))
-        for i, row in enumerate(result.rows):
-            feature = QgsFeature(fields)
-            feature.setAttributes(missing_as_null(
-                [int(row[c]) if c == "set" else float(row[c]) for c in result.columns]
-                + [rank[i]]))
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
-        del sink
-
-        sim_values = cio.simulation_parameters(result.best_params, PARAM_KEYS, seed,
-                                               repetitions, default_class)
-        best_json = json.dumps({"set": int(best["set"]), "score": float(best["score"]),
-                                "criteria": {k: best[k] for k in result.columns
-                                             if k not in ("set", "score")},
-                                "parameters": sim_values,
-                                "coverage_table": cio.coverage_rows(result.best_table)},
-                               sort_keys=True, allow_nan=True)
-        results = {self.TABLE: dest, self.BEST: best_json, self.BEST_SET: int(best["set"]),
-                   self.BEST_SCORE: float(best["score"])}
-        best_path = self.parameterAsFileOutput(parameters, self.BEST_PARAMETERS, context)
-        if best_path:
-            cio.write_parameter_file(best_path, sim_values, result.best_table)
-            results[self.BEST_PARAMETERS] = best_path
-
+        results = {self.TABLE: self._write_table(parameters, context, result, inputs.dem_crs)}
+        results.update(self._write_best(parameters, context, result, inputs))
         report_path = self.parameterAsFileOutput(parameters, self.REPORT, context)
         if report_path:
-            from ..rockgis_plugin.density import density_polygons
-
-            stops = result.best_stops
-            xs = [s["x"][s["status"] == 0] for s in stops]
-            ys = [s["y"][s["status"] == 0] for s in stops]
-            xs, ys = np.concatenate(xs), np.concatenate(ys)
-            cell = max(grid.cell_w, grid.cell_h)
-            polys = (density_polygons(xs, ys, None, grid.crs_wkt, cell,
-                                      cal.DENSITY_BANDWIDTH_CELLS * cell, [50, 80, 95])
-                     if xs.size else [])
-            settings = [["sweep", self.parameterAsString(parameters, self.SWEEP, context)],
-                        ["parameter sets", len(sets)], ["runs per set", repetitions],
-                        ["seed", seed], ["inventory stops", len(inventory)],
-                        ["inventory volumes", volume_field or "none"]]
-            rings = cio.geometry_rings([p["geometry"] for p in polys])
-            report = cio.build_report(result, inventory, result.release_xy, rings,
-                                      "RockGIS calibration", settings)
-            report.write(report_path)
+            self._write_report(report_path, parameters, context, result, inputs, inventory,
+                               volume_field, len(sets))
             results[self.REPORT] = report_path
 
         for axis in result.axes:
@@ -336,3 +235,70 @@ class CalibrateAlgorithm(RockGISAlgorithm):
                                   time.perf_counter() - t_start))
         feedback.setProgress(100.0)
         return results
+
+    # ------------------------------------------------------------------------------------
+    def _write_table(self, parameters, context, result, crs):
+        """The calibration table (one row per set, ranked); returns its destination."""
+        order = sorted(range(len(result.rows)), key=lambda i: (result.rows[i]["score"], i))
+        rank = {i: k + 1 for k, i in enumerate(order)}
+        fields = QgsFields()
+        for column in result.columns:
+            fields.append(make_field(column, "int" if column == "set" else "double"))
+        fields.append(make_field("rank", "int"))
+        sink, dest = self.parameterAsSink(parameters, self.TABLE, context, fields,
+                                          GEOMETRY_NONE, crs)
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, self.TABLE))
+        for i, row in enumerate(result.rows):
+            feature = QgsFeature(fields)
+            feature.setAttributes(missing_as_null(
+                [int(row[c]) if c == "set" else float(row[c]) for c in result.columns]
+                + [rank[i]]))
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+        del sink
+        return dest
+
+    def _write_best(self, parameters, context, result, inputs):
+        """BEST, BEST_SET, BEST_SCORE and the parameter file (BEST_PARAMETERS, if asked)."""
+        from ..rockgis_plugin import calibration_io as cio
+
+        best = result.best_row
+        sim_values = cio.simulation_parameters(result.best_params, inputs.seed,
+                                               inputs.repetitions, inputs.default_class)
+        best_json = json.dumps({"set": int(best["set"]), "score": float(best["score"]),
+                                "criteria": {k: best[k] for k in result.columns
+                                             if k not in ("set", "score")},
+                                "parameters": sim_values,
+                                "coverage_table": cio.coverage_rows(result.best_table)},
+                               sort_keys=True, allow_nan=True)
+        results = {self.BEST: best_json, self.BEST_SET: int(best["set"]),
+                   self.BEST_SCORE: float(best["score"])}
+        best_path = self.parameterAsFileOutput(parameters, self.BEST_PARAMETERS, context)
+        if best_path:
+            cio.write_parameter_file(best_path, sim_values, result.best_table)
+            results[self.BEST_PARAMETERS] = best_path
+        return results
+
+    def _write_report(self, path, parameters, context, result, inputs, inventory,
+                      volume_field, n_sets):
+        """The HTML report, with the best set's 50, 80 and 95 % density polygons."""
+        from ..rockfall import calibration as cal
+        from ..rockgis_plugin import calibration_io as cio
+        from ..rockgis_plugin.density import density_polygons
+
+        grid = inputs.grid
+        stops = result.best_stops
+        xs = np.concatenate([s["x"][s["status"] == 0] for s in stops])
+        ys = np.concatenate([s["y"][s["status"] == 0] for s in stops])
+        cell = max(grid.cell_w, grid.cell_h)
+        polys = (density_polygons(xs, ys, None, grid.crs_wkt, cell,
+                                  cal.DENSITY_BANDWIDTH_CELLS * cell, [50, 80, 95])
+                 if xs.size else [])
+        settings = [["sweep", self.parameterAsString(parameters, self.SWEEP, context)],
+                    ["parameter sets", n_sets], ["runs per set", inputs.repetitions],
+                    ["seed", inputs.seed], ["inventory stops", len(inventory)],
+                    ["inventory volumes", volume_field or "none"]]
+        rings = cio.geometry_rings([p["geometry"] for p in polys])
+        report = cio.build_report(result, inventory, result.release_xy, rings,
+                                  "RockGIS calibration", settings)
+        report.write(path)

@@ -1,38 +1,24 @@
 """rockgis:densitypolygons - polygons holding given shares of a point layer (paper Fig. 9)."""
 
 from qgis.core import (
-    QgsFeature,
-    QgsFeatureSink,
-    QgsFields,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterFeatureSource,
     QgsProcessingParameterField,
     QgsProcessingParameterNumber,
     QgsProcessingParameterString,
-    QgsWkbTypes,
 )
 
 from ..rockgis_plugin.analysis_io import read_points, require_points, require_projected
-from ..rockgis_plugin.compat import make_field
-from ..rockgis_plugin.density import density_polygons
+from ..rockgis_plugin.compat import FIELD_NUMERIC, NUMBER_DOUBLE, SOURCE_POINT, SOURCE_POLYGON
+from ..rockgis_plugin.density import (density_polygons, parse_percentages,
+                                      write_density_polygons)
 from ..rockgis_plugin.outputs import check_destinations
 from .base import RockGISAlgorithm
 
 
-def parse_percentages(text):
-    """'50, 80, 96, 99' -> [50.0, 80.0, 96.0, 99.0]; QgsProcessingException if malformed."""
-    try:
-        values = [float(t) for t in text.replace(";", ",").split(",") if t.strip()]
-    except ValueError:
-        raise QgsProcessingException(
-            "PERCENTAGES must be numbers separated by commas, such as 50, 80, 96, 99 "
-            "(got '{}').".format(text)) from None
-    if not values or any(not 0 < v <= 100 for v in values):
-        raise QgsProcessingException(
-            "PERCENTAGES must be one or more values in (0, 100] (got '{}').".format(text))
-    return values
+#: The fields of OUTPUT (rockgis_plugin.density.DENSITY_FIELDS).
+OUTPUT_FIELDS = ("percent", "points_pct", "area_m2")
 
 
 class DensityPolygonsAlgorithm(RockGISAlgorithm):
@@ -60,26 +46,26 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.INPUT, self.tr("Points (stop points or field inventory)"),
-                [QgsProcessing.SourceType.TypeVectorPoint]),
+                [SOURCE_POINT]),
             "Point layer whose density is mapped, in a projected CRS (metres) with true scale "
             "at the points (within 1 %: Web Mercator EPSG:3857 is refused).")
         self.add_parameter(
             QgsProcessingParameterField(
                 self.WEIGHT_FIELD, self.tr("Weight field (empty: count the points)"),
                 parentLayerParameterName=self.INPUT,
-                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
+                type=FIELD_NUMERIC, optional=True),
             "Numeric field weighting each point, for example volume_m3 for shares of the "
             "deposited volume. Empty: every point counts once (shares of the number of blocks, "
             "as in the paper).")
         cell = QgsProcessingParameterNumber(
             self.CELL_SIZE, self.tr("Cell size of the density grid (m)"),
-            QgsProcessingParameterNumber.Type.Double, 2.0, minValue=0.01)
+            NUMBER_DOUBLE, 2.0, minValue=0.01)
         self.add_parameter(
             cell, "Side of the square cells (m) the density is computed on; the polygon edges "
             "follow these cells. Typically the DEM cell size or a few times it.")
         bandwidth = QgsProcessingParameterNumber(
             self.BANDWIDTH, self.tr("Smoothing bandwidth (m)"),
-            QgsProcessingParameterNumber.Type.Double, 5.0, minValue=0.0)
+            NUMBER_DOUBLE, 5.0, minValue=0.0)
         self.add_parameter(
             bandwidth, "Standard deviation (m) of the Gaussian kernel smoothing the density. "
             "Larger values give rounder polygons; 0 traces the occupied cells themselves.")
@@ -87,12 +73,13 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterString(
                 self.PERCENTAGES, self.tr("Percentages (comma separated)"),
                 defaultValue="50, 80, 96, 99"),
-            "Shares of the points (or weight), in percent, each polygon encloses. The paper "
-            "uses 50, 80, 96 and 99 %.")
+            "Shares of the points (or weight), in percent, each polygon encloses: each above 0 "
+            "and at most 100 (100: the region of every point). The paper uses 50, 80, 96 and "
+            "99 %.")
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
                 self.OUTPUT, self.tr("Density polygons"),
-                QgsProcessing.SourceType.TypeVectorPolygon),
+                SOURCE_POLYGON),
             "One multipolygon per percentage: percent (requested share), points_pct (share "
             "actually enclosed, at least the requested one), area_m2.")
 
@@ -101,7 +88,8 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         if not ok:
             return ok, message
         try:
-            parse_percentages(self.parameterAsString(parameters, self.PERCENTAGES, context))
+            parse_percentages(self.parameterAsString(parameters, self.PERCENTAGES, context),
+                              self.PERCENTAGES)
         except QgsProcessingException as err:
             return False, str(err)
         return True, ""
@@ -114,7 +102,7 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         cell = self.parameterAsDouble(parameters, self.CELL_SIZE, context)
         bandwidth = self.parameterAsDouble(parameters, self.BANDWIDTH, context)
         percentages = parse_percentages(
-            self.parameterAsString(parameters, self.PERCENTAGES, context))
+            self.parameterAsString(parameters, self.PERCENTAGES, context), self.PERCENTAGES)
         require_points(source, "INPUT")
         require_projected(source.sourceCrs(), "INPUT", source.sourceExtent())
         numeric = [(weight_field, self.WEIGHT_FIELD)] if weight_field else []
@@ -138,22 +126,6 @@ class DensityPolygonsAlgorithm(RockGISAlgorithm):
         if feedback.isCanceled():
             raise self.cancelled()
 
-        fields = QgsFields()
-        fields.append(make_field("percent", "double"))
-        fields.append(make_field("points_pct", "double"))
-        fields.append(make_field("area_m2", "double"))
-        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
-                                             QgsWkbTypes.MultiPolygon, source.sourceCrs())
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
-
-        # Largest share first: in the default rendering the inner polygons are drawn on top.
-        for item in sorted(polygons, key=lambda d: -d["percent"]):
-            feature = QgsFeature(fields)
-            feature.setGeometry(item["geometry"])
-            feature.setAttributes([item["percent"], item["achieved_percent"], item["area_m2"]])
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
-            feedback.pushInfo("{:g} %: {:.1f} m2, encloses {:.2f} %.".format(
-                item["percent"], item["area_m2"], item["achieved_percent"]))
-        del sink     # commit the output (a GeoPackage writer commits when it goes)
+        dest_id = write_density_polygons(self, parameters, self.OUTPUT, context, polygons,
+                                         source.sourceCrs(), OUTPUT_FIELDS, feedback)
         return {self.OUTPUT: dest_id}

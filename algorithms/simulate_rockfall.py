@@ -19,39 +19,31 @@ Choices documented here (and in the help):
   writing removes what it had written: a cancelled run leaves no output at all.
 """
 
-import math
 import os
 import time
 
 import numpy as np
 from osgeo import gdal
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsFeature,
     QgsFeatureSink,
-    QgsFields,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingLayerPostProcessorInterface,
     QgsProcessingOutputNumber,
-    QgsProcessingParameterBoolean,
-    QgsProcessingParameterFeatureSink,
-    QgsProcessingParameterFeatureSource,
     QgsProcessingParameterEnum,
-    QgsProcessingParameterField,
-    QgsProcessingParameterFile,
-    QgsProcessingParameterNumber,
+    QgsProcessingParameterFeatureSink,
     QgsProcessingParameterRasterDestination,
-    QgsProcessingParameterRasterLayer,
     QgsProcessingParameterString,
-    QgsWkbTypes,
 )
 
 from ..rockfall import config
-from ..rockfall.coverage import CoverageTable
-from ..rockfall.params import Params
-from ..rockgis_plugin.compat import check_dependencies, make_field
+from ..rockfall.accumulate import RunRasters
+from ..rockfall.statistics import deposit_runout
+from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, SOURCE_LINE,
+                                     SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
+from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
+from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
+                                                generic_check_values, read_inputs)
 from .base import RockGISAlgorithm
 
 _STYLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -67,45 +59,8 @@ DENSITY_SHARE = 5.0
 #: Stop points written between two progress reports (and cancel checks).
 WRITE_BATCH = 256
 
-#: Parameter key -> field of rockfall.Params (errors of Params.validate name the key).
-PARAM_KEYS = {
-    "ROCK_DENSITY": "rock_density",
-    "RESTITUTION_VARIATION": "restitution_variation",
-    "STOP_VELOCITY": "stop_velocity",
-    "ENERGY_THRESHOLD": "energy_threshold_kj",
-    "SURVIVAL_PROBABILITY": "survival_probability",
-    "BREAKAGE_ENERGY_LOSS": "breakage_energy_loss",
-    "POWER_LAW_C": "power_law_c",
-    "POWER_LAW_B": "power_law_b",
-    "CONE_ANGLE": "cone_angle_deg",
-    "MAX_FRAGMENTS": "max_fragments",
-    "SIZE_EFFECT": "size_effect",
-    "MAX_IMPACTS": "max_impacts",
-    "MAX_TIME": "max_time_s",
-    "MAX_PATH": "max_path_m",
-}
-
-#: Parameters that are integers in rockfall.Params.
-INTEGER_PARAMS = ("max_fragments", "max_impacts")
-
-
-def parse_percentages(text):
-    """'50,80,90' -> sorted unique floats in (0, 100); QgsProcessingException otherwise."""
-    try:
-        values = [float(t) for t in str(text).replace(";", ",").split(",") if t.strip()]
-    except ValueError:
-        raise QgsProcessingException(
-            "DENSITY_PERCENTAGES must be numbers separated by commas, such as 50,80,90,96,99 "
-            "(got '{}').".format(text)) from None
-    if not values:
-        raise QgsProcessingException("DENSITY_PERCENTAGES is empty; give at least one "
-                                     "percentage, such as 50,80,90,96,99.")
-    bad = [v for v in values if not (0.0 < v < 100.0) or not math.isfinite(v)]
-    if bad:
-        raise QgsProcessingException(
-            "DENSITY_PERCENTAGES must lie strictly between 0 and 100; {:g} does not (got '{}')."
-            .format(bad[0], text))
-    return sorted(set(values))
+#: The fields of the DENSITY_POLYGONS output (rockgis_plugin.density.DENSITY_FIELDS).
+DENSITY_POLYGON_FIELDS = ("percent", "area_m2")
 
 
 class _StageFeedback:
@@ -252,157 +207,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # Post-processors must outlive processAlgorithm (else Python frees them: PyQGIS trap).
         self._post_processors = []
 
-    # ------------------------------------------------------------------------------------
-    def _number(self, key, title, kind, default, help_text, minimum=None, maximum=None,
-                advanced=False):
-        kwargs = {}
-        if minimum is not None:
-            kwargs["minValue"] = minimum
-        if maximum is not None:
-            kwargs["maxValue"] = maximum
-        param = QgsProcessingParameterNumber(key, self.tr(title), kind, default, **kwargs)
-        self.add_parameter(param, help_text, advanced=advanced)
-
     def initAlgorithm(self, config_=None):
-        double = QgsProcessingParameterNumber.Type.Double
-        integer = QgsProcessingParameterNumber.Type.Integer
-        self.add_parameter(
-            QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (projected CRS, metres)")),
-            "Digital elevation model, band 1, heights in m, in a projected CRS with metre "
-            "units and true scale at the DEM (within 1 %: Web Mercator EPSG:3857 and the like "
-            "are refused, with the factor and the UTM zone to use), north-up. Nodata cells end "
-            "a trajectory: nodata connected to the raster's border (the DEM's outline) with "
-            "status left_dem, holes of nodata inside the DEM with status nodata; holes are "
-            "reported (count, share, where) before the run.")
-        self.add_parameter(
-            QgsProcessingParameterRasterLayer(self.COVERAGE, self.tr("Ground cover (classes)"),
-                                              optional=True),
-            "Optional raster of integer ground-cover classes (codes of the coverage table). It "
-            "is resampled onto the DEM grid (nearest neighbour) whatever its extent, cell size "
-            "or CRS; DEM cells it does not cover get DEFAULT_CLASS (with a warning giving their "
-            "share). Without it the whole DEM is DEFAULT_CLASS.")
-        self.add_parameter(
-            QgsProcessingParameterFile(self.COVERAGE_TABLE, self.tr("Coverage table (CSV)"),
-                                       extension="csv", optional=True),
-            "Optional CSV with header class,name,rn,rt,friction: the normal and tangential "
-            "restitution coefficients (0-1) and the rolling friction coefficient of every "
-            "class. Columns separated by commas, or by semicolons or tabs (then decimal commas "
-            "such as 0,37 are read too). Default: the paper's Table 1 (1 forest 0.20/0.40, 2 "
-            "talus deposit 0.37/0.50, 3 bare rock 0.52/0.70).")
-        self._number(self.DEFAULT_CLASS, "Default ground-cover class", integer, 2,
-                     "Class code used where there is no coverage raster or it has no data "
-                     "(default 2, talus deposit of the default table).", advanced=True)
-        self.add_parameter(
-            QgsProcessingParameterFeatureSource(
-                self.SOURCES, self.tr("Release points"),
-                [QgsProcessing.SourceType.TypeVectorPoint]),
-            "Release points, in any CRS (transformed to the DEM's). Optional fields, matched "
-            "without regard to case: n_blocks, volume (m3), height (release height above "
-            "ground, m), vx, vy, vz (initial velocity, m/s); an integer source_id numbers them "
-            "in the outputs. Multipoints with several points are refused: split them first. Z "
-            "values of the points are ignored (with a warning): blocks start at the value of "
-            "the height field, or RELEASE_HEIGHT, above the DEM's ground.")
-        self._number(self.N_BLOCKS, "Blocks per release point", integer, 10,
-                     "Blocks released from every point without an n_blocks value (ignored "
-                     "with an IBSD).", minimum=1)
-        self._number(self.BLOCK_VOLUME, "Block volume (m3)", double, 1.0,
-                     "Volume (m3) of the blocks of points without a volume value (ignored with "
-                     "an IBSD).", minimum=1e-9)
-        self._number(self.RELEASE_HEIGHT, "Release height above ground (m)", double, 20.0,
-                     "Height (m) above the ground at which blocks of points without a height "
-                     "value start (paper: about 20 m).", minimum=0.0)
-        self.add_parameter(
-            QgsProcessingParameterFeatureSource(
-                self.IBSD, self.tr("In situ block size distribution (IBSD)"),
-                [QgsProcessing.SourceType.TypeVector], optional=True),
-            "Optional table or layer with one block volume (m3) per feature, or a one-column "
-            ".csv or .txt file: one volume per line, after an optional header line naming the "
-            "column (IBSD_FIELD is not needed then). When given, each block is assigned to a "
-            "random release point, anew for every run (seed), and N_BLOCKS, n_blocks and the "
-            "volumes of the release points are ignored.")
-        self.add_parameter(
-            QgsProcessingParameterField(
-                self.IBSD_FIELD, self.tr("IBSD volume field (m3)"), defaultValue="volume",
-                parentLayerParameterName=self.IBSD, optional=True),
-            "Field of IBSD holding the block volumes in m3 (numbers, > 0).")
-        self._number(self.ROCK_DENSITY, "Rock density (kg/m3)", double, 2700.0,
-                     "Density of the rock (kg/m3); masses and energies follow from it.",
-                     minimum=1.0, advanced=True)
-        self._number(self.RESTITUTION_VARIATION, "Restitution variation (fraction)", double,
-                     0.15, "Relative random perturbation of rn and rt at every impact, uniform "
-                     "in [-v, +v] (paper: 0.15). Must be below 1.", minimum=0.0, maximum=0.99,
-                     advanced=True)
-        self._number(self.STOP_VELOCITY, "Stop velocity (m/s)", double, 0.5,
-                     "A block slower than this stops (m/s).", minimum=0.001, advanced=True)
-        self.add_parameter(
-            QgsProcessingParameterBoolean(self.ROLLING, self.tr("Rolling / sliding phase"),
-                                          defaultValue=True),
-            "When rebounds become small the block rolls or slides with the friction of the "
-            "ground cover (beyond the paper). Off: pure bouncing, as the paper's first version.",
-            advanced=True)
-        self.add_parameter(
-            QgsProcessingParameterBoolean(self.FRAGMENTATION, self.tr("Fragmentation"),
-                                          defaultValue=True),
-            "Blocks may break at impacts (paper Eqs. 1-8). Off: every block stays whole.")
-        self._number(self.ENERGY_THRESHOLD, "Breakage energy threshold (kJ)", double, 8000.0,
-                     "E_threshold of Eq. 4 (kJ): only impacts with more kinetic energy can break "
-                     "a block (paper: 8000 kJ).", minimum=0.0, advanced=True)
-        self._number(self.SURVIVAL_PROBABILITY, "Survival probability P_br", double, 0.7,
-                     "P_br of Eq. 4 (0-1): an impact above the threshold breaks the block when "
-                     "P_br < a uniform random number (paper: 0.7).", minimum=0.0, maximum=1.0,
-                     advanced=True)
-        self._number(self.BREAKAGE_ENERGY_LOSS, "Breakage energy loss C_b (fraction)", double,
-                     float(config.BREAKAGE_ENERGY_LOSS),
-                     "C_b of Eq. 2 (0-1): share of the impact energy spent on breaking. The "
-                     "paper gives no value; default {:g}.".format(config.BREAKAGE_ENERGY_LOSS),
-                     minimum=0.0, maximum=1.0, advanced=True)
-        self._number(self.POWER_LAW_C, "Fragment power law c (m3)", double, 0.02,
-                     "c of Eqs. 5-6 (> 0): fragment volumes V = (c / R)^(1/b); the smallest "
-                     "fragment is c^(1/b) (paper: 0.02).", minimum=1e-9, advanced=True)
-        self._number(self.POWER_LAW_B, "Fragment power law b", double, 1.0,
-                     "b of Eqs. 5-6 (> 0) (paper: 1.0). With c fixed, the number of fragments "
-                     "per breakage peaks near b = 0.6 and falls for larger b (docs/model.md).",
-                     minimum=1e-6, advanced=True)
-        self._number(self.CONE_ANGLE, "Fragment cone angle (degrees, full apex)", double, 10.0,
-                     "FULL apex angle theta (degrees, 0-180) of the cone around the rebound "
-                     "velocity in which fragments leave (paper: 10).", minimum=0.0,
-                     maximum=180.0, advanced=True)
-        self._number(self.MAX_FRAGMENTS, "Largest number of pieces per released block",
-                     integer, int(config.MAX_FRAGMENTS_PER_BLOCK),
-                     "Safety limit of the final pieces one released block may break into; "
-                     "breakages beyond it are skipped and counted (warning). Lowered "
-                     "automatically if the run would not fit in memory.", minimum=1,
-                     advanced=True)
-        self._number(self.SIZE_EFFECT, "Restitution size effect (fraction)", double,
-                     float(config.SIZE_EFFECT),
-                     "How much rn and rt grow with block size (the paper states the effect, "
-                     "not the law): r(V) = r0 (1 + s tanh(log10(V / 1 m3) / 2)), equal to the "
-                     "table at 1 m3, within r0 (1 +- s), never above 0.98. 0 switches it off.",
-                     minimum=0.0, maximum=0.99, advanced=True)
-        self._number(self.MAX_IMPACTS, "Safety limit: impacts per piece", integer,
-                     int(config.MAX_IMPACTS),
-                     "A piece that has hit the ground this many times ends with status limit "
-                     "(never an endless run).", minimum=1, advanced=True)
-        self._number(self.MAX_TIME, "Safety limit: travel time per piece (s)", double,
-                     float(config.MAX_TIME_S),
-                     "A piece still moving after this much simulated time (s, its ancestors' "
-                     "included) ends with status limit.", minimum=0.001, advanced=True)
-        self._number(self.MAX_PATH, "Safety limit: path length per piece (m)", double,
-                     float(config.MAX_PATH_M),
-                     "A piece that has travelled this far (m along its path, its ancestors' "
-                     "included) ends with status limit.", minimum=0.001, advanced=True)
-        self._number(self.SEED, "Random seed", integer, 1,
-                     "Integer fixing the random draws: the same inputs and seed give the same "
-                     "outputs.", minimum=0)
-        self._number(self.REPETITIONS, "Repetitions (runs)", integer, 1,
-                     "Number of runs, each with its own seed derived from SEED (the paper ran "
-                     "five). Every output carries the run number.", minimum=1, maximum=1000)
+        # DEM, ground cover, release points, IBSD and every number of rockfall.params
+        add_simulation_parameters(self)
         self.add_parameter(
             QgsProcessingParameterString(self.DENSITY_PERCENTAGES,
                                          self.tr("Density polygon percentages"),
                                          defaultValue="50,80,90,96,99"),
             "Shares (%) of the stopped blocks the density polygons hold, comma separated, "
-            "each strictly between 0 and 100. The density is computed on the DEM's cell size "
+            "each above 0 and at most 100 (100: the region of every stopped block). The density "
+            "is computed on the DEM's cell size "
             "with a Gaussian smoothing of {:g} cells.".format(DENSITY_BANDWIDTH_CELLS))
         self.add_parameter(
             QgsProcessingParameterEnum(self.ENGINE, self.tr("Engine"),
@@ -424,7 +238,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.STOP_POINTS, self.tr("Stop points"),
-                                              QgsProcessing.SourceType.TypeVectorPoint),
+                                              SOURCE_POINT),
             "One point (with z) per final block or fragment: block_id, root_id (released "
             "block), parent_id (-1 for released blocks), generation, source_id, run, volume_m3, "
             "mass_kg, runout_m (horizontal, from its release point), max_energy_kj, impacts, "
@@ -436,7 +250,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "Blocks that passed over each DEM cell (each block once per cell; sum over runs).")
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.DENSITY_POLYGONS, self.tr("Density polygons"),
-                                              QgsProcessing.SourceType.TypeVectorPolygon),
+                                              SOURCE_POLYGON),
             "One multipolygon per percentage (fields percent, area_m2): the smallest region of "
             "the stop-point density holding that share of the stopped blocks; nested.")
         self.add_parameter(
@@ -454,82 +268,20 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
                 self.TRAJECTORIES, self.tr("Trajectories"),
-                QgsProcessing.SourceType.TypeVectorLine, optional=True, createByDefault=False),
+                SOURCE_LINE, optional=True, createByDefault=False),
             "Optional 3D lines of every piece's path (block_id, root_id, source_id, run); only "
             "for runs of up to {} released blocks.".format(config.MAX_TRAJECTORY_BLOCKS))
         for key, title in self.NUMBERS:
             self.addOutput(QgsProcessingOutputNumber(key, self.tr(title)))
 
-    # ------------------------------------------------------------------------------------
-    def _params(self, parameters, context):
-        """rockfall.Params from the parameters, validated (error names the parameter key)."""
-        values = {field: (self.parameterAsInt if field in INTEGER_PARAMS
-                          else self.parameterAsDouble)(parameters, key, context)
-                  for key, field in PARAM_KEYS.items()}
-        values["rolling"] = self.parameterAsBoolean(parameters, self.ROLLING, context)
-        values["fragmentation"] = self.parameterAsBoolean(parameters, self.FRAGMENTATION,
-                                                          context)
-        params = Params(**values)
-        try:
-            params.validate()
-        except ValueError as err:
-            key = next((k for k, f in PARAM_KEYS.items() if f in str(err)), "parameters")
-            raise QgsProcessingException("{}: {}".format(key, err)) from err
-        return params
-
-    def _table(self, parameters, context):
-        path = self.parameterAsFile(parameters, self.COVERAGE_TABLE, context)
-        if not path:
-            return CoverageTable.default()
-        try:
-            return CoverageTable.from_csv(path)
-        except ValueError as err:
-            raise QgsProcessingException("COVERAGE_TABLE: {}".format(err)) from err
-
-    def generic_check_values(self, parameters):
-        """The parameters for QgsProcessingAlgorithm.checkParameterValues: without IBSD when it
-        is a one-column text file, which the generic check refuses as a layer it cannot load
-        (read_ibsd_file reads it, _ibsd checks it)."""
-        from ..rockgis_plugin import simulation_io as sio
-
-        if sio.ibsd_text_file(parameters.get(self.IBSD)) is None:
-            return parameters
-        return {k: v for k, v in parameters.items() if k != self.IBSD}
-
-    def _ibsd(self, parameters, context, feedback=None, text_only=False):
-        """The IBSD block volumes (m3), or None without an IBSD: from a one-column text file
-        (read_ibsd_file), otherwise from the table or layer (read_ibsd, field IBSD_FIELD;
-        not with ``text_only``: checkParameterValues checks the file the generic check
-        skipped, and leaves a layer to processAlgorithm)."""
-        from ..rockgis_plugin import simulation_io as sio
-
-        path = sio.ibsd_text_file(parameters.get(self.IBSD))
-        if path is not None:
-            volumes, header = sio.read_ibsd_file(path)
-            if feedback is not None:
-                feedback.pushInfo("IBSD: {} block volume(s) read from the one-column file {}{}."
-                                  .format(volumes.size, path,
-                                          " (column '{}')".format(header) if header else ""))
-            return volumes
-        if text_only:
-            return None
-        source = self.parameterAsSource(parameters, self.IBSD, context)
-        if source is None:
-            return None
-        field = self.parameterAsString(parameters, self.IBSD_FIELD, context) or "volume"
-        return sio.read_ibsd(source, field)
-
     def checkParameterValues(self, parameters, context):
-        ok, message = super().checkParameterValues(self.generic_check_values(parameters),
-                                                   context)
+        ok, message = super().checkParameterValues(generic_check_values(parameters), context)
         if not ok:
             return ok, message
         try:
             parse_percentages(self.parameterAsString(parameters, self.DENSITY_PERCENTAGES,
-                                                     context))
-            self._params(parameters, context)
-            self._table(parameters, context)
-            self._ibsd(parameters, context, text_only=True)
+                                                     context), self.DENSITY_PERCENTAGES)
+            check_inputs(self, parameters, context)
         except QgsProcessingException as err:
             return False, str(err)
         return True, ""
@@ -537,12 +289,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     # ------------------------------------------------------------------------------------
     def processAlgorithm(self, parameters, context, feedback):
         check_dependencies()
-        from ..rockgis_plugin import simulation_io as sio
-
         self._engine = (self.parameterAsEnum(parameters, self.ENGINE, context),
                         (self.parameterAsString(parameters, self.DASK_SCHEDULER, context)
                          or "").strip())
-        if self._engine[0] == 1:
+        if self.ENGINES[self._engine[0]] == "dask":
             from ..rockfall.distributed import import_distributed
             try:
                 import_distributed()
@@ -552,33 +302,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         t_start = time.perf_counter()
         # ---- read and check everything before any work -----------------------------------
         percentages = parse_percentages(
-            self.parameterAsString(parameters, self.DENSITY_PERCENTAGES, context))
-        params = self._params(parameters, context)
-        table = self._table(parameters, context)
-        default_class = self.parameterAsInt(parameters, self.DEFAULT_CLASS, context)
-        seed = self.parameterAsInt(parameters, self.SEED, context)
-        repetitions = self.parameterAsInt(parameters, self.REPETITIONS, context)
-
-        dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
-        if dem_layer is None:
-            raise QgsProcessingException(self.invalidRasterError(parameters, self.DEM))
-        grid = sio.read_dem(dem_layer)
-        dem_crs = QgsCoordinateReferenceSystem.fromWkt(grid.crs_wkt)
-        if not dem_crs.isValid():
-            dem_crs = dem_layer.crs()
-        coverage_layer = self.parameterAsRasterLayer(parameters, self.COVERAGE, context)
-        coverage = sio.prepare_coverage(coverage_layer, grid, table, default_class, feedback)
-
-        sources = self.parameterAsSource(parameters, self.SOURCES, context)
-        if sources is None:
-            raise QgsProcessingException(self.invalidSourceError(parameters, self.SOURCES))
-        defaults = {"n_blocks": self.parameterAsInt(parameters, self.N_BLOCKS, context),
-                    "volume": self.parameterAsDouble(parameters, self.BLOCK_VOLUME, context),
-                    "height": self.parameterAsDouble(parameters, self.RELEASE_HEIGHT, context)}
-        points, used_fields = sio.read_sources(sources, context, dem_crs, defaults,
-                                               feedback=feedback)
-        ibsd = self._ibsd(parameters, context, feedback)
-        n_per_run = int(ibsd.size if ibsd is not None else points["n_blocks"].sum())
+            self.parameterAsString(parameters, self.DENSITY_PERCENTAGES, context),
+            self.DENSITY_PERCENTAGES)
+        inputs = read_inputs(self, parameters, context, feedback)
+        n_per_run = inputs.blocks_per_run
 
         trajectories_wanted = bool(self.parameterAsOutputLayer(parameters, self.TRAJECTORIES,
                                                                context))
@@ -587,8 +314,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 "TRAJECTORIES: trajectory lines are recorded only for runs of up to {} "
                 "released blocks; this run releases {}. Leave TRAJECTORIES unset, or release "
                 "fewer blocks.".format(config.MAX_TRAJECTORY_BLOCKS, n_per_run))
-        self._check_size(points, ibsd, used_fields, defaults, params, grid, repetitions,
-                         feedback)
+        self._check_size(inputs, feedback)
         # every output path must be writable before the simulation starts
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
@@ -596,30 +322,31 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                            + ([self.TRAJECTORIES] if trajectories_wanted else []),
                            rasters=self.RASTER_LAYOUTS)
 
-        terrain = sio.prepare_terrain(grid, points, feedback)
+        terrain = inputs.terrain(feedback)
 
-        if used_fields:
-            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(used_fields)))
+        if inputs.used_fields:
+            feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(inputs.used_fields)))
         feedback.pushInfo("{} release point(s), {} block(s) per run{}, {} run(s), seed {}."
-                          .format(points["x"].size, n_per_run,
-                                  " (IBSD, {:.6g} m3)".format(ibsd.sum()) if ibsd is not None
-                                  else "", repetitions, seed))
+                          .format(inputs.points["x"].size, n_per_run,
+                                  " (IBSD, {:.6g} m3)".format(inputs.ibsd.sum())
+                                  if inputs.ibsd is not None else "", inputs.repetitions,
+                                  inputs.seed))
 
         # ---- simulate ------------------------------------------------------------------
-        runs = self._simulate(terrain, points, ibsd, params, coverage, table, default_class,
-                              seed, repetitions, trajectories_wanted, feedback)
+        runs = self._simulate(terrain, inputs, trajectories_wanted, feedback)
 
         # ---- write (nothing exists under the output paths before this point) -------------
-        return self._write(parameters, context, feedback, grid, dem_crs, runs, percentages,
-                           trajectories_wanted, t_start)
+        return self._write(parameters, context, feedback, inputs.grid, inputs.dem_crs, runs,
+                           percentages, trajectories_wanted, t_start)
 
     # ------------------------------------------------------------------------------------
-    def _check_size(self, points, ibsd, used_fields, defaults, params, grid, repetitions,
-                    feedback):
+    def _check_size(self, inputs, feedback):
         """Refuse a run that would not fit in memory, naming the parameter to lower and a
         value that fits; warn when it would take long (rockfall.sizing, worst case)."""
         from ..rockfall import sizing
 
+        points, ibsd, params, grid = inputs.points, inputs.ibsd, inputs.params, inputs.grid
+        repetitions = inputs.repetitions
         shape = grid.array.shape
         heights = grid.array[~grid.nodata_mask]
         relief = float(heights.max() - heights.min())  # the largest drop under a block
@@ -636,8 +363,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             est = sizing.check_memory(volumes, counts, params, shape, repetitions, threads,
                                       drop_m=drop, speed2=speed2)
         except sizing.TooLarge as err:
-            raise QgsProcessingException(self._size_message(err, points, ibsd, used_fields,
-                                                            defaults, shape, params)) from None
+            raise QgsProcessingException(self._size_message(err, inputs, shape)) from None
         feedback.pushInfo("Sizing: at most {:,} final piece(s) per run, memory {}, time up to "
                           "about {:.0f} s on {} thread(s).".format(
                               est.pieces, est.describe(), est.seconds, threads))
@@ -652,8 +378,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     config.SECONDS_PER_PIECE * 1e6, threads, float(np.max(volumes)),
                     params.power_law_c ** (1.0 / params.power_law_b)))
 
-    def _size_message(self, err, points, ibsd, used_fields, defaults, shape, params):
+    def _size_message(self, err, inputs, shape):
         """The message of a run too large for memory, naming the parameter to lower."""
+        points, ibsd, params = inputs.points, inputs.ibsd, inputs.params
+        used_fields, defaults = inputs.used_fields, inputs.defaults
         text = str(err)
         if err.knob == "grid":
             return ("DEM: {} x {} cells: {}. Clip the DEM to the slope and its run-out, or "
@@ -677,16 +405,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     "(x {:.3g})".format(err.scale) if n_field else ""))
 
     # ------------------------------------------------------------------------------------
-    def _simulate(self, terrain, points, ibsd, params, coverage, table, default_class, seed,
-                  repetitions, trajectories, feedback):
+    def _simulate(self, terrain, inputs, trajectories, feedback):
         """Run every repetition; a list of (run number, seed, releases, result). Raises
         QgsProcessingException (self.cancelled()) if the user cancels."""
-        from ..rockfall import Cancelled, Releases, simulate
+        from ..rockfall import Cancelled, simulate
         from ..rockfall.streams import derive_seed
 
         engine, scheduler = getattr(self, "_engine", (0, ""))
         closers = []
-        if engine == 1:
+        if self.ENGINES[engine] == "dask":
             from ..rockfall import distributed as dist
             try:
                 client, closers = dist.connect(scheduler or None)
@@ -699,31 +426,19 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             def simulate(*args, **kwargs):  # noqa: F811 (the dask engine, same signature)
                 return dist.simulate_distributed(*args, client=client, **kwargs)
         try:
-            return self._runs(simulate, Cancelled, Releases, derive_seed, points, ibsd,
-                              terrain, params, coverage, table, default_class, seed,
-                              repetitions, trajectories, feedback)
+            return self._runs(simulate, Cancelled, derive_seed, terrain, inputs, trajectories,
+                              feedback)
         finally:
             for thing in closers:
                 thing.close()
 
-    def _runs(self, simulate, Cancelled, Releases, derive_seed, points, ibsd, terrain, params,
-              coverage, table, default_class, seed, repetitions, trajectories, feedback):
+    def _runs(self, simulate, Cancelled, derive_seed, terrain, inputs, trajectories,
+              feedback):
         runs = []
+        repetitions = inputs.repetitions
         for r in range(repetitions):
-            seed_r = derive_seed(seed, r)
-            try:
-                if ibsd is not None:
-                    releases = Releases.from_ibsd(ibsd, points["x"], points["y"],
-                                                  points["height"], seed_r, points["vx"],
-                                                  points["vy"], points["vz"],
-                                                  points["source_id"])
-                else:
-                    releases = Releases.from_sources(points["x"], points["y"], points["height"],
-                                                     points["volume"], points["n_blocks"],
-                                                     points["vx"], points["vy"], points["vz"],
-                                                     points["source_id"])
-            except ValueError as err:
-                raise QgsProcessingException("SOURCES: {}".format(err)) from err
+            seed_r = derive_seed(inputs.seed, r)
+            releases = inputs.releases(seed_r)
 
             def progress(fraction, r=r):
                 feedback.setProgress(SIMULATION_SHARE * (r + fraction) / repetitions)
@@ -732,9 +447,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             if feedback.isCanceled():
                 raise self.cancelled()
             try:
-                result = simulate(terrain, releases, params, coverage=coverage, table=table,
-                                  seed=seed_r, progress=progress, trajectories=trajectories,
-                                  default_class=default_class)
+                result = simulate(terrain, releases, inputs.params, coverage=inputs.coverage,
+                                  table=inputs.table, seed=seed_r, progress=progress,
+                                  trajectories=trajectories,
+                                  default_class=inputs.default_class)
             except Cancelled:
                 raise self.cancelled() from None
             except ValueError as err:
@@ -743,22 +459,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             runs.append((r + 1, seed_r, releases, result))
         return runs
 
-    @staticmethod
-    def _cog(stops, releases):
-        """(x, y, distance from the release centroid) of the mass-weighted deposit (m)."""
-        keep = stops["status"] == 0
-        mass = stops["mass_kg"][keep]
-        if not mass.size or not mass.sum() > 0:
-            return None
-        cx = float(np.average(stops["x"][keep], weights=mass))
-        cy = float(np.average(stops["y"][keep], weights=mass))
-        rx = float(np.average(releases.x, weights=releases.volume))
-        ry = float(np.average(releases.y, weights=releases.volume))
-        return cx, cy, math.hypot(cx - rx, cy - ry)
-
     def _report_run(self, feedback, run, seed_r, releases, result, repetitions):
         s = result.summary
-        cog = self._cog(result.stops, releases)
+        cog = deposit_runout(result.stops, releases)
         cog_text = ("c.o.g. of the deposit (mass-weighted) at ({:.1f}, {:.1f}), runout "
                     "{:.1f} m from the release centroid".format(*cog) if cog
                     else "no block stopped on the DEM")
@@ -804,8 +507,6 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                trajectories_wanted, t_start):
         """Trace the density polygons, then write every output. Cancelled (or failed) while
         writing: what was written is removed, so the outputs exist whole or not at all."""
-        from ..rockgis_plugin.density import density_polygons
-
         # density polygons of the stopped blocks of all runs (before anything is written)
         xs = np.concatenate([res.stops["x"][res.stops["status"] == 0] for *_x, res in runs])
         ys = np.concatenate([res.stops["y"][res.stops["status"] == 0] for *_x, res in runs])
@@ -854,11 +555,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # stop points
         fields = sio.stop_fields()
         sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
-                                QgsWkbTypes.PointZ, dem_crs)
+                                GEOMETRY_POINT_Z, dem_crs)
         written.append(dest)
         for run, _seed, _rel, res in runs:
             for k, feature in enumerate(sio.stop_features(res.stops, run, fields), start=1):
-                sink.addFeature(feature, QgsFeatureSink.FastInsert)
+                sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
                 if k % WRITE_BATCH == 0 and step(WRITE_BATCH):
                     del sink
                     return None
@@ -869,7 +570,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             return None
 
         # rasters
-        acc = sio.RasterAccumulator(grid.array.shape)
+        acc = RunRasters(grid.array.shape)
         for _run, _seed, rel, res in runs:
             acc.add(res, len(rel))
         rasters = (
@@ -897,22 +598,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         if not n_stopped:
             feedback.pushWarning("DENSITY_POLYGONS: no block stopped on the DEM; the layer "
                                  "is empty.")
-        poly_fields = QgsFields()
-        poly_fields.append(make_field("percent", "double"))
-        poly_fields.append(make_field("area_m2", "double"))
-        sink, dest = self._sink(parameters, self.DENSITY_POLYGONS, context, poly_fields,
-                                QgsWkbTypes.MultiPolygon, dem_crs)
-        written.append(dest)
-        # Largest share first, so the inner polygons are drawn on top.
-        for item in sorted(polygons, key=lambda d: -d["percent"]):
-            feature = QgsFeature(poly_fields)
-            feature.setGeometry(item["geometry"])
-            feature.setAttributes([item["percent"], item["area_m2"]])
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
-            feedback.pushInfo("Density polygon {:g} %: {:.0f} m2 (holds {:.2f} % of the "
-                              "stopped blocks).".format(item["percent"], item["area_m2"],
-                                                        item["achieved_percent"]))
-        del sink
+        dest = write_density_polygons(self, parameters, self.DENSITY_POLYGONS, context,
+                                      polygons, dem_crs, DENSITY_POLYGON_FIELDS, feedback,
+                                      what="stopped blocks", written=written)
         results[self.DENSITY_POLYGONS] = dest
         if step(1):
             return None
@@ -921,12 +609,12 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         if trajectories_wanted:
             tfields = sio.trajectory_fields()
             sink, dest = self._sink(parameters, self.TRAJECTORIES, context, tfields,
-                                    QgsWkbTypes.LineStringZ, dem_crs)
+                                    GEOMETRY_LINESTRING_Z, dem_crs)
             written.append(dest)
             for run, _seed, rel, res in runs:
                 for feature in sio.trajectory_features(res.trajectories, rel.source_id, run,
                                                        tfields):
-                    sink.addFeature(feature, QgsFeatureSink.FastInsert)
+                    sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
                 if feedback.isCanceled():
                     del sink
                     return None

@@ -285,7 +285,9 @@ def test_parameters_out_of_range(run_alg, good, key, value):
 @pytest.mark.parametrize("text, words", [
     ("50,abc", ["DENSITY_PERCENTAGES", "abc"]),
     ("0,50", ["DENSITY_PERCENTAGES", "between 0 and 100", "0"]),
-    ("50,100", ["DENSITY_PERCENTAGES", "100"]),
+    # one rule for every density polygon of RockGIS, (0, 100] (rockgis_plugin.density
+    # .parse_percentages): 100 is allowed (the region of every stop), above 100 is not
+    ("50,100.5", ["DENSITY_PERCENTAGES", "100.5", "(0, 100]"]),
     ("", ["DENSITY_PERCENTAGES"]),
 ])
 def test_density_percentages(run_alg, good, text, words):
