@@ -7,10 +7,10 @@ as the Processing provider declares them, so the reference cannot drift from the
 
     QT_QPA_PLATFORM=offscreen /usr/bin/python3 docs/make_algorithm_docs.py [OUTPUT]
 """
-import importlib.util
 import os
 import pathlib
 import re
+import runpy
 import sys
 import tempfile
 
@@ -18,12 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 def _plugin():
-    spec = importlib.util.spec_from_file_location(
-        "rockgis", ROOT / "__init__.py", submodule_search_locations=[str(ROOT)])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["rockgis"] = module
-    spec.loader.exec_module(module)
-    return module
+    return runpy.run_path(str(ROOT / "tests" / "support" / "bootstrap.py"))["register"]()
 
 
 def _text(html):

@@ -20,6 +20,7 @@ Fixtures:
 import importlib.util
 import os
 import pathlib
+import runpy
 import sys
 
 # numba before QGIS: the order a test run can rely on (see ARCHITECTURE.md, qgis/QGIS#63594);
@@ -43,25 +44,10 @@ TESTS_DIR = REPO_ROOT / "tests"
 PACKAGE_NAME = "rockgis"
 
 
-def _register_package():
-    """Make the repository root importable as package ``rockgis``, whatever its folder name.
-
-    The plugin uses relative imports only; QGIS imports it under its folder name. Here the
-    folder may be called anything (CI clones into any folder), so the root ``__init__.py`` is
-    loaded under the fixed name before any test imports it.
-    """
-    if PACKAGE_NAME in sys.modules:
-        return sys.modules[PACKAGE_NAME]
-    spec = importlib.util.spec_from_file_location(
-        PACKAGE_NAME, REPO_ROOT / "__init__.py",
-        submodule_search_locations=[str(REPO_ROOT)])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[PACKAGE_NAME] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-_register_package()
+# The repository as package ``rockgis`` whatever its folder is called (CI clones into any
+# folder), and tests/support as ``rockgis_dev``: tests/support/bootstrap.py, the one place
+# that does it, before any test imports either.
+runpy.run_path(str(TESTS_DIR / "support" / "bootstrap.py"))["register"]()
 
 
 def _load_helper(name):
@@ -222,7 +208,7 @@ def run_alg(registry, processing_context, feedback):
 @pytest.fixture(scope="session")
 def qgis_process(tmp_path_factory):
     """qgis_process.bin with the repository as plugin ``rockgis``, enabled, own profile."""
-    from rockgis.rockgis_plugin.qgis_process_runner import stable_plugins_dir
+    from rockgis_dev.qgis_process_runner import stable_plugins_dir
 
     work = tmp_path_factory.mktemp("qgis_process")
     # the same plugin folder for every session of this clone: the kernel compiles once

@@ -13,9 +13,9 @@ Scenarios (numba's cache folder is the test's, through NUMBA_CACHE_DIR):
 It records what it saw in OUT_JSON; the test judges it.
 """
 
-import importlib.util
 import json
 import os
+import runpy
 import sys
 import tempfile
 import time
@@ -37,11 +37,7 @@ SITE = os.path.join(ROOT, "resources", "example", "vilanova_like")
 app = QgsApplication([b"warmup"], True, tempfile.mkdtemp())
 QgsApplication.setPrefixPath("/usr", True)
 app.initQgis()
-spec = importlib.util.spec_from_file_location(
-    "rockgis", os.path.join(ROOT, "__init__.py"), submodule_search_locations=[ROOT])
-package = importlib.util.module_from_spec(spec)
-sys.modules["rockgis"] = package
-spec.loader.exec_module(package)
+package = runpy.run_path(os.path.join(ROOT, "tests", "support", "bootstrap.py"))["register"]()
 # QGIS desktop puts its bundled Python plugins (processing) on the path at start-up
 sys.path.append(os.path.join(QgsApplication.pkgDataPath(), "python", "plugins"))
 from processing.core.Processing import Processing  # noqa: E402  (needs the application)

@@ -136,7 +136,7 @@ def test_qgis_process_interrupted_exits_non_zero(qgis_process, tmp_path):
     a non-zero status (a script can tell a cancelled run from a finished one)."""
     import signal
 
-    from rockgis.rockgis_plugin.qgis_process_runner import QGIS_PROCESS, parameter_args
+    from rockgis_dev.qgis_process_runner import QGIS_PROCESS, parameter_args
 
     params = sim_params(tmp_path, n_blocks=20000)            # 60,000 blocks: many chunks
     args = [QGIS_PROCESS, "run", "rockgis:simulaterockfall", "--"] + [
@@ -236,7 +236,7 @@ sys.exit(proc.returncode)
 def test_fragment_cap_peak_memory(qgis_process, tmp_path, record_property):
     """MAX_FRAGMENTS far beyond memory: the run-wide guard lowers it (warning and count), and
     the whole qgis_process run stays far below an out-of-memory kill (peak RSS < 3 GB)."""
-    from rockgis.rockgis_plugin.qgis_process_runner import (
+    from rockgis_dev.qgis_process_runner import (
         QGIS_PROCESS,
         parameter_args,
         parse_json,

@@ -302,17 +302,13 @@ def test_plugin_gui_cycle():
     GUI-less one is not.
     """
     script = textwrap.dedent("""
-        import importlib.util, sys, tempfile
+        import runpy, sys, tempfile
         from qgis.core import QgsApplication
         root = sys.argv[1]
         app = QgsApplication([b"t"], True, tempfile.mkdtemp())
         QgsApplication.setPrefixPath("/usr", True)
         app.initQgis()
-        spec = importlib.util.spec_from_file_location(
-            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["rockgis"] = mod
-        spec.loader.exec_module(mod)
+        mod = runpy.run_path(root + "/tests/support/bootstrap.py")["register"](root)
         exec(sys.argv[2])
         iface = FakeIface()
         plugin = mod.classFactory(iface)
@@ -351,13 +347,9 @@ def _offscreen_env():
 def test_plugin_load_is_light():
     """classFactory and the provider import neither numba nor scipy (QGIS starts fast)."""
     script = textwrap.dedent("""
-        import importlib.util, sys
+        import runpy, sys
         root = sys.argv[1]
-        spec = importlib.util.spec_from_file_location(
-            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["rockgis"] = mod
-        spec.loader.exec_module(mod)
+        mod = runpy.run_path(root + "/tests/support/bootstrap.py")["register"](root)
         import rockgis.rockgis_plugin.plugin
         import rockgis.processing_provider.provider
         sys.stdout.write(" ".join(sorted(m for m in sys.modules if "." not in m)))

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from osgeo import gdal, ogr, osr
 
-from rockgis.rockgis_plugin.map_render import render_map
+from rockgis_dev.map_render import render_map
 
 gdal.UseExceptions()
 ogr.UseExceptions()

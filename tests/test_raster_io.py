@@ -109,14 +109,10 @@ def test_gdal_exceptions_stay_off_in_a_fresh_process(tmp_path, repo_root):
     to turn them off again once ogr's are on too.
     """
     script = textwrap.dedent("""
-        import importlib.util, sys
+        import runpy, sys
         from osgeo import gdal
         root = sys.argv[1]
-        spec = importlib.util.spec_from_file_location(
-            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["rockgis"] = mod
-        spec.loader.exec_module(mod)
+        mod = runpy.run_path(root + "/tests/support/bootstrap.py")["register"](root)
         from rockgis.rockgis_plugin.raster_io import read_raster
         from qgis.core import QgsProcessingException
         assert gdal.GetUseExceptions() == 0

@@ -5,7 +5,7 @@ from any clone of the repository, whatever its folder name:
 
 1. a private ``qgis_process`` environment (plugin path with a link ``rockgis`` to this
    repository, a throw-away profile, ``qgis_process.bin plugins enable rockgis``), set up by
-   ``rockgis_plugin/qgis_process_runner.py``, the code the tests use too;
+   ``tests/support/qgis_process_runner.py``, the code the tests use too;
 2. ``rockgis:simulaterockfall`` on ``resources/example/vilanova_like`` with the parameters of
    the paper's Table 1 (Matas et al. 2017): the site's coverage raster and table, its IBSD of
    3,000 blocks (10,000 m3), fragmentation on (E_threshold 8000 kJ, P_br 0.7, c 0.02, b 1.0,
@@ -15,7 +15,7 @@ from any clone of the repository, whatever its folder name:
    points, a volume cut of 0.5 m3 and an HTML report;
 4. ``map.png``: a hillshade of the DEM, the passage frequency, the density polygons, the stop
    points sized by volume and the road, framed on the release area and the deposit, drawn by
-   ``rockgis_plugin.map_render.render_map`` in a headless QgsApplication;
+   ``tests/support/map_render.py`` (render_map) in a headless QgsApplication;
 5. a short summary on stdout (also kept as ``summary.txt``).
 
 Everything is first written into a hidden folder next to the output folder, which replaces the
@@ -35,10 +35,10 @@ the qgis_process environment (profile, home) is made anew for every run.
 
 import argparse
 import csv
-import importlib.util
 import math
 import os
 import pathlib
+import runpy
 import shutil
 import sys
 import tempfile
@@ -46,7 +46,6 @@ import time
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
 SITE = REPO_ROOT / "resources" / "example" / "vilanova_like"
-PACKAGE_NAME = "rockgis"
 MARKER = ".rockgis-demo"
 
 
@@ -57,6 +56,7 @@ def simulation_parameters():
     register_package()
     from rockgis.rockfall.params import paper_values
     return paper_values()
+
 
 #: The volume cut of the paper's Table 2 (m3).
 VOLUME_CUT = 0.5
@@ -87,22 +87,15 @@ class DemoError(Exception):
 
 
 def register_package():
-    """The repository as package ``rockgis`` whatever its folder is called (as conftest does):
-    the plugin uses relative imports only, so it needs a package name to be imported under."""
-    if PACKAGE_NAME in sys.modules:
-        return sys.modules[PACKAGE_NAME]
-    spec = importlib.util.spec_from_file_location(
-        PACKAGE_NAME, REPO_ROOT / "__init__.py", submodule_search_locations=[str(REPO_ROOT)])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[PACKAGE_NAME] = module
-    spec.loader.exec_module(module)
-    return module
+    """The repository as package ``rockgis`` whatever its folder is called (and the development
+    code as ``rockgis_dev``): tests/support/bootstrap.py, the one place that does it."""
+    return runpy.run_path(str(REPO_ROOT / "tests" / "support" / "bootstrap.py"))["register"]()
 
 
 def plugin_path(work):
     """The plugin folder of the demo's qgis_process runs: the same for every run of this
     clone (see stable_plugins_dir), so the kernel compiled once is reused."""
-    from rockgis.rockgis_plugin.qgis_process_runner import stable_plugins_dir
+    from rockgis_dev.qgis_process_runner import stable_plugins_dir
     return stable_plugins_dir(REPO_ROOT, os.path.join(work, "plugins"))
 
 
@@ -222,7 +215,7 @@ def _layer_rect(path):
 def _map_item_aspect(width, height):
     """Width / height of the map frame render_map lays out on a ``width`` x ``height`` image
     (its page geometry: long side PAGE_LONG_SIDE_MM, margins, the title line)."""
-    from rockgis.rockgis_plugin import map_render
+    from rockgis_dev import map_render
 
     mm_per_px = map_render.PAGE_LONG_SIDE_MM / max(width, height)
     frame_w = width * mm_per_px - 2 * map_render.MARGIN_MM
@@ -308,7 +301,7 @@ def render(out, png_path, work):
     os.environ["QGIS_CUSTOM_CONFIG_PATH"] = profile_dir
     from qgis.core import QgsApplication, QgsRasterLayer
 
-    from rockgis.rockgis_plugin.map_render import render_map
+    from rockgis_dev.map_render import render_map
 
     app = QgsApplication([b"rockgis-demo"], False, str(profile_dir))
     QgsApplication.setPrefixPath(os.environ.get("QGIS_PREFIX_PATH", "/usr"), True)
@@ -347,7 +340,8 @@ def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
             cog_runout = number(row.get("cog_runout_m"))
     crossing = next((row for row in crossing_rows if row.get("kind") == "simulated"), {})
     lines = [
-        "RockGIS demo (example site vilanova_like, seed {})".format(simulation_parameters()["SEED"]),
+        "RockGIS demo (example site vilanova_like, seed {})".format(
+            simulation_parameters()["SEED"]),
         "  released blocks:        {:d} ({:.6g} m3)".format(
             int(sim["RELEASED_BLOCKS"]), sim["RELEASED_VOLUME"]),
         "  final pieces:           {:d}".format(int(sim["FINAL_BLOCKS"])),
@@ -378,7 +372,7 @@ def run(argv=None):
     parent = os.path.dirname(output)
     os.makedirs(parent, exist_ok=True)
     register_package()
-    from rockgis.rockgis_plugin.qgis_process_runner import QgisProcess, QgisProcessError
+    from rockgis_dev.qgis_process_runner import QgisProcess, QgisProcessError
 
     work = tempfile.mkdtemp(prefix="rockgis_demo_")
     # The staging folder sits next to the output so that the final rename stays on one

@@ -19,8 +19,8 @@ is not fixed), so the model's child algorithms resolve against the current code.
 """
 
 import argparse
-import importlib.util
 import os
+import runpy
 import sys
 import tempfile
 
@@ -43,12 +43,8 @@ REPO_ROOT = os.path.dirname(os.path.dirname(HERE))
 
 
 def _load_plugin():
-    spec = importlib.util.spec_from_file_location(
-        "rockgis", os.path.join(REPO_ROOT, "__init__.py"),
-        submodule_search_locations=[REPO_ROOT])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["rockgis"] = module
-    spec.loader.exec_module(module)
+    module = runpy.run_path(os.path.join(REPO_ROOT, "tests", "support",
+                                         "bootstrap.py"))["register"]()
     plugin = module.classFactory(None)
     plugin.initProcessing()
     return plugin

@@ -5,7 +5,7 @@ Run from any clone of the repository (about two minutes on two cores)::
     QT_QPA_PLATFORM=offscreen /usr/bin/python3 resources/example/tschamut/run_validation.py
 
 Steps, all through ``qgis_process`` as a user would run them (the private environment of
-``rockgis_plugin/qgis_process_runner.py``, the code the tests and the demo use):
+``tests/support/qgis_process_runner.py``, the code the tests and the demo use):
 
 1. ``rockgis:calibrate`` on the 18 runs (``release_points.gpkg``: one block each with its own
    volume, release height and velocity) against the observed stops (``observed_stops.gpkg``,
@@ -26,10 +26,10 @@ must equal the calibration table's row of the best set (same seeds, same density
 """
 
 import argparse
-import importlib.util
 import json
 import math
 import pathlib
+import runpy
 import sys
 import tempfile
 import time
@@ -38,7 +38,6 @@ import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 REPO_ROOT = HERE.parent.parent.parent
-PACKAGE_NAME = "rockgis"
 
 #: The swept parameters of the meadow (class 1): 3 x 7 x 6 = 126 sets.
 SWEEP = "rn[1]:0.1:0.5:0.2; rt[1]:0.65:0.95:0.05; friction[1]:0.2:0.45:0.05"
@@ -54,14 +53,7 @@ PERCENTAGES = (50, 80, 95)
 def register_package():
     """The repository as package ``rockgis`` whatever its folder is called (as conftest and
     the demo do): the plugin uses relative imports only."""
-    if PACKAGE_NAME in sys.modules:
-        return sys.modules[PACKAGE_NAME]
-    spec = importlib.util.spec_from_file_location(
-        PACKAGE_NAME, REPO_ROOT / "__init__.py", submodule_search_locations=[str(REPO_ROOT)])
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[PACKAGE_NAME] = module
-    spec.loader.exec_module(module)
-    return module
+    return runpy.run_path(str(REPO_ROOT / "tests" / "support" / "bootstrap.py"))["register"]()
 
 
 # --- reading --------------------------------------------------------------------------------
@@ -295,7 +287,7 @@ def main(argv=None):
                         help="folder of validation.md and images/ (default: %(default)s)")
     args = parser.parse_args(argv)
     register_package()
-    from rockgis.rockgis_plugin.qgis_process_runner import QgisProcess
+    from rockgis_dev.qgis_process_runner import QgisProcess
 
     docs = pathlib.Path(args.docs)
     images = docs / "images"

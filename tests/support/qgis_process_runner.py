@@ -1,7 +1,9 @@
 """Run ``qgis_process.bin`` against the plugin, as a user of the command line does.
 
-Shared by the test suite (``tests/qgis_process_harness.py`` re-exports it) and the demo
-(``resources/demo/run_demo.py``): one piece of code sets up the private environment.
+Shared by the test suite (``tests/qgis_process_harness.py`` re-exports it), the demo
+(``resources/demo/run_demo.py``) and the validation script: one piece of code sets up the
+private environment. Development code: it lives in ``tests/support`` (package ``rockgis_dev``,
+see ``bootstrap.py``), outside the plugin zip.
 It imports nothing from QGIS (it only starts ``qgis_process.bin`` as a subprocess).
 
 A :class:`QgisProcess` owns a working folder with a plugin path (holding the plugin under the

@@ -36,10 +36,10 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QSize, Qt
 from qgis.PyQt.QtGui import QColor, QFont
 
-from .legend import hide_band_line
+from rockgis.rockgis_plugin.legend import hide_band_line
 
-STYLE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                         "resources", "styles")
+STYLE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "resources", "styles")
 
 #: key -> (kind, legend name, style file); drawn top to bottom in this order.
 LAYERS = (
