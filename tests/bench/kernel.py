@@ -21,7 +21,6 @@ import os
 import pathlib
 import resource
 import subprocess
-import runpy
 import sys
 import time
 
@@ -32,7 +31,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]  # tests/bench/ -> the reposi
 
 def load_model():
     """The model package under the name the tests use, wherever the checkout is."""
-    runpy.run_path(str(ROOT / "tests" / "support" / "bootstrap.py"))["register"]()
+    if "rockgis" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            "rockgis", ROOT / "__init__.py", submodule_search_locations=[str(ROOT)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["rockgis"] = module
+        spec.loader.exec_module(module)
     import rockgis.rockfall as rf
     return rf
 
