@@ -96,6 +96,88 @@ def test_import_checker_depth():
     assert forbidden_imports("from ... import x", "rockfall/kernel/k.py", 2)
 
 
+ALGORITHMS_DIR = REPO_ROOT / "algorithms"
+ADAPTER_DIRS = (REPO_ROOT / "rockgis_plugin", ALGORITHMS_DIR)
+
+
+def _imported_modules(source, filename, package):
+    """(line, absolute dotted name) of every import in ``source``, a module of the package
+    ``package`` (dotted, relative to the repository root: "algorithms"); the names are those
+    below the repository root ("rockfall.kernel.propagate", "algorithms.base")."""
+    out = []
+    for node in ast.walk(ast.parse(source, filename)):
+        if isinstance(node, ast.Import):
+            out += [(node.lineno, alias.name) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                # level 1: the package itself; each further dot one package up
+                parts = package.split(".")
+                keep = len(parts) - (node.level - 1)
+                if keep < 0:
+                    continue
+                base = ".".join(parts[:keep])
+                module = ".".join(p for p in (base, node.module or "") if p)
+            else:
+                module = node.module or ""
+            out.append((node.lineno, module))
+            # "from .. import rockfall" / "from ..rockfall import kernel": the names too
+            out += [(node.lineno, module + "." + alias.name) for alias in node.names]
+    return out
+
+
+def adapter_import_problems(source, filename, package):
+    """Problems of an adapter module (``package``: "algorithms" or "rockgis_plugin"):
+    imports of the private ``rockfall.kernel`` (the model's public entry points serve the
+    adapters), and, in algorithms/, imports of another algorithm file (algorithms share
+    code through rockgis_plugin/, never sideways; ``base`` is the common base class, and
+    ``algorithms/__init__.py`` lists them all)."""
+    problems = []
+    for line, name in _imported_modules(source, filename, package):
+        bare = name[len("rockgis."):] if name.startswith("rockgis.") else name
+        if bare == "rockfall.kernel" or bare.startswith("rockfall.kernel."):
+            problems.append("{}:{}: imports the private {}".format(filename, line, bare))
+        if (package == "algorithms" and bare.startswith("algorithms.")
+                and pathlib.Path(filename).name != "__init__.py"):  # the list of algorithms
+            other = bare.split(".")[1]
+            if other not in ("base", pathlib.Path(filename).stem):
+                problems.append("{}:{}: imports the algorithm file {}".format(
+                    filename, line, other))
+    return problems
+
+
+def test_adapters_keep_to_their_lane():
+    problems = []
+    for folder in ADAPTER_DIRS:
+        for path in sorted(folder.glob("*.py")):
+            problems += adapter_import_problems(path.read_text(encoding="utf-8"),
+                                                str(path.relative_to(REPO_ROOT)), folder.name)
+    assert problems == []
+
+
+@pytest.mark.parametrize("package, line", [
+    ("rockgis_plugin", "from ..rockfall import kernel"),
+    ("rockgis_plugin", "from ..rockfall.kernel import propagate"),
+    ("rockgis_plugin", "def f():\n    from ..rockfall.kernel.rasters import merge_parallel"),
+    ("algorithms", "import rockgis.rockfall.kernel"),
+    ("algorithms", "from .simulate_rockfall import SimulateRockfallAlgorithm"),
+    ("algorithms", "from . import density_polygons"),
+    ("algorithms", "from ..algorithms.fit_power_law import fit"),
+])
+def test_adapter_import_checker_catches(package, line):
+    assert adapter_import_problems(line, package + "/bad.py", package)
+
+
+@pytest.mark.parametrize("package, line", [
+    ("rockgis_plugin", "from ..rockfall.warmup import load_kernels"),
+    ("rockgis_plugin", "from ..rockfall import config"),
+    ("algorithms", "from .base import RockGISAlgorithm"),
+    ("algorithms", "from ..rockgis_plugin.simulation_inputs import read_inputs"),
+    ("algorithms", "from ..rockfall.params import MODEL_KEYS"),
+])
+def test_adapter_import_checker_allows(package, line):
+    assert adapter_import_problems(line, package + "/good.py", package) == []
+
+
 def algorithm_problems(alg, groups):
     """Problems of the algorithm ``alg`` (an instance) against the house rules."""
     problems = []
