@@ -11,13 +11,13 @@ from qgis.core import QgsProcessingAlgorithm, QgsProcessingException
 from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
-from ..rockgis_plugin.compat import FLAG_ADVANCED
+from ..rockgis_plugin.compat import FLAG_ADVANCED, QT_TRANSLATE_NOOP
 
 #: Group id -> display name. Group ids are API (the toolbox and models refer to them).
 GROUPS = {
-    "simulation": "Simulation",
-    "analysis": "Analysis",
-    "calibration": "Calibration",
+    "simulation": QT_TRANSLATE_NOOP("RockGIS", "Simulation"),
+    "analysis": QT_TRANSLATE_NOOP("RockGIS", "Analysis"),
+    "calibration": QT_TRANSLATE_NOOP("RockGIS", "Calibration"),
 }
 
 #: What a cancelled run says; it is raised as an error, so that qgis_process exits non-zero and
@@ -37,13 +37,21 @@ class RockGISAlgorithm(QgsProcessingAlgorithm):
     """Common behaviour of the RockGIS algorithms; subclasses set the class attributes."""
 
     ALG_ID = ""     # lowercase id without provider prefix, e.g. "simulaterockfall"
+    # ALG_NAME, GROUP and HELP are marked QT_TRANSLATE_NOOP("RockGIS", ...) in the subclasses
     ALG_NAME = ""   # display name
     GROUP = ""      # display group name
     GROUP_ID = ""   # lowercase group id, a key of GROUPS
     HELP = ""       # short help (HTML or plain text) shown in the dialog's help panel
 
     def tr(self, text):
-        """Translate ``text`` in the RockGIS context."""
+        """Translate the literal ``text`` in the RockGIS context (only ever called with a
+        string literal, so that the translation tools find it; a test checks)."""
+        return QCoreApplication.translate("RockGIS", text)
+
+    @staticmethod
+    def translated(text):
+        """Translate ``text``, a string marked QT_TRANSLATE_NOOP("RockGIS", ...) where it was
+        written (class attributes, tables of titles)."""
         return QCoreApplication.translate("RockGIS", text)
 
     def createInstance(self):
@@ -53,17 +61,17 @@ class RockGISAlgorithm(QgsProcessingAlgorithm):
         return self.ALG_ID
 
     def displayName(self):
-        return self.tr(self.ALG_NAME)
+        return self.translated(self.ALG_NAME)
 
     def group(self):
         # The display name follows from the group id when a subclass sets only GROUP_ID.
-        return self.tr(self.GROUP or GROUPS.get(self.GROUP_ID, ""))
+        return self.translated(self.GROUP or GROUPS.get(self.GROUP_ID, ""))
 
     def groupId(self):
         return self.GROUP_ID
 
     def shortHelpString(self):
-        return self.tr(self.HELP)
+        return self.translated(self.HELP)
 
     def helpUrl(self):
         """The algorithm's page under HELP_BASE_URL, or "" (QGIS then offers no Help button
@@ -84,11 +92,12 @@ class RockGISAlgorithm(QgsProcessingAlgorithm):
         return QgsProcessingException(message)
 
     def add_parameter(self, param, help_text, advanced=False):
-        """Set the help text (and the Advanced flag) of ``param``, then add it.
+        """Set the help text (and the Advanced flag) of ``param``, then add it. ``help_text``
+        is translated already: ``self.tr("...")`` at the call.
 
         Returns the result of ``addParameter`` (False if a parameter of that name exists).
         """
-        param.setHelp(self.tr(help_text))
+        param.setHelp(help_text)
         if advanced:
             param.setFlags(param.flags() | FLAG_ADVANCED)
         return self.addParameter(param)

@@ -26,8 +26,8 @@ from qgis.core import (
 )
 
 from ..rockfall.params import MODEL_KEYS
-from ..rockgis_plugin.compat import (FIELD_NUMERIC, GEOMETRY_NONE, SOURCE_POINT, SOURCE_VECTOR,
-                                     check_dependencies, make_field)
+from ..rockgis_plugin.compat import (FIELD_NUMERIC, GEOMETRY_NONE, QT_TRANSLATE_NOOP, SOURCE_POINT,
+                                     SOURCE_VECTOR, check_dependencies, make_field)
 from ..rockgis_plugin.outputs import missing_as_null
 from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
                                                 generic_check_values, read_inputs,
@@ -40,30 +40,30 @@ DEFAULT_REPETITIONS = 5
 
 class CalibrateAlgorithm(RockGISAlgorithm):
     ALG_ID = "calibrate"
-    ALG_NAME = "Calibrate against a field inventory"
+    ALG_NAME = QT_TRANSLATE_NOOP("RockGIS", "Calibrate against a field inventory")
     GROUP_ID = "calibration"
-    GROUP = "Calibration"
-    HELP = (
+    GROUP = QT_TRANSLATE_NOOP("RockGIS", "Calibration")
+    HELP = QT_TRANSLATE_NOOP(
+        "RockGIS",
         "Runs rockgis:simulaterockfall for every parameter set of a sweep and scores each set "
-        "against a field inventory of stopping points, as the calibration of Matas et al. "
-        "(2017, section 4.2) by fixed intervals.<br>"
-        "SWEEP: ranges name:start:stop:step (stop included) or lists name=v1,v2, separated "
-        "by ';'. Names: rn[c], rt[c], friction[c] for coverage class c, or a parameter key "
-        "of this algorithm (CONE_ANGLE, ENERGY_THRESHOLD, SURVIVAL_PROBABILITY, "
-        "BREAKAGE_ENERGY_LOSS, POWER_LAW_C, POWER_LAW_B, STOP_VELOCITY, ...). Every "
-        "combination is run (a full grid). Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1.<br>"
-        "Each set runs REPETITIONS runs with the seeds rockgis:simulaterockfall uses for SEED "
-        "and REPETITIONS, the same for every set; the same seed gives the same table.<br>"
-        "Criteria (stopped blocks of all runs pooled): distance between the centres of "
-        "gravity (volume-weighted when the inventory has volumes), Kolmogorov-Smirnov "
-        "statistic of the runouts (measured from the release centroid), shares of field "
-        "stops inside the simulated 50, 80 and 95 % density polygons, relative differences "
-        "of the stop count and stopped volume per run, and the KS statistic of the block "
-        "volumes. Combined score (lower is better): the weighted mean of normalised criteria "
-        "(c.o.g. distance / field mean runout; KS as is; |share - p/100|; min(1, |relative "
-        "difference|)); weights 1, except 0.5 for each of the 80 and 95 % polygons and 0 for "
-        "the 50 % polygon. Criteria the inventory cannot support (no volumes) are left out.<br>"
-        "The sets run one after another; each run uses every core (numba threads).")
+        "against a field inventory of stopping points, as the calibration of Matas et al. (2017, "
+        "section 4.2) by fixed intervals.<br>SWEEP: ranges name:start:stop:step (stop included) "
+        "or lists name=v1,v2, separated by ';'. Names: rn[c], rt[c], friction[c] for coverage "
+        "class c, or a parameter key of this algorithm (CONE_ANGLE, ENERGY_THRESHOLD, "
+        "SURVIVAL_PROBABILITY, BREAKAGE_ENERGY_LOSS, POWER_LAW_C, POWER_LAW_B, STOP_VELOCITY, "
+        "...). Every combination is run (a full grid). Example: rn[1]:0.2:0.6:0.1; "
+        "rt[1]:0.4:0.8:0.1.<br>Each set runs REPETITIONS runs with the seeds "
+        "rockgis:simulaterockfall uses for SEED and REPETITIONS, the same for every set; the same"
+        " seed gives the same table.<br>Criteria (stopped blocks of all runs pooled): distance "
+        "between the centres of gravity (volume-weighted when the inventory has volumes), "
+        "Kolmogorov-Smirnov statistic of the runouts (measured from the release centroid), shares"
+        " of field stops inside the simulated 50, 80 and 95 % density polygons, relative "
+        "differences of the stop count and stopped volume per run, and the KS statistic of the "
+        "block volumes. Combined score (lower is better): the weighted mean of normalised "
+        "criteria (c.o.g. distance / field mean runout; KS as is; |share - p/100|; min(1, "
+        "|relative difference|)); weights 1, except 0.5 for each of the 80 and 95 % polygons and "
+        "0 for the 50 % polygon. Criteria the inventory cannot support (no volumes) are left "
+        "out.<br>The sets run one after another; each run uses every core (numba threads).")
 
     INVENTORY = "INVENTORY"
     INVENTORY_VOLUME_FIELD = "INVENTORY_VOLUME_FIELD"
@@ -78,48 +78,51 @@ class CalibrateAlgorithm(RockGISAlgorithm):
     def initAlgorithm(self, config_=None):
         added = add_simulation_parameters(self)
         added["REPETITIONS"].setDefaultValue(DEFAULT_REPETITIONS)
-        added["REPETITIONS"].setHelp(self.tr(
-            "Runs per parameter set, each with its own seed derived from SEED (the same seeds "
-            "for every set). More runs make the scores steadier and the sweep slower (sets x "
-            "runs simulations)."))
+        added["REPETITIONS"].setHelp(self.tr("Runs per parameter set, each with its own seed "
+                                             "derived from SEED (the same seeds for every set). "
+                                             "More runs make the scores steadier and the sweep "
+                                             "slower (sets x runs simulations)."))
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.INVENTORY, self.tr("Field inventory of stopping points"),
                 [SOURCE_POINT]),
-            "Where blocks stopped in the field (points, any CRS: transformed to the DEM's). "
-            "Multipoints give one stop per part.")
+            self.tr("Where blocks stopped in the field (points, any CRS: transformed to the "
+                    "DEM's). Multipoints give one stop per part."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.INVENTORY_VOLUME_FIELD, self.tr("Inventory volume field (m3)"),
                 parentLayerParameterName=self.INVENTORY, optional=True,
                 type=FIELD_NUMERIC),
-            "Optional field of INVENTORY with the block volumes (m3). With it the centres of "
-            "gravity are volume-weighted and the stopped volume and block volume distribution "
-            "are compared; without it those criteria are left out.")
+            self.tr("Optional field of INVENTORY with the block volumes (m3). With it the centres "
+                    "of gravity are volume-weighted and the stopped volume and block volume "
+                    "distribution are compared; without it those criteria are left out."))
         self.add_parameter(
             QgsProcessingParameterString(self.SWEEP, self.tr("Sweep (ranges of parameters)"),
                                          defaultValue="rn[2]:0.27:0.47:0.1; "
                                                       "rt[2]:0.4:0.6:0.1"),
-            "Ranges name:start:stop:step or lists name=v1,v2, separated by ';'. Names: "
-            "rn[c], rt[c], friction[c] (coverage class c) or a parameter key such as "
-            "CONE_ANGLE. Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1; CONE_ANGLE:10:40:10.")
+            self.tr("Ranges name:start:stop:step or lists name=v1,v2, separated by ';'. Names: "
+                    "rn[c], rt[c], friction[c] (coverage class c) or a parameter key such as "
+                    "CONE_ANGLE. Example: rn[1]:0.2:0.6:0.1; rt[1]:0.4:0.8:0.1; "
+                    "CONE_ANGLE:10:40:10."))
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.TABLE, self.tr("Calibration table"),
                                               SOURCE_VECTOR),
-            "One row per parameter set (no geometry): set, the swept values, every criterion "
-            "(cog_distance_m, runout_ks, inside_50/80/95, count_diff, volume_diff, rbsd_ks) "
-            "and score; rank 1 is the best set.")
+            self.tr("One row per parameter set (no geometry): set, the swept values, every "
+                    "criterion (cog_distance_m, runout_ks, inside_50/80/95, count_diff, "
+                    "volume_diff, rbsd_ks) and score; rank 1 is the best set."))
         self.add_parameter(
             QgsProcessingParameterFileDestination(
                 self.BEST_PARAMETERS, self.tr("Best parameters (JSON)"),
                 fileFilter="JSON files (*.json)", optional=True, createByDefault=False),
-            "Optional JSON object of rockgis:simulaterockfall parameter keys to the best set's "
-            "values; its COVERAGE_TABLE names a CSV written beside it (<name>_coverage.csv).")
+            self.tr("Optional JSON object of rockgis:simulaterockfall parameter keys to the best "
+                    "set's values; its COVERAGE_TABLE names a CSV written beside it "
+                    "(<name>_coverage.csv)."))
         self.add_parameter(
             QgsProcessingParameterFileDestination(self.REPORT, self.tr("Calibration report"),
                                                   fileFilter="HTML files (*.html)"),
-            "HTML report: settings, the best sets, runout distributions, a map of the field "
-            "and best-set stops with its density polygons, score against each parameter.")
+            self.tr("HTML report: settings, the best sets, runout distributions, a map of the "
+                    "field and best-set stops with its density polygons, score against each "
+                    "parameter."))
         self.addOutput(QgsProcessingOutputString(self.BEST, self.tr("Best set (JSON)")))
         self.addOutput(QgsProcessingOutputNumber(self.BEST_SET, self.tr("Best set number")))
         self.addOutput(QgsProcessingOutputNumber(self.BEST_SCORE, self.tr("Best score")))

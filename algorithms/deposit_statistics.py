@@ -9,7 +9,6 @@ from qgis.core import (
     QgsFields,
     QgsGeometry,
     QgsPointXY,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterEnum,
@@ -18,10 +17,12 @@ from qgis.core import (
     QgsProcessingParameterField,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
-    QgsWkbTypes,
 )
 
 from ..rockfall import statistics as st
+from ..rockgis_plugin.compat import (FIELD_NUMERIC, GEOMETRY_NONE, GEOMETRY_POINT, NUMBER_DOUBLE,
+                                     QT_TRANSLATE_NOOP, SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON,
+                                     SOURCE_VECTOR, make_field)
 from ..rockgis_plugin.analysis_io import (
     line_parts,
     no_crs,
@@ -30,7 +31,6 @@ from ..rockgis_plugin.analysis_io import (
     require_points,
     require_projected,
 )
-from ..rockgis_plugin.compat import make_field
 from ..rockgis_plugin.density import density_polygons
 from ..rockgis_plugin.outputs import check_destinations, missing_as_null
 from ..rockgis_plugin.report import (
@@ -99,25 +99,25 @@ def _rings(geometry):
 
 class DepositStatisticsAlgorithm(RockGISAlgorithm):
     ALG_ID = "depositstatistics"
-    ALG_NAME = "Deposit statistics (calibration criteria)"
+    ALG_NAME = QT_TRANSLATE_NOOP("RockGIS", "Deposit statistics (calibration criteria)")
     GROUP_ID = "analysis"
-    GROUP = "Analysis"
-    HELP = (
-        "The seven criteria Matas et al. (2017, section 4.2) judge a simulation by, for every "
-        "run of a stop-point layer and for a field inventory alike: (1) the mass-weighted "
-        "centre of gravity of the deposit and its distance to the field one, (2) the runout "
-        "histogram, (3) the deposit extent (the polygon holding EXTENT_PERCENT % of the blocks, "
-        "compared with the inventory's as intersection over union), (4) the lateral dispersion "
-        "(weighted standard deviation across the mean direction of travel), (5) the number of "
-        "blocks, (6) the volume distribution (number of blocks of at least V against V, "
-        "log-log, Figs. 13 and 15) and (7) the blocks crossing a reference line (Table 2: "
-        "count, count above the volume cut, share above the cut, crossing volume, volume "
-        "variation against the inventory). The path of a block is taken as the straight "
-        "segment from the release centroid to its stop point. Note: the column the paper's "
-        "Table 2 labels '%' is per mille (25 of 60066 blocks prints 0.42); crossing_pct_above_"
-        "cut here is a true percentage. All layers are reprojected to the CRS of the stop "
-        "points, which must be projected (metres). Results go to tables and an HTML report "
-        "with plots.")
+    GROUP = QT_TRANSLATE_NOOP("RockGIS", "Analysis")
+    HELP = QT_TRANSLATE_NOOP(
+        "RockGIS",
+        "The seven criteria Matas et al. (2017, section 4.2) judge a simulation by, for every run"
+        " of a stop-point layer and for a field inventory alike: (1) the mass-weighted centre of "
+        "gravity of the deposit and its distance to the field one, (2) the runout histogram, (3) "
+        "the deposit extent (the polygon holding EXTENT_PERCENT % of the blocks, compared with "
+        "the inventory's as intersection over union), (4) the lateral dispersion (weighted "
+        "standard deviation across the mean direction of travel), (5) the number of blocks, (6) "
+        "the volume distribution (number of blocks of at least V against V, log-log, Figs. 13 and"
+        " 15) and (7) the blocks crossing a reference line (Table 2: count, count above the "
+        "volume cut, share above the cut, crossing volume, volume variation against the "
+        "inventory). The path of a block is taken as the straight segment from the release "
+        "centroid to its stop point. Note: the column the paper's Table 2 labels '%' is per mille"
+        " (25 of 60066 blocks prints 0.42); crossing_pct_above_cut here is a true percentage. All"
+        " layers are reprojected to the CRS of the stop points, which must be projected (metres)."
+        " Results go to tables and an HTML report with plots.")
 
     STOP_POINTS = "STOP_POINTS"
     RUN_FIELD = "RUN_FIELD"
@@ -138,127 +138,133 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
     CROSSING_RULES = ["any", "beyond"]
 
     def initAlgorithm(self, config=None):
-        point = [QgsProcessing.SourceType.TypeVectorPoint]
+        point = [SOURCE_POINT]
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.STOP_POINTS, self.tr("Simulated stop points"), point),
-            "Stop points of rockgis:simulaterockfall (one or several runs), in a projected CRS "
-            "with true scale at the points (within 1 %: Web Mercator EPSG:3857 is refused).")
+            self.tr("Stop points of rockgis:simulaterockfall (one or several runs), in a projected"
+                    " CRS with true scale at the points (within 1 %: Web Mercator EPSG:3857 is "
+                    "refused)."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.RUN_FIELD, self.tr("Run field"), defaultValue="run",
                 parentLayerParameterName=self.STOP_POINTS, optional=True),
-            "Field telling the runs apart; every run is judged on its own. Empty, or the "
-            "default 'run' absent from the layer: all points are one run.")
+            self.tr("Field telling the runs apart; every run is judged on its own. Empty, or the "
+                    "default 'run' absent from the layer: all points are one run."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.VOLUME_FIELD, self.tr("Volume field of the stop points (m3)"),
                 defaultValue="volume_m3", parentLayerParameterName=self.STOP_POINTS,
-                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
-            "Numeric field with the block volume in m3; it weights the centre of gravity. "
-            "Empty: volume_m3.")
+                type=FIELD_NUMERIC, optional=True),
+            self.tr("Numeric field with the block volume in m3; it weights the centre of gravity. "
+                    "Empty: volume_m3."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.RUNOUT_FIELD, self.tr("Runout field of the stop points (m)"),
                 defaultValue="runout_m", parentLayerParameterName=self.STOP_POINTS,
-                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
-            "Horizontal runout of each block from its own release point (m). Empty, or the "
-            "default 'runout_m' absent from the layer: runout is measured from the centroid "
-            "of RELEASE.")
+                type=FIELD_NUMERIC, optional=True),
+            self.tr("Horizontal runout of each block from its own release point (m). Empty, or the"
+                    " default 'runout_m' absent from the layer: runout is measured from the "
+                    "centroid of RELEASE."))
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.INVENTORY, self.tr("Field inventory (points)"), point, optional=True),
-            "Optional blocks measured in the field, with their volume; every criterion is "
-            "then also computed for them and compared.")
+            self.tr("Optional blocks measured in the field, with their volume; every criterion is "
+                    "then also computed for them and compared."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.INVENTORY_VOLUME_FIELD, self.tr("Volume field of the inventory (m3)"),
                 defaultValue="volume_m3", parentLayerParameterName=self.INVENTORY,
-                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
-            "Numeric field with the volume in m3 of each inventoried block. Empty: volume_m3.")
+                type=FIELD_NUMERIC, optional=True),
+            self.tr("Numeric field with the volume in m3 of each inventoried block. Empty: "
+                    "volume_m3."))
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.REFERENCE_LINE, self.tr("Reference line (for example a road)"),
-                [QgsProcessing.SourceType.TypeVectorLine], optional=True),
-            "Optional line the crossing blocks are counted at (the paper's forest road, "
-            "Table 2). Needs RELEASE.")
+                [SOURCE_LINE], optional=True),
+            self.tr("Optional line the crossing blocks are counted at (the paper's forest road, "
+                    "Table 2). Needs RELEASE."))
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.RELEASE, self.tr("Release area or points"),
-                [QgsProcessing.SourceType.TypeVectorPoint,
-                 QgsProcessing.SourceType.TypeVectorPolygon], optional=True),
-            "Optional release points or source area. Its centroid is the start of the "
-            "direction of travel (lateral dispersion), of the block paths (crossings) and of "
-            "the runout of the field blocks and of the centre of gravity.")
+                [SOURCE_POINT,
+                 SOURCE_POLYGON], optional=True),
+            self.tr("Optional release points or source area. Its centroid is the start of the "
+                    "direction of travel (lateral dispersion), of the block paths (crossings) and "
+                    "of the runout of the field blocks and of the centre of gravity."))
         cut = QgsProcessingParameterNumber(
             self.VOLUME_CUT, self.tr("Volume cut (m3)"),
-            QgsProcessingParameterNumber.Type.Double, 0.5, minValue=0.0)
+            NUMBER_DOUBLE, 0.5, minValue=0.0)
         self.add_parameter(
-            cut, "Blocks larger than this volume (m3) are counted apart, as the paper's "
-            "'> 0.5 m3' (the field inventory measured only such blocks).")
+            cut, self.tr("Blocks larger than this volume (m3) are counted apart, as the paper's '>"
+                         " 0.5 m3' (the field inventory measured only such blocks)."))
         rule = QgsProcessingParameterEnum(
             self.CROSSING_RULE, self.tr("Crossing rule"),
             options=[self.tr("Path intersects the line (any)"),
                      self.tr("Block stopped beyond the line (odd number of intersections)")],
             defaultValue=0)
         self.add_parameter(
-            rule, "When a block counts as crossing: its straight path from the release "
-            "centroid intersects the line at least once, or it stopped on the far side "
-            "(an odd number of intersections, as the paper's Fig. 12). Both agree for a line "
-            "across the slope.", advanced=True)
+            rule, self.tr("When a block counts as crossing: its straight path from the release "
+                          "centroid intersects the line at least once, or it stopped on the far "
+                          "side (an odd number of intersections, as the paper's Fig. 12). Both "
+                          "agree for a line across the slope."), advanced=True)
         bin_width = QgsProcessingParameterNumber(
             self.RUNOUT_BIN, self.tr("Runout histogram bin width (m)"),
-            QgsProcessingParameterNumber.Type.Double, 10.0, minValue=0.01)
-        self.add_parameter(bin_width, "Width (m) of the runout histogram bins.", advanced=True)
+            NUMBER_DOUBLE, 10.0, minValue=0.01)
+        self.add_parameter(bin_width, self.tr("Width (m) of the runout histogram "
+                                              "bins."), advanced=True)
         extent = QgsProcessingParameterNumber(
             self.EXTENT_PERCENT, self.tr("Deposit extent share (%)"),
-            QgsProcessingParameterNumber.Type.Double, 80.0, minValue=1.0, maxValue=100.0)
+            NUMBER_DOUBLE, 80.0, minValue=1.0, maxValue=100.0)
         self.add_parameter(
-            extent, "Share of the blocks (%) the extent polygon holds; the paper found the "
-            "80 % polygon to match the young debris cover.", advanced=True)
+            extent, self.tr("Share of the blocks (%) the extent polygon holds; the paper found the"
+                            " 80 % polygon to match the young debris cover."), advanced=True)
         cell = QgsProcessingParameterNumber(
             self.CELL_SIZE, self.tr("Extent grid cell size (m)"),
-            QgsProcessingParameterNumber.Type.Double, 2.0, minValue=0.01)
-        self.add_parameter(cell, "Cell size (m) of the density grid of the extent polygons.",
+            NUMBER_DOUBLE, 2.0, minValue=0.01)
+        self.add_parameter(cell, self.tr("Cell size (m) of the density grid of the extent "
+                                         "polygons."),
                            advanced=True)
         bandwidth = QgsProcessingParameterNumber(
             self.BANDWIDTH, self.tr("Extent smoothing bandwidth (m)"),
-            QgsProcessingParameterNumber.Type.Double, 5.0, minValue=0.0)
-        self.add_parameter(bandwidth, "Standard deviation (m) of the Gaussian smoothing of "
-                           "the density behind the extent polygons.", advanced=True)
+            NUMBER_DOUBLE, 5.0, minValue=0.0)
+        self.add_parameter(bandwidth, self.tr("Standard deviation (m) of the "
+                                              "Gaussian smoothing of the density "
+                                              "behind the extent polygons."), advanced=True)
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
-                "COG", self.tr("Centres of gravity"), QgsProcessing.SourceType.TypeVectorPoint,
+                "COG", self.tr("Centres of gravity"), SOURCE_POINT,
                 optional=True, createByDefault=True),
-            "Mass-weighted centre of gravity of every run and of the inventory (kind "
-            "simulated/field), with the distance to the field one (m).")
-        for key, title, text in (
-                ("RUNOUT_HISTOGRAM", "Runout histogram",
-                 "Blocks, share (%) and volume per runout bin, per run and for the field."),
-                ("VOLUME_DISTRIBUTION", "Volume distribution",
-                 "Number and share of blocks with a volume of at least volume_m3, per run and "
-                 "for the field (plot log-log for Figs. 13 and 15)."),
-                ("CROSSINGS", "Reference line crossings",
-                 "Table 2 of the paper per run and for the field (empty without "
-                 "REFERENCE_LINE)."),
-                ("SUMMARY", "Summary",
-                 "Per run and for the field: blocks, volume, centre of gravity, runouts, "
-                 "lateral dispersion, extent polygon area and its overlap with the field one "
-                 "(intersection over union).")):
-            self.add_parameter(
-                QgsProcessingParameterFeatureSink(key, self.tr(title),
-                                                  QgsProcessing.SourceType.TypeVector,
-                                                  optional=True, createByDefault=True), text)
+            self.tr("Mass-weighted centre of gravity of every run and of the inventory (kind "
+                    "simulated/field), with the distance to the field one (m)."))
+
+        def table(key, title, text):
+            self.add_parameter(QgsProcessingParameterFeatureSink(
+                key, title, SOURCE_VECTOR, optional=True, createByDefault=True), text)
+
+        table("RUNOUT_HISTOGRAM", self.tr("Runout histogram"),
+              self.tr("Blocks, share (%) and volume per runout bin, per run and for the field."))
+        table("VOLUME_DISTRIBUTION", self.tr("Volume distribution"),
+              self.tr("Number and share of blocks with a volume of at least volume_m3, per run "
+                      "and for the field (plot log-log for Figs. 13 and 15)."))
+        table("CROSSINGS", self.tr("Reference line crossings"),
+              self.tr("Table 2 of the paper per run and for the field (empty without "
+                      "REFERENCE_LINE)."))
+        table("SUMMARY", self.tr("Summary"),
+              self.tr("Per run and for the field: blocks, volume, centre of gravity, runouts, "
+                      "lateral dispersion, extent polygon area and its overlap with the field "
+                      "one (intersection over union)."))
         self.add_parameter(
             QgsProcessingParameterFileDestination(
                 self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)"),
                 optional=True, createByDefault=True),
-            "HTML report with the tables and plots (map, runout histograms, volume "
-            "distributions, crossings); its images lie in the folder <name>_files next to it.")
+            self.tr("HTML report with the tables and plots (map, runout histograms, volume "
+                    "distributions, crossings); its images lie in the folder <name>_files next to "
+                    "it."))
         self.addOutput(QgsProcessingOutputNumber("RUNS", self.tr("Number of runs")))
         self.addOutput(QgsProcessingOutputNumber(
-            "MEAN_COG_DISTANCE", self.tr("Mean distance of the simulated to the field centre "
-                                         "of gravity (m)")))
+            "MEAN_COG_DISTANCE", self.tr("Mean distance of the simulated to the field centre of "
+                                         "gravity (m)")))
 
     # -----------------------------------------------------------------------------------------
     def _optional_field(self, parameters, key, context, source, default, layer_name):
@@ -419,7 +425,7 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
                 d["v"], crossed, cut, field["crossing"] if field is not None and
                 field is not d else None)
 
-    def _sink(self, parameters, key, context, geometry=QgsWkbTypes.NoGeometry, crs=None):
+    def _sink(self, parameters, key, context, geometry=GEOMETRY_NONE, crs=None):
         fields = _fields(key)
         sink, dest = self.parameterAsSink(parameters, key, context, fields, geometry,
                                           crs if crs is not None else no_crs())
@@ -437,11 +443,11 @@ class DepositStatisticsAlgorithm(RockGISAlgorithm):
         if geometry is not None:
             feature.setGeometry(geometry)
         feature.setAttributes(missing_as_null(attributes))
-        sink.addFeature(feature, QgsFeatureSink.FastInsert)
+        sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
 
     def _write_tables(self, parameters, context, crs, data, order, edges, lines):
         out = {}
-        sink, out["COG"], fields = self._sink(parameters, "COG", context, QgsWkbTypes.Point,
+        sink, out["COG"], fields = self._sink(parameters, "COG", context, GEOMETRY_POINT,
                                               crs)
         for label in order:
             d = data[label]

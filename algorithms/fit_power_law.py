@@ -5,7 +5,6 @@ from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
@@ -13,12 +12,12 @@ from qgis.core import (
     QgsProcessingParameterField,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
-    QgsWkbTypes,
 )
 
 from ..rockfall.powerlaw import cumulative_frequency, fit_power_law
+from ..rockgis_plugin.compat import (FIELD_NUMERIC, GEOMETRY_NONE, NUMBER_DOUBLE,
+                                     QT_TRANSLATE_NOOP, SOURCE_VECTOR, make_field)
 from ..rockgis_plugin.analysis_io import no_crs, read_values
-from ..rockgis_plugin.compat import make_field
 from ..rockgis_plugin.outputs import check_destinations, missing_as_null, remove_outputs
 from ..rockgis_plugin.report import HtmlReport, plot_power_law_fits
 from .base import RockGISAlgorithm
@@ -28,17 +27,18 @@ ALL_GROUPS = "all"
 
 class FitPowerLawAlgorithm(RockGISAlgorithm):
     ALG_ID = "fitpowerlaw"
-    ALG_NAME = "Fit fragment power law"
+    ALG_NAME = QT_TRANSLATE_NOOP("RockGIS", "Fit fragment power law")
     GROUP_ID = "analysis"
-    GROUP = "Analysis"
-    HELP = (
-        "Fits the power law of Eq. 5 of Matas et al. (2017), P = c V^-b, to fragment volumes: "
-        "P is the relative cumulative frequency (the share of fragments with a volume of at "
-        "least V), and c and b come from least squares on log10 P against log10 V, as in the "
-        "paper's Fig. 4. Use it to back-analyse c and b from the fragments of field breakage "
-        "tests or an inventory, then use them in the simulation. With a group field, each "
-        "group (for example each tested block) is fitted apart; the number outputs C, B, R2 "
-        "are the fit of all volumes together. The report shows the curves and the fits.")
+    GROUP = QT_TRANSLATE_NOOP("RockGIS", "Analysis")
+    HELP = QT_TRANSLATE_NOOP(
+        "RockGIS",
+        "Fits the power law of Eq. 5 of Matas et al. (2017), P = c V^-b, to fragment volumes: P "
+        "is the relative cumulative frequency (the share of fragments with a volume of at least "
+        "V), and c and b come from least squares on log10 P against log10 V, as in the paper's "
+        "Fig. 4. Use it to back-analyse c and b from the fragments of field breakage tests or an "
+        "inventory, then use them in the simulation. With a group field, each group (for example "
+        "each tested block) is fitted apart; the number outputs C, B, R2 are the fit of all "
+        "volumes together. The report shows the curves and the fits.")
 
     INPUT = "INPUT"
     VOLUME_FIELD = "VOLUME_FIELD"
@@ -52,47 +52,48 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
         self.add_parameter(
             QgsProcessingParameterFeatureSource(
                 self.INPUT, self.tr("Fragment volumes (table or layer)"),
-                [QgsProcessing.SourceType.TypeVector]),
-            "A table (CSV, spreadsheet) or a layer with one row per fragment.")
+                [SOURCE_VECTOR]),
+            self.tr("A table (CSV, spreadsheet) or a layer with one row per fragment."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.VOLUME_FIELD, self.tr("Volume field (m3)"), defaultValue="volume_m3",
                 parentLayerParameterName=self.INPUT,
-                type=QgsProcessingParameterField.DataType.Numeric, optional=True),
-            "Numeric field with the volume of each fragment in m3 (values must be > 0). "
-            "Empty: volume_m3.")
+                type=FIELD_NUMERIC, optional=True),
+            self.tr("Numeric field with the volume of each fragment in m3 (values must be > 0). "
+                    "Empty: volume_m3."))
         self.add_parameter(
             QgsProcessingParameterField(
                 self.GROUP_FIELD, self.tr("Group field (one fit per group)"),
                 parentLayerParameterName=self.INPUT, optional=True),
-            "Optional field telling which fragments belong together (for example the id of "
-            "the broken block or of the run); each group gets its own fit.")
+            self.tr("Optional field telling which fragments belong together (for example the id of"
+                    " the broken block or of the run); each group gets its own fit."))
         vmin = QgsProcessingParameterNumber(
             self.MIN_VOLUME, self.tr("Smallest volume fitted (m3, 0: no limit)"),
-            QgsProcessingParameterNumber.Type.Double, 0.0, minValue=0.0)
+            NUMBER_DOUBLE, 0.0, minValue=0.0)
         self.add_parameter(
-            vmin, "Points of the cumulative curve below this volume (m3) are left out of the "
-            "fit, for example the range of small fragments that were not measured. The "
-            "frequencies are still computed over all fragments.", advanced=True)
+            vmin, self.tr("Points of the cumulative curve below this volume (m3) "
+                          "are left out of the fit, for example the range of small"
+                          " fragments that were not measured. The frequencies are "
+                          "still computed over all fragments."), advanced=True)
         vmax = QgsProcessingParameterNumber(
             self.MAX_VOLUME, self.tr("Largest volume fitted (m3, 0: no limit)"),
-            QgsProcessingParameterNumber.Type.Double, 0.0, minValue=0.0)
+            NUMBER_DOUBLE, 0.0, minValue=0.0)
         self.add_parameter(
-            vmax, "Points of the cumulative curve above this volume (m3) are left out of the "
-            "fit (0: none).", advanced=True)
+            vmax, self.tr("Points of the cumulative curve above this volume (m3) are left out of "
+                          "the fit (0: none)."), advanced=True)
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
-                self.OUTPUT, self.tr("Power-law fits"), QgsProcessing.SourceType.TypeVector,
+                self.OUTPUT, self.tr("Power-law fits"), SOURCE_VECTOR,
                 optional=True, createByDefault=True),
-            "Table, one row per group (and one for all volumes): group, n (fragments), "
-            "n_points (distinct volumes fitted), c, b, r2 (log-log), v_min_m3, v_max_m3.")
+            self.tr("Table, one row per group (and one for all volumes): group, n (fragments), "
+                    "n_points (distinct volumes fitted), c, b, r2 (log-log), v_min_m3, v_max_m3."))
         self.add_parameter(
             QgsProcessingParameterFileDestination(
                 self.REPORT, self.tr("Report"), self.tr("HTML files (*.html)"),
                 optional=True, createByDefault=True),
-            "HTML report with the fit table and the log-log plot of the cumulative "
-            "frequencies and fitted lines; its image lies in the folder <name>_files next "
-            "to it.")
+            self.tr("HTML report with the fit table and the log-log plot of the cumulative "
+                    "frequencies and fitted lines; its image lies in the folder <name>_files next "
+                    "to it."))
         self.addOutput(QgsProcessingOutputNumber("C", self.tr("c of all volumes")))
         self.addOutput(QgsProcessingOutputNumber("B", self.tr("b of all volumes")))
         self.addOutput(QgsProcessingOutputNumber("R2", self.tr("R2 of the fit of all volumes")))
@@ -133,7 +134,7 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
                            ("v_min_m3", "double"), ("v_max_m3", "double")):
             fields.append(make_field(name, kind))
         sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
-                                             QgsWkbTypes.NoGeometry, no_crs())
+                                             GEOMETRY_NONE, no_crs())
         if sink is None and parameters.get(self.OUTPUT) is not None:
             raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
 
@@ -155,7 +156,7 @@ class FitPowerLawAlgorithm(RockGISAlgorithm):
             feature = QgsFeature(fields)
             feature.setAttributes(missing_as_null([label] + values))
             if sink is not None:
-                sink.addFeature(feature, QgsFeatureSink.FastInsert)
+                sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
             rows.append([label] + values)
             if label != ALL_GROUPS or len(batches) == 1:
                 v, p = cumulative_frequency(vols)

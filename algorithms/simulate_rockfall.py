@@ -38,8 +38,8 @@ from qgis.core import (
 from ..rockfall import config
 from ..rockfall.accumulate import RunRasters
 from ..rockfall.statistics import deposit_runout
-from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, SOURCE_LINE,
-                                     SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
+from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, QT_TRANSLATE_NOOP,
+                                     SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
 from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
@@ -101,37 +101,35 @@ class _LoadStyle(QgsProcessingLayerPostProcessorInterface):
 
 class SimulateRockfallAlgorithm(RockGISAlgorithm):
     ALG_ID = "simulaterockfall"
-    ALG_NAME = "Simulate rockfall (with fragmentation)"
+    ALG_NAME = QT_TRANSLATE_NOOP("RockGIS", "Simulate rockfall (with fragmentation)")
     GROUP_ID = "simulation"
-    GROUP = "Simulation"
-    HELP = (
+    GROUP = QT_TRANSLATE_NOOP("RockGIS", "Simulation")
+    HELP = QT_TRANSLATE_NOOP(
+        "RockGIS",
         "Simulates rockfall blocks falling, bouncing, rolling and breaking over a DEM, as the "
         "RockGIS model of Matas et al. (2017): lumped-mass flight (parabolas), rebounds with the "
         "normal and tangential restitution coefficients of the ground cover (Eq. 3, Table 1), "
-        "optional rolling/sliding, and fragmentation at impacts (Eqs. 1-8).<br>"
-        "Release points carry optional fields n_blocks, volume (m3), height (m above ground), "
-        "vx, vy, vz (m/s), matched without regard to case; absent or empty values take the "
-        "parameter defaults. An integer field source_id, if present, numbers the release "
-        "points in the outputs (otherwise their feature id). With an IBSD (block size "
-        "distribution), every IBSD block is assigned to a random release point, anew for "
-        "every run.<br>"
-        "Outputs: stop points of every final block or fragment; passage frequency, kinetic "
-        "energy, passing height (bands max, mean, p95) and reach probability rasters on the "
-        "DEM grid; density polygons holding given shares of the stopped blocks; optionally "
-        "the trajectories (small runs only). Rasters are written in the format their file "
-        "extension names (.tif GeoTIFF, .asc Esri ASCII grid with its .prj, .sdat SAGA grid, "
-        ".img, ...; no extension: GeoTIFF); the energy and height rasters have three bands and "
-        "need a multi-band format such as .tif or .img. An extension no format has, or a "
-        "format that cannot hold the raster, is refused before the run.<br>"
-        "Repetitions: run r uses a seed derived from SEED and r and is numbered r in the "
-        "outputs. Passage frequency is then summed over runs and reach probability is "
-        "reached / released over all runs; energy and height: max over runs, mean weighted by "
-        "passages, p95 the largest of the runs' p95. The numbers are totals over all runs. "
-        "The same inputs and seed give the same outputs.<br>"
-        "The first run on a computer compiles the simulation kernel (about a minute on a "
-        "2-core machine); later runs load it from a cache. In QGIS desktop this happens in the "
-        "background when the plugin loads (a message bar shows it); a run started meanwhile "
-        "waits for it.")
+        "optional rolling/sliding, and fragmentation at impacts (Eqs. 1-8).<br>Release points "
+        "carry optional fields n_blocks, volume (m3), height (m above ground), vx, vy, vz (m/s), "
+        "matched without regard to case; absent or empty values take the parameter defaults. An "
+        "integer field source_id, if present, numbers the release points in the outputs "
+        "(otherwise their feature id). With an IBSD (block size distribution), every IBSD block "
+        "is assigned to a random release point, anew for every run.<br>Outputs: stop points of "
+        "every final block or fragment; passage frequency, kinetic energy, passing height (bands "
+        "max, mean, p95) and reach probability rasters on the DEM grid; density polygons holding "
+        "given shares of the stopped blocks; optionally the trajectories (small runs only). "
+        "Rasters are written in the format their file extension names (.tif GeoTIFF, .asc Esri "
+        "ASCII grid with its .prj, .sdat SAGA grid, .img, ...; no extension: GeoTIFF); the energy"
+        " and height rasters have three bands and need a multi-band format such as .tif or .img. "
+        "An extension no format has, or a format that cannot hold the raster, is refused before "
+        "the run.<br>Repetitions: run r uses a seed derived from SEED and r and is numbered r in "
+        "the outputs. Passage frequency is then summed over runs and reach probability is reached"
+        " / released over all runs; energy and height: max over runs, mean weighted by passages, "
+        "p95 the largest of the runs' p95. The numbers are totals over all runs. The same inputs "
+        "and seed give the same outputs.<br>The first run on a computer compiles the simulation "
+        "kernel (about a minute on a 2-core machine); later runs load it from a cache. In QGIS "
+        "desktop this happens in the background when the plugin loads (a message bar shows it); a"
+        " run started meanwhile waits for it.")
 
     DEM = "DEM"
     COVERAGE = "COVERAGE"
@@ -174,13 +172,23 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     REACH_PROBABILITY = "REACH_PROBABILITY"
     TRAJECTORIES = "TRAJECTORIES"
 
-    NUMBERS = (("RELEASED_BLOCKS", "Released blocks (all runs)"),
-               ("FINAL_BLOCKS", "Final blocks and fragments (all runs)"),
-               ("RELEASED_VOLUME", "Released volume (m3, all runs)"),
-               ("DEPOSITED_VOLUME", "Deposited volume (m3, all runs)"),
-               ("LEFT_DEM_VOLUME", "Volume that left the DEM (m3, all runs)"),
-               ("NODATA_VOLUME", "Volume that entered nodata holes of the DEM (m3, all runs)"),
-               ("BREAKAGES", "Breakages (all runs)"))
+    NUMBERS = (
+        ("RELEASED_BLOCKS",
+         QT_TRANSLATE_NOOP("RockGIS", "Released blocks (all runs)")),
+        ("FINAL_BLOCKS",
+         QT_TRANSLATE_NOOP("RockGIS", "Final blocks and fragments (all runs)")),
+        ("RELEASED_VOLUME",
+         QT_TRANSLATE_NOOP("RockGIS", "Released volume (m3, all runs)")),
+        ("DEPOSITED_VOLUME",
+         QT_TRANSLATE_NOOP("RockGIS", "Deposited volume (m3, all runs)")),
+        ("LEFT_DEM_VOLUME",
+         QT_TRANSLATE_NOOP("RockGIS", "Volume that left the DEM (m3, all runs)")),
+        ("NODATA_VOLUME",
+         QT_TRANSLATE_NOOP("RockGIS",
+                           "Volume that entered nodata holes of the DEM (m3, all runs)")),
+        ("BREAKAGES",
+         QT_TRANSLATE_NOOP("RockGIS", "Breakages (all runs)")),
+    )
 
     RASTER_NODATA = -9999.0
 
@@ -214,65 +222,72 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             QgsProcessingParameterString(self.DENSITY_PERCENTAGES,
                                          self.tr("Density polygon percentages"),
                                          defaultValue="50,80,90,96,99"),
-            "Shares (%) of the stopped blocks the density polygons hold, comma separated, "
-            "each above 0 and at most 100 (100: the region of every stopped block). The density "
-            "is computed on the DEM's cell size "
-            "with a Gaussian smoothing of {:g} cells.".format(DENSITY_BANDWIDTH_CELLS))
+            self.tr("Shares (%) of the stopped blocks the density polygons hold, comma separated, "
+                    "each above 0 and at most 100 (100: the region of every stopped block). The "
+                    "density is computed on the DEM's cell size with a Gaussian smoothing of {:g} "
+                    "cells.").format(DENSITY_BANDWIDTH_CELLS))
         self.add_parameter(
             QgsProcessingParameterEnum(self.ENGINE, self.tr("Engine"),
                                        options=[self.tr("local (this computer's threads)"),
                                                 self.tr("dask (a dask.distributed cluster)")],
                                        defaultValue=0),
-            "Where the blocks are simulated: 0 local (numba threads of this computer), or 1 "
-            "dask: the released blocks are split into tasks run on a dask.distributed cluster "
-            "(needs python3-distributed or 'pip install distributed'). The same seed gives "
-            "exactly the same outputs with either engine.", advanced=True)
+            self.tr("Where the blocks are simulated: 0 local (numba threads of this computer), or "
+                    "1 dask: the released blocks are split into tasks run on a dask.distributed "
+                    "cluster (needs python3-distributed or 'pip install distributed'). The same "
+                    "seed gives exactly the same outputs with either engine."), advanced=True)
         self.add_parameter(
             QgsProcessingParameterString(self.DASK_SCHEDULER,
                                          self.tr("Dask scheduler address"), defaultValue="",
                                          optional=True),
-            "Address of the Dask scheduler (such as tcp://10.0.0.5:8786) when ENGINE is dask; "
-            "empty starts a local cluster of one worker process per CPU core for this run. "
-            "Workers need Python with numpy and numba of this computer's versions; the "
-            "RockGIS model code is sent to them with the tasks.", advanced=True)
+            self.tr("Address of the Dask scheduler (such as tcp://10.0.0.5:8786) "
+                    "when ENGINE is dask; empty starts a local cluster of one "
+                    "worker process per CPU core for this run. Workers need Python"
+                    " with numpy and numba of this computer's versions; the "
+                    "RockGIS model code is sent to them with the tasks."), advanced=True)
 
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.STOP_POINTS, self.tr("Stop points"),
                                               SOURCE_POINT),
-            "One point (with z) per final block or fragment: block_id, root_id (released "
-            "block), parent_id (-1 for released blocks), generation, source_id, run, volume_m3, "
-            "mass_kg, runout_m (horizontal, from its release point), max_energy_kj, impacts, "
-            "status (stopped; left_dem: left over the DEM's edge or outline; limit: a safety "
-            "limit; nodata: entered a nodata hole inside the DEM).")
+            self.tr("One point (with z) per final block or fragment: block_id, root_id (released "
+                    "block), parent_id (-1 for released blocks), generation, source_id, run, "
+                    "volume_m3, mass_kg, runout_m (horizontal, from its release point), "
+                    "max_energy_kj, impacts, status (stopped; left_dem: left over the DEM's edge "
+                    "or outline; limit: a safety limit; nodata: entered a nodata hole inside the "
+                    "DEM)."))
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.PASSAGE_FREQUENCY,
                                                     self.tr("Passage frequency")),
-            "Blocks that passed over each DEM cell (each block once per cell; sum over runs).")
+            self.tr("Blocks that passed over each DEM cell (each block once per cell; sum over "
+                    "runs)."))
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.DENSITY_POLYGONS, self.tr("Density polygons"),
                                               SOURCE_POLYGON),
-            "One multipolygon per percentage (fields percent, area_m2): the smallest region of "
-            "the stop-point density holding that share of the stopped blocks; nested.")
+            self.tr("One multipolygon per percentage (fields percent, area_m2): the smallest "
+                    "region of the stop-point density holding that share of the stopped blocks; "
+                    "nested."))
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.KINETIC_ENERGY,
                                                     self.tr("Kinetic energy (kJ)")),
-            "Kinetic energy (kJ) of the blocks passing each cell; bands max, mean, p95.")
+            self.tr("Kinetic energy (kJ) of the blocks passing each cell; bands max, mean, p95."))
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.PASSING_HEIGHT,
                                                     self.tr("Passing height (m)")),
-            "Height (m) above ground of the blocks passing each cell; bands max, mean, p95.")
+            self.tr("Height (m) above ground of the blocks passing each cell; bands max, mean, "
+                    "p95."))
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.REACH_PROBABILITY,
                                                     self.tr("Reach probability")),
-            "Share (0-1) of the released blocks of which some piece reached each cell.")
+            self.tr("Share (0-1) of the released blocks of which some piece reached each cell."))
         self.add_parameter(
             QgsProcessingParameterFeatureSink(
                 self.TRAJECTORIES, self.tr("Trajectories"),
                 SOURCE_LINE, optional=True, createByDefault=False),
-            "Optional 3D lines of every piece's path (block_id, root_id, source_id, run); only "
-            "for runs of up to {} released blocks.".format(config.MAX_TRAJECTORY_BLOCKS))
+            self.tr("Optional 3D lines of every piece's path"
+                    " (block_id, root_id, source_id, run); "
+                    "only for runs of up to {} released "
+                    "blocks.").format(config.MAX_TRAJECTORY_BLOCKS))
         for key, title in self.NUMBERS:
-            self.addOutput(QgsProcessingOutputNumber(key, self.tr(title)))
+            self.addOutput(QgsProcessingOutputNumber(key, self.translated(title)))
 
     def checkParameterValues(self, parameters, context):
         ok, message = super().checkParameterValues(generic_check_values(parameters), context)

@@ -15,6 +15,7 @@ from qgis.core import (
 )
 
 from .attributes import attribute_number
+from .compat import KIND_LINE, KIND_NONE, KIND_POLYGON, REQUEST_NO_GEOMETRY
 from .crs_scale import require_metric_crs
 
 
@@ -22,17 +23,17 @@ def require_points(source, layer_name):
     """Raise unless ``source`` has point geometries (a table without geometry has no CRS
     either, and the CRS check would blame the CRS)."""
     kind = QgsWkbTypes.geometryType(source.wkbType())
-    if kind == QgsWkbTypes.NullGeometry:
+    if kind == KIND_NONE:
         raise QgsProcessingException(
             "{} is a table without geometry; a point layer is needed (for example the stop "
             "points of Simulate rockfall, or a table of coordinates loaded as points with "
             "Layer > Add Layer > Add Delimited Text Layer and its X and Y fields)."
             .format(layer_name))
-    if kind in (QgsWkbTypes.LineGeometry, QgsWkbTypes.PolygonGeometry):
+    if kind in (KIND_LINE, KIND_POLYGON):
         raise QgsProcessingException(
             "{} is a {} layer; a point layer is needed (Vector geometry > Centroids turns "
             "polygons into points).".format(
-                layer_name, "line" if kind == QgsWkbTypes.LineGeometry else "polygon"))
+                layer_name, "line" if kind == KIND_LINE else "polygon"))
 
 
 def require_projected(crs, layer_name, extent=None):
@@ -109,7 +110,7 @@ def read_values(source, context, layer_name, field, parameter_name, group_field=
     idx = field_index(source, field, layer_name, parameter_name)
     gidx = (field_index(source, group_field, layer_name, group_parameter)
             if group_field else None)
-    request = QgsFeatureRequest().setFlags(QgsFeatureRequest.NoGeometry)
+    request = QgsFeatureRequest().setFlags(REQUEST_NO_GEOMETRY)
     values, groups = [], []
     for feature in source.getFeatures(request):
         values.append(attribute_number(feature[idx], layer_name, field, feature.id()))
@@ -126,7 +127,7 @@ def release_centroid(source, context, layer_name, crs):
              if f.hasGeometry() and not f.geometry().isEmpty()]
     if not parts:
         raise QgsProcessingException("{} holds no geometries.".format(layer_name))
-    if QgsWkbTypes.geometryType(parts[0].wkbType()) == QgsWkbTypes.PolygonGeometry:
+    if QgsWkbTypes.geometryType(parts[0].wkbType()) == KIND_POLYGON:
         union = QgsGeometry.unaryUnion(parts)
     else:
         union = QgsGeometry.collectGeometry(parts)

@@ -53,6 +53,14 @@ def check_dependencies(modules=None):
         raise QgsProcessingException(dependency_message(missing))
 
 
+def QT_TRANSLATE_NOOP(context, text):  # noqa: N802 (the name Qt's pylupdate looks for)
+    """Marks ``text`` for translation in ``context`` where it is written (class attributes,
+    tables) and returns it unchanged; it is translated where it is used, with
+    ``QCoreApplication.translate(context, text)`` (RockGISAlgorithm.translated). Qt's idiom:
+    the translation tools find the literal here."""
+    return text
+
+
 def _enum(*candidates):
     """The first of the dotted names ``candidates`` (under qgis.core) that exists.
 
@@ -93,11 +101,15 @@ GEOMETRY_POINT_Z = _enum("QgsWkbTypes.Type.PointZ", "Qgis.WkbType.PointZ")
 GEOMETRY_LINESTRING_Z = _enum("QgsWkbTypes.Type.LineStringZ", "Qgis.WkbType.LineStringZ")
 GEOMETRY_MULTIPOLYGON = _enum("QgsWkbTypes.Type.MultiPolygon", "Qgis.WkbType.MultiPolygon")
 GEOMETRY_NONE = _enum("QgsWkbTypes.Type.NoGeometry", "Qgis.WkbType.NoGeometry")
+GEOMETRY_POINT = _enum("QgsWkbTypes.Type.Point", "Qgis.WkbType.Point")
 #: Geometry kinds of input layers (QgsWkbTypes.GeometryType became Qgis.GeometryType in 3.30).
 KIND_POINT = _enum("QgsWkbTypes.GeometryType.PointGeometry", "Qgis.GeometryType.Point")
 KIND_LINE = _enum("QgsWkbTypes.GeometryType.LineGeometry", "Qgis.GeometryType.Line")
 KIND_POLYGON = _enum("QgsWkbTypes.GeometryType.PolygonGeometry", "Qgis.GeometryType.Polygon")
 KIND_NONE = _enum("QgsWkbTypes.GeometryType.NullGeometry", "Qgis.GeometryType.Null")
+#: Feature requests without geometry (QgsFeatureRequest.Flag became Qgis.FeatureRequestFlag).
+REQUEST_NO_GEOMETRY = _enum("QgsFeatureRequest.Flag.NoGeometry",
+                            "Qgis.FeatureRequestFlag.NoGeometry")
 #: Distance units (QgsUnitTypes.DistanceUnit became Qgis.DistanceUnit in 3.30).
 UNIT_METRES = _enum("QgsUnitTypes.DistanceUnit.DistanceMeters", "Qgis.DistanceUnit.Meters")
 UNIT_DEGREES = _enum("QgsUnitTypes.DistanceUnit.DistanceDegrees", "Qgis.DistanceUnit.Degrees")

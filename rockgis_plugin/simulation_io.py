@@ -34,7 +34,7 @@ from qgis.core import (
 
 from ..rockfall import STATUS_NAMES
 from ..rockfall.warmup import COMPILE_TIME, kernel_cache_is_cold, load_kernels
-from .compat import is_text_field, make_field
+from .compat import REQUEST_NO_GEOMETRY, is_text_field, make_field
 from .attributes import attribute_number
 from .crs_scale import require_metric_crs
 from .kernel_warmup import wait_for_warmup
@@ -279,7 +279,7 @@ def read_ibsd(source, field, layer_name="IBSD", parameter_name="IBSD_FIELD"):
         raise QgsProcessingException("{} has no field '{}' (set {}). Its fields are: {}.".format(
             layer_name, field, parameter_name, ", ".join(fields.names()) or "none"))
     name = fields.at(idx).name()
-    request = QgsFeatureRequest().setFlags(QgsFeatureRequest.NoGeometry)
+    request = QgsFeatureRequest().setFlags(REQUEST_NO_GEOMETRY)
     request.setSubsetOfAttributes([idx])
     volumes, bad_fids, nulls = [], [], []
     for feature in source.getFeatures(request):

@@ -178,6 +178,47 @@ def test_adapter_import_checker_allows(package, line):
     assert adapter_import_problems(line, package + "/good.py", package) == []
 
 
+def tr_problems(source, filename):
+    """Calls of ``tr`` / ``self.tr`` whose argument is not one string literal (a variable, a
+    formatted string): Qt's translation tools find only literals. Strings written elsewhere
+    are marked QT_TRANSLATE_NOOP there and translated with QCoreApplication.translate."""
+    problems = []
+    for node in ast.walk(ast.parse(source, filename)):
+        if not isinstance(node, ast.Call):
+            continue
+        func = node.func
+        name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", None)
+        if name != "tr":
+            continue
+        if (len(node.args) != 1 or node.keywords or not isinstance(node.args[0], ast.Constant)
+                or not isinstance(node.args[0].value, str)):
+            problems.append("{}:{}: tr() of something else than a string literal".format(
+                filename, node.lineno))
+    return problems
+
+
+def test_tr_only_on_string_literals():
+    problems = []
+    for folder in ADAPTER_DIRS + (REPO_ROOT / "processing_provider",):
+        for path in sorted(folder.glob("*.py")):
+            problems += tr_problems(path.read_text(encoding="utf-8"),
+                                    str(path.relative_to(REPO_ROOT)))
+    assert problems == []
+
+
+@pytest.mark.parametrize("line, bad", [
+    ("self.tr(title)", True),
+    ("self.tr('Run {}'.format(n))", True),
+    ("tr(f'{n} blocks')", True),
+    ("self.tr('a' + b)", True),
+    ("self.tr('Blocks per release point')", False),
+    ("self.tr('Run {}').format(n)", False),
+    ("self.tr('one line '\n        'and another')", False),
+])
+def test_tr_checker(line, bad):
+    assert bool(tr_problems(line, "x.py")) == bad
+
+
 def algorithm_problems(alg, groups):
     """Problems of the algorithm ``alg`` (an instance) against the house rules."""
     problems = []
