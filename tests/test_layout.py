@@ -96,6 +96,129 @@ def test_import_checker_depth():
     assert forbidden_imports("from ... import x", "rockfall/kernel/k.py", 2)
 
 
+ALGORITHMS_DIR = REPO_ROOT / "algorithms"
+ADAPTER_DIRS = (REPO_ROOT / "rockgis_plugin", ALGORITHMS_DIR)
+
+
+def _imported_modules(source, filename, package):
+    """(line, absolute dotted name) of every import in ``source``, a module of the package
+    ``package`` (dotted, relative to the repository root: "algorithms"); the names are those
+    below the repository root ("rockfall.kernel.propagate", "algorithms.base")."""
+    out = []
+    for node in ast.walk(ast.parse(source, filename)):
+        if isinstance(node, ast.Import):
+            out += [(node.lineno, alias.name) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                # level 1: the package itself; each further dot one package up
+                parts = package.split(".")
+                keep = len(parts) - (node.level - 1)
+                if keep < 0:
+                    continue
+                base = ".".join(parts[:keep])
+                module = ".".join(p for p in (base, node.module or "") if p)
+            else:
+                module = node.module or ""
+            out.append((node.lineno, module))
+            # "from .. import rockfall" / "from ..rockfall import kernel": the names too
+            out += [(node.lineno, module + "." + alias.name) for alias in node.names]
+    return out
+
+
+def adapter_import_problems(source, filename, package):
+    """Problems of an adapter module (``package``: "algorithms" or "rockgis_plugin"):
+    imports of the private ``rockfall.kernel`` (the model's public entry points serve the
+    adapters), and, in algorithms/, imports of another algorithm file (algorithms share
+    code through rockgis_plugin/, never sideways; ``base`` is the common base class, and
+    ``algorithms/__init__.py`` lists them all)."""
+    problems = []
+    for line, name in _imported_modules(source, filename, package):
+        bare = name[len("rockgis."):] if name.startswith("rockgis.") else name
+        if bare == "rockfall.kernel" or bare.startswith("rockfall.kernel."):
+            problems.append("{}:{}: imports the private {}".format(filename, line, bare))
+        if (package == "algorithms" and bare.startswith("algorithms.")
+                and pathlib.Path(filename).name != "__init__.py"):  # the list of algorithms
+            other = bare.split(".")[1]
+            if other not in ("base", pathlib.Path(filename).stem):
+                problems.append("{}:{}: imports the algorithm file {}".format(
+                    filename, line, other))
+    return problems
+
+
+def test_adapters_keep_to_their_lane():
+    problems = []
+    for folder in ADAPTER_DIRS:
+        for path in sorted(folder.glob("*.py")):
+            problems += adapter_import_problems(path.read_text(encoding="utf-8"),
+                                                str(path.relative_to(REPO_ROOT)), folder.name)
+    assert problems == []
+
+
+@pytest.mark.parametrize("package, line", [
+    ("rockgis_plugin", "from ..rockfall import kernel"),
+    ("rockgis_plugin", "from ..rockfall.kernel import propagate"),
+    ("rockgis_plugin", "def f():\n    from ..rockfall.kernel.rasters import merge_parallel"),
+    ("algorithms", "import rockgis.rockfall.kernel"),
+    ("algorithms", "from .simulate_rockfall import SimulateRockfallAlgorithm"),
+    ("algorithms", "from . import density_polygons"),
+    ("algorithms", "from ..algorithms.fit_power_law import fit"),
+])
+def test_adapter_import_checker_catches(package, line):
+    assert adapter_import_problems(line, package + "/bad.py", package)
+
+
+@pytest.mark.parametrize("package, line", [
+    ("rockgis_plugin", "from ..rockfall.warmup import load_kernels"),
+    ("rockgis_plugin", "from ..rockfall import config"),
+    ("algorithms", "from .base import RockGISAlgorithm"),
+    ("algorithms", "from ..rockgis_plugin.simulation_inputs import read_inputs"),
+    ("algorithms", "from ..rockfall.params import MODEL_KEYS"),
+])
+def test_adapter_import_checker_allows(package, line):
+    assert adapter_import_problems(line, package + "/good.py", package) == []
+
+
+def tr_problems(source, filename):
+    """Calls of ``tr`` / ``self.tr`` whose argument is not one string literal (a variable, a
+    formatted string): Qt's translation tools find only literals. Strings written elsewhere
+    are marked QT_TRANSLATE_NOOP there and translated with QCoreApplication.translate."""
+    problems = []
+    for node in ast.walk(ast.parse(source, filename)):
+        if not isinstance(node, ast.Call):
+            continue
+        func = node.func
+        name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", None)
+        if name != "tr":
+            continue
+        if (len(node.args) != 1 or node.keywords or not isinstance(node.args[0], ast.Constant)
+                or not isinstance(node.args[0].value, str)):
+            problems.append("{}:{}: tr() of something else than a string literal".format(
+                filename, node.lineno))
+    return problems
+
+
+def test_tr_only_on_string_literals():
+    problems = []
+    for folder in ADAPTER_DIRS + (REPO_ROOT / "processing_provider",):
+        for path in sorted(folder.glob("*.py")):
+            problems += tr_problems(path.read_text(encoding="utf-8"),
+                                    str(path.relative_to(REPO_ROOT)))
+    assert problems == []
+
+
+@pytest.mark.parametrize("line, bad", [
+    ("self.tr(title)", True),
+    ("self.tr('Run {}'.format(n))", True),
+    ("tr(f'{n} blocks')", True),
+    ("self.tr('a' + b)", True),
+    ("self.tr('Blocks per release point')", False),
+    ("self.tr('Run {}').format(n)", False),
+    ("self.tr('one line '\n        'and another')", False),
+])
+def test_tr_checker(line, bad):
+    assert bool(tr_problems(line, "x.py")) == bad
+
+
 def algorithm_problems(alg, groups):
     """Problems of the algorithm ``alg`` (an instance) against the house rules."""
     problems = []
@@ -302,17 +425,13 @@ def test_plugin_gui_cycle():
     GUI-less one is not.
     """
     script = textwrap.dedent("""
-        import importlib.util, sys, tempfile
+        import runpy, sys, tempfile
         from qgis.core import QgsApplication
         root = sys.argv[1]
         app = QgsApplication([b"t"], True, tempfile.mkdtemp())
         QgsApplication.setPrefixPath("/usr", True)
         app.initQgis()
-        spec = importlib.util.spec_from_file_location(
-            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["rockgis"] = mod
-        spec.loader.exec_module(mod)
+        mod = runpy.run_path(root + "/tests/support/bootstrap.py")["register"](root)
         exec(sys.argv[2])
         iface = FakeIface()
         plugin = mod.classFactory(iface)
@@ -351,13 +470,9 @@ def _offscreen_env():
 def test_plugin_load_is_light():
     """classFactory and the provider import neither numba nor scipy (QGIS starts fast)."""
     script = textwrap.dedent("""
-        import importlib.util, sys
+        import runpy, sys
         root = sys.argv[1]
-        spec = importlib.util.spec_from_file_location(
-            "rockgis", root + "/__init__.py", submodule_search_locations=[root])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["rockgis"] = mod
-        spec.loader.exec_module(mod)
+        mod = runpy.run_path(root + "/tests/support/bootstrap.py")["register"](root)
         import rockgis.rockgis_plugin.plugin
         import rockgis.processing_provider.provider
         sys.stdout.write(" ".join(sorted(m for m in sys.modules if "." not in m)))
