@@ -157,17 +157,16 @@ def _side_files(path):
     of a shapefile), or [] if GDAL cannot open it."""
     if not os.path.isfile(path):
         return []
-    was_on = gdal.GetUseExceptions()
-    gdal.DontUseExceptions()  # a file GDAL cannot open is no error here
+    # A file GDAL cannot open is no error here, whether GDAL raises (exceptions on) or
+    # returns None; the process-wide exception setting is left alone (switching it inside a
+    # caller's gdal.ExceptionMgr context raises in GDAL >= 3.6).
+    gdal.PushErrorHandler("CPLQuietErrorHandler")
     try:
-        gdal.PushErrorHandler("CPLQuietErrorHandler")
-        try:
-            ds = gdal.OpenEx(path, gdal.OF_RASTER | gdal.OF_VECTOR)
-        finally:
-            gdal.PopErrorHandler()
-        files = list(ds.GetFileList() or []) if ds is not None else []
+        ds = gdal.OpenEx(path, gdal.OF_RASTER | gdal.OF_VECTOR)
+    except RuntimeError:
         ds = None
     finally:
-        if was_on:
-            gdal.UseExceptions()
+        gdal.PopErrorHandler()
+    files = list(ds.GetFileList() or []) if ds is not None else []
+    ds = None
     return files

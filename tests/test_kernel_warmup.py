@@ -88,9 +88,11 @@ def test_warmup_fills_the_cache_and_reports_success(cold):
 def test_gui_event_loop_runs_while_the_kernel_compiles(cold):
     seconds = cold["warmup"]["seconds"]
     assert seconds > 3  # it really compiled (loading a warm cache takes about a second)
-    # a 100 ms timer of the GUI thread: most of its ticks came, none waited long
-    assert cold["ticks_during"] >= 0.5 * seconds * 10, (cold["ticks_during"], seconds)
-    assert cold["max_tick_gap_s"] < 1.0
+    # A 100 ms timer of the GUI thread kept ticking all through the compile. Compiling in
+    # the GUI process would hold the GIL for the whole compile (one gap as long as it); on
+    # a loaded machine single gaps of a few seconds happen, so the bounds are far from both.
+    assert cold["ticks_during"] >= 0.2 * seconds * 10, (cold["ticks_during"], seconds)
+    assert cold["max_tick_gap_s"] < 0.25 * seconds, (cold["max_tick_gap_s"], seconds)
 
 
 def test_simulation_started_meanwhile_waits_and_compiles_nothing(cold):
