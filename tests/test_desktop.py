@@ -37,7 +37,8 @@ SITE = REPO_ROOT / "resources" / "example" / "vilanova_like"
 PROFILE = "test"
 CANARY = "desktop_canary"
 #: The whole QGIS session (start, numba compilation, run, screenshots, exit) must end in this.
-SESSION_TIMEOUT_S = 420  # a hang guard: the first run compiles the kernel for the installed copy
+SESSION_TIMEOUT_S = 1200  # a hang guard: the first run compiles the kernel for the installed copy
+# (numba 0.61 on Debian 13 took several minutes for it on a loaded 2-core machine)
 #: Dialog parameters beyond the site's layers: enough blocks for several progress steps.
 RUN_PARAMS = {"N_BLOCKS": 30, "SEED": 7}
 
