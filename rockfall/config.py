@@ -27,8 +27,14 @@ CONTACT_STEP_FRACTION = 0.5
 #: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
 ROLL_NORMAL_SPEED = 1.0
 #: While in contact, a speed component into the new surface larger than this (m/s) is an
-#: impact (rebound, breakage check), not a smooth change of direction.
+#: impact (rebound, breakage check), not a smooth change of direction at the same speed; a
+#: block that took off from the contact phase and lands slower than this (normal speed) is
+#: back in contact, not in an impact.
 CONTACT_IMPACT_SPEED = 1.0
+#: At a slope break in the contact phase, a velocity leaving the patch ahead at an angle
+#: larger than this (rad) takes off; a smaller one is the rounding of a plane (the patches
+#: of a planar DEM meet at about 1e-16 rad) and goes on along the ground.
+CONTACT_TAKEOFF_ANGLE = 1e-9
 
 # --- Safety limits (status `limit`) --------------------------------------------------------
 MAX_IMPACTS = 5000
