@@ -70,6 +70,9 @@ S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_VOL, S_TIME, S_PATH, S_IMPACTS = 0, 1, 2, 3, 
 S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN = 10, 11, 12, 13, 14
 S_COLS = 15
 
+#: contact steps within one cell after which a piece is at rest in a hollow or a crease
+HOLLOW_STEPS = 256
+
 # mode of a piece
 FLY = 0
 CONTACT = 1
@@ -466,15 +469,47 @@ def half_cell_at(x, y, dx, dy, x_min, y_max, cw, ch):
 def exit_time(c, b1, b2, length):
     """The first time in [0, length] at which a displacement b1 t + b2 t^2 towards a
     boundary at distance c >= 0 reaches it, or -1.0. On the boundary (c = 0) a motion away
-    from it (or none) is no exit, one towards it an exit at once."""
+    from it (or none) is no exit, one towards it an exit at once; so is a motion away from it
+    that turns back within 1e-9 of the step (the rounding of a velocity along it)."""
     if c <= 0.0:
         if b1 > 0.0 or (b1 == 0.0 and b2 > 0.0):
             return 0.0
         if b1 < 0.0 and b2 > 0.0:
             t = -b1 / b2  # back onto it
+            if t <= 1e-9 * length:
+                return 0.0
             return t if t <= length else -1.0
         return -1.0
     return first_root(c, -b1, -b2, length)
+
+
+@njit(cache=True)
+def leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch):
+    """The side (1: w up, 2: w down, 3: q up, 4: q down) through which a horizontal velocity
+    (vx, vy) leaves half cell (kw, kq) at once from (x, y) on its boundary (to 1e-12 of a
+    half cell), or 0."""
+    w = 2.0 * (x - x_min) / cw
+    q = 2.0 * (y_max - y) / ch
+    if vx > 0.0 and kw + 1 - w <= 1e-12:
+        return 1
+    if vx < 0.0 and w - kw <= 1e-12:
+        return 2
+    if vy < 0.0 and kq + 1 - q <= 1e-12:
+        return 3
+    if vy > 0.0 and q - kq <= 1e-12:
+        return 4
+    return 0
+
+
+@njit(cache=True)
+def _next_half_cell(kw, kq, side):
+    if side == 1:
+        return kw + 1, kq
+    if side == 2:
+        return kw - 1, kq
+    if side == 3:
+        return kw, kq + 1
+    return kw, kq - 1
 
 
 @njit(cache=True)
@@ -689,6 +724,15 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         cc = 0.0
         fresh = True
         in_contact = False  # the impact being handled is one of the contact phase
+        crease = 0  # the next contact step follows a crease along w (1) or q (2)
+        zero_run = 0  # contact steps in a row that left their half cell at once
+        zero_side = 0  # the side the last of them left by
+        turns = 0  # slow turns in the contact phase (a hollow: see below), the last one's place
+        anchor_x = 0.0  # where the contact phase's steps have stayed within a cell of
+        anchor_y = 0.0
+        anchor_steps = 0
+        turn_x = 0.0
+        turn_y = 0.0
         last_side = 0  # the side of the half cell the last contact step left it by
         while mode != DONE:
             impact = False
@@ -733,8 +777,9 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         nrm = math.sqrt(gx * gx + gy * gy + 1.0)
                         vn = (vz - vx * gx - vy * gy) / nrm
                         if vn >= -contact_impact_vn:
-                            # back on the ground after a take-off, as gently as a smooth
-                            # change of slope: the contact phase goes on, speed kept
+                            # back on the ground after a take-off, as gently as a gentle
+                            # concave break: the contact phase goes on (without the normal
+                            # speed, see there)
                             mode = CONTACT
                             enter = True
                             continue
@@ -757,6 +802,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 if enter:
                     enter = False
                     fresh = True
+                    turns = 0
+                    anchor_x = x
+                    anchor_y = y
+                    anchor_steps = 0
                     pig = -1
                     if vx != 0.0 or vy != 0.0:
                         kw, kq = half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
@@ -799,7 +848,19 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     fresh = False
                     if vn > takeoff_eps * speed:
                         # convex: the ground falls away from the velocity, faster than any
-                        # parabola: take-off at the break (fly starts on the patch ahead)
+                        # parabola: take-off at the break (fly starts on the patch ahead),
+                        # unless the velocity leaves this half cell at once (along its
+                        # boundary): then the half cell it enters decides
+                        out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch)
+                        if out != 0:
+                            zero_run += 1
+                            if zero_run > 8:
+                                mode = DONE
+                                status = STOPPED
+                                break
+                            zero_side = out
+                            kw, kq = _next_half_cell(kw, kq, out)
+                            continue
                         mode = FLY
                         given = True
                         from_contact = True
@@ -812,25 +873,21 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         impact = True  # concave and sharp: an impact (Eq. 3) on this patch
                         in_contact = True
                 if not impact:
-                    # along the surface, at the same speed
-                    tx = vx - vn * nx
-                    ty = vy - vn * ny
-                    tz = vz - vn * nz
-                    tmag = math.sqrt(tx * tx + ty * ty + tz * tz)
-                    if tmag > 0.0:
-                        vx = tx * speed / tmag
-                        vy = ty * speed / tmag
-                        vz = tz * speed / tmag
-                    else:
-                        vx = 0.0
-                        vy = 0.0
-                        vz = 0.0
+                    # along the surface: a gentle concave break (or landing) takes the normal
+                    # part of the velocity away, as a contact without rebound (Eq. 3 with
+                    # Rn = 0, Rt = 1: -vn^2 / 2 of energy per unit mass, second order in the
+                    # angle of the break); elsewhere vn is rounding
+                    vx -= vn * nx
+                    vy -= vn * ny
+                    vz -= vn * nz
+                    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
                     # inside the patch: along the track the ground's height is a quadratic
                     # in time whose curvature is -2 cc au av; it falls away faster than the
                     # parabola where that exceeds g: take-off here
                     au = vx / cw
                     av = -vy / ch
-                    if speed > 0.0 and -half_g - cc * au * av > 0.0:
+                    if (speed > 0.0 and -half_g - cc * au * av > 0.0
+                            and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch) == 0):
                         mode = FLY
                         given = True
                         lift = True
@@ -841,12 +898,38 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             since_vertex = 0.0
                         continue
                     mu = mu_t[cls[(kq >> 1) - r0, (kw >> 1) - c0]]
-                    # gravity's tangential part and the Coulomb friction it works against
-                    gtx = g * nz * nx
-                    gty = g * nz * ny
-                    gtz = -g + g * nz * nz
+                    if crease == 0:
+                        # gravity's tangential part and the Coulomb friction against it
+                        gtx = g * nz * nx
+                        gty = g * nz * ny
+                        gtz = -g + g * nz * nz
+                        friction = mu * g * nz
+                    else:
+                        # in a crease (a concave line where two patches meet, both pushing
+                        # the block back onto it): along the line, the rest of the velocity
+                        # absorbed; gravity's part along it, friction of its inclination
+                        if crease == 1:
+                            lx = 0.0
+                            ly = 1.0
+                            lz = gy
+                        else:
+                            lx = 1.0
+                            ly = 0.0
+                            lz = gx
+                        nl = math.sqrt(1.0 + lz * lz)
+                        lx /= nl
+                        ly /= nl
+                        lz /= nl
+                        vl = vx * lx + vy * ly + vz * lz
+                        vx = vl * lx
+                        vy = vl * ly
+                        vz = vl * lz
+                        speed = abs(vl)
+                        gtx = -g * lz * lx
+                        gty = -g * lz * ly
+                        gtz = -g * lz * lz
+                        friction = mu * g / nl
                     gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
-                    friction = mu * g * nz
                     if speed < vstop and gt <= friction:
                         # slow on a slope within the friction angle: at rest
                         mode = DONE
@@ -867,11 +950,14 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     dt = math.sqrt(2.0 * contact_step / (amag + 1e-12))
                     if speed * dt > contact_step:
                         dt = contact_step / speed
-                    # ... ends where the speed is least (friction turns with the velocity,
-                    # the constant acceleration of a step does not) ...
+                    # ... ends at the latest where the velocity's own direction would be
+                    # slowed to a halt (friction turns with the velocity, the constant
+                    # acceleration of a step does not) ...
                     va = vx * ax + vy * ay + vz * az
-                    if va < 0.0 and -va < dt * amag * amag:
-                        dt = -va / (amag * amag)
+                    capped = False
+                    if va < 0.0 and dt * va < -speed * speed:
+                        dt = -speed * speed / va
+                        capped = True
                     # ... and ends where its ground track (a parabola) leaves the half cell
                     w = 2.0 * (x - x_min) / cw
                     q = 2.0 * (y_max - y) / ch
@@ -880,22 +966,64 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     dq1 = -2.0 * vy / ch
                     dq2 = -ay / ch
                     side = 0
-                    te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt)
-                    if te >= 0.0 and te < dt:
-                        dt = te
-                        side = 1
-                    te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt)
-                    if te >= 0.0 and te < dt:
-                        dt = te
-                        side = 2
-                    te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt)
-                    if te >= 0.0 and te < dt:
-                        dt = te
-                        side = 3
-                    te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt)
-                    if te >= 0.0 and te < dt:
-                        dt = te
-                        side = 4
+                    if crease != 1:
+                        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 1
+                        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 2
+                    if crease != 2:
+                        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 3
+                        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 4
+                    crease = 0
+                    if dt <= 0.0 and side != 0:
+                        # leaving through a boundary at once
+                        zero_run += 1
+                        if zero_run > 8:
+                            # no way along the surface that does not climb into it: at rest
+                            # in a hollow
+                            mode = DONE
+                            status = STOPPED
+                            break
+                        if zero_side != 0 and (zero_side - 1) // 2 == (side - 1) // 2 \
+                                and zero_side != side:
+                            # and straight back through it: a crease along that boundary
+                            crease = 1 if side <= 2 else 2
+                            zero_side = 0
+                            continue
+                        zero_side = side
+                        last_side = side
+                        if side == 1:
+                            kw += 1
+                        elif side == 2:
+                            kw -= 1
+                        elif side == 3:
+                            kq += 1
+                        else:
+                            kq -= 1
+                        continue
+                    zero_run = 0
+                    zero_side = 0
+                    # a piece that circles within one cell for HOLLOW_STEPS contact steps is
+                    # caught in a hollow or a crease of the bilinear surface: at rest there
+                    if abs(x - anchor_x) > cw or abs(y - anchor_y) > ch:
+                        anchor_x = x
+                        anchor_y = y
+                        anchor_steps = 0
+                    anchor_steps += 1
+                    if anchor_steps > HOLLOW_STEPS:
+                        mode = DONE
+                        status = STOPPED
+                        break
                     x1 = x + (vx + 0.5 * ax * dt) * dt
                     y1 = y + (vy + 0.5 * ay * dt) * dt
                     if side == 1:
@@ -969,6 +1097,17 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         vz = 0.0
                     if 0.5 * mass * s2 > e_max:
                         e_max = 0.5 * mass * s2
+                    if capped and s2 < vstop * vstop and side == 0:
+                        # slowed down to a turn: the second slow turn within a cell of the
+                        # first is a block rocking in a hollow, which friction would stop
+                        # there (rather than in a never-ending sequence of shorter swings)
+                        if turns > 0 and (abs(x - turn_x) <= cw and abs(y - turn_y) <= ch):
+                            mode = DONE
+                            status = STOPPED
+                            break
+                        turns = 1
+                        turn_x = x
+                        turn_y = y
                     if record_vertices:
                         since_vertex += ds
                         if since_vertex >= vertex_spacing:
