@@ -723,7 +723,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         cb = 0.0
         cc = 0.0
         fresh = True
-        in_contact = False  # the impact being handled is one of the contact phase
+        launch = False  # the contact phase is entered to launch a rebound's flight
         crease = 0  # the next contact step follows a crease along w (1) or q (2)
         zero_run = 0  # contact steps in a row that left their half cell at once
         zero_side = 0  # the side the last of them left by
@@ -733,7 +733,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         anchor_steps = 0
         turn_x = 0.0
         turn_y = 0.0
-        last_side = 0  # the side of the half cell the last contact step left it by
         while mode != DONE:
             impact = False
             if pending:
@@ -863,15 +862,16 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             continue
                         mode = FLY
                         given = True
-                        from_contact = True
-                        if record_vertices:
+                        from_contact = not launch
+                        if record_vertices and not launch:
                             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
                                                     v_piece, vstart, vcap, n_verts)
                             since_vertex = 0.0
+                        launch = False
                         continue
+                    launch = False
                     if vn < -contact_impact_vn:
                         impact = True  # concave and sharp: an impact (Eq. 3) on this patch
-                        in_contact = True
                 if not impact:
                     # along the surface: a gentle concave break (or landing) takes the normal
                     # part of the velocity away, as a contact without rebound (Eq. 3 with
@@ -1001,7 +1001,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             zero_side = 0
                             continue
                         zero_side = side
-                        last_side = side
                         if side == 1:
                             kw += 1
                         elif side == 2:
@@ -1115,7 +1114,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
                                                     v_piece, vstart, vcap, n_verts)
                     # into the next half cell
-                    last_side = side
                     if side == 1:
                         kw += 1
                     elif side == 2:
@@ -1256,20 +1254,12 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 mode = CONTACT
                 enter = True
             else:
-                mode = FLY
-                if in_contact:
-                    # from a concave break: the flight starts on the half cell the rebound
-                    # moves into, on whichever side of the break (see fly)
-                    given = True
-                    if last_side == 1 and vx < 0.0:
-                        kw -= 1
-                    elif last_side == 2 and vx > 0.0:
-                        kw += 1
-                    elif last_side == 3 and vy > 0.0:
-                        kq -= 1
-                    elif last_side == 4 and vy < 0.0:
-                        kq += 1
-            in_contact = False
+                # a flight, from the patch the rebound moves into (the one ahead where the
+                # impact lies on a patch boundary): the contact phase's test of the ground
+                # ahead launches it (see there), so that it never ends where it starts
+                mode = CONTACT
+                enter = True
+                launch = True
 
         if record_vertices:
             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
