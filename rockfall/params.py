@@ -14,9 +14,10 @@ class Params:
         [-v, +v] (paper: 15 %).
     size_effect: relative growth of rn and rt from 1 m3 to very large blocks (bounded law
         r(V) = r0 (1 + s tanh(log10(V / 1 m3) / 2)); the paper states the effect, not the law).
-    stop_velocity: m/s (0.5).
-    rolling: contact phase (rolling / sliding with the class friction); off = the paper's
-        pure bouncing.
+    stop_velocity: m/s (0.5): a piece slower than this comes to rest where the slope is
+        within the friction angle of its ground (or in a hollow); elsewhere it slides on.
+    rolling: contact phase (rolling / sliding with the class friction) for bounces too low
+        to fly; off = the paper's pure bouncing (slow pieces still slide to a place to rest).
     fragmentation: the paper's breakage model (Eqs. 1-8).
     energy_threshold_kj: E_threshold of Eq. 4 (kJ, paper 8000).
     survival_probability: P_br of Eq. 4 (paper 0.7): breakage when P_br < random[0, 1].
