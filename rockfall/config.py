@@ -21,8 +21,11 @@ MAX_MAP_SCALE_FACTOR = 1.01
 CONTACT_TOLERANCE_M = 1e-5
 
 # --- Contact (rolling / sliding) phase ---------------------------------------------------
-#: A contact step moves the block at most this fraction of the smaller cell side.
-CONTACT_STEP_FRACTION = 0.5
+#: A contact step moves the block at most this fraction of the smaller cell side; it also
+#: ends where its half cell ends (kernel.propagate: the walk of the contact phase), so with
+#: 1.0 a step is in practice one half cell (half-cell steps cost 27 % less time than steps of
+#: half a cell inside them on the example site, for the same impacts).
+CONTACT_STEP_FRACTION = 1.0
 #: After a rebound, a normal speed below this (m/s) means the block no longer flies: it
 #: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
 ROLL_NORMAL_SPEED = 1.0

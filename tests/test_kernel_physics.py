@@ -476,8 +476,10 @@ def test_take_off_at_the_break_and_landing_on_the_parabola():
     y_b = terr.y_max - d_break
     z_b = terr.height(5.3, y_b)
     v_b = math.sqrt(v0 * v0 + 2.0 * G * s1 * (d_break - d0))
-    k = int(np.argmin(np.hypot(xyz[:, 1] - y_b, xyz[:, 2] - z_b)))
-    assert np.hypot(xyz[k, 1] - y_b, xyz[k, 2] - z_b) < 1e-6 and xyz[k, 0] == 5.3
+    # a vertex at every take-off (and landing): the last one near the break is the take-off
+    near = np.hypot(xyz[:, 1] - y_b, xyz[:, 2] - z_b)
+    k = int(np.nonzero(near < 1e-3)[0][-1])
+    assert near[k] < 1e-6 and xyz[k, 0] == 5.3
     # the parabola from the break, v_b along the upper slope, meets z = z_b - s2 (y_b - y)
     vh = v_b / math.sqrt(1.0 + s1 * s1)
     t = 2.0 * vh * (s2 - s1) / G
