@@ -38,6 +38,10 @@ CONTACT_IMPACT_SPEED = 1.0
 #: larger than this (rad) takes off; a smaller one is the rounding of a plane (the patches
 #: of a planar DEM meet at about 1e-16 rad) and goes on along the ground.
 CONTACT_TAKEOFF_ANGLE = 1e-9
+#: A piece in the contact phase that makes this many steps without leaving a cell's width of
+#: where they began is caught in a hollow or a crease of the bilinear surface (swinging or
+#: circling ever shorter): it is at rest there.
+CONTACT_HOLLOW_STEPS = 256
 
 # --- Safety limits (status `limit`) --------------------------------------------------------
 MAX_IMPACTS = 5000

@@ -101,6 +101,7 @@ def _param_vector(params, terrain):
     prm[k.P_ROLL_VN] = config.ROLL_NORMAL_SPEED
     prm[k.P_CONTACT_IMPACT_VN] = config.CONTACT_IMPACT_SPEED
     prm[k.P_TAKEOFF_ANGLE] = config.CONTACT_TAKEOFF_ANGLE
+    prm[k.P_HOLLOW_STEPS] = config.CONTACT_HOLLOW_STEPS
     prm[k.P_REF_VOLUME] = config.REFERENCE_VOLUME_M3
     prm[k.P_SIZE_DECADES] = config.SIZE_EFFECT_DECADES
     prm[k.P_CEILING] = config.RESTITUTION_CEILING

@@ -644,3 +644,45 @@ def test_the_momentum_of_the_fragments_is_bounded_by_the_cone():
             along = p @ ax
             assert 1.0 - along <= 1.0 - math.cos(half) + 1e-12
             assert np.linalg.norm(p - along * ax) <= math.sin(half) + 1e-12
+
+
+@pytest.mark.nojit
+def test_a_block_follows_a_crease_along_its_line():
+    # a V-shaped gully: two planes meet along a patch boundary that falls to the south with
+    # slope s; a block sliding down the gully line stays on it and keeps the line's energy
+    # balance v^2 = v0^2 + 2 g L (sin a - mu cos a) (friction of the line's inclination)
+    from rockgis.rockfall import Terrain
+    s, k, mu, v0 = 0.5, 0.3, 0.2, 2.0
+    rows, cols = 200, 41
+    xc = np.arange(cols) + 0.5
+    yc = rows - (np.arange(rows) + 0.5)
+    x_line = xc[20]
+    dem = s * yc[:, None] + k * np.abs(xc[None, :] - x_line)
+    terr = Terrain(dem, 0.0, float(rows), 1.0, 1.0)
+    a = math.atan(s)
+    rel = Releases([x_line], [180.2], 0.0, 1.0, vy=-v0 * math.cos(a), vz=-v0 * math.sin(a))
+    res = run(terr, rel, exact(rolling=True), table(0.3, 0.5, mu))
+    st = res.stops
+    assert st["status"][0] == 1 and st["impacts"][0] == 0
+    assert st["x"][0] == pytest.approx(x_line, abs=1e-9)
+    ell = st["runout_m"][0] / math.cos(a)
+    expect = v0 * v0 + 2.0 * G * ell * (math.sin(a) - mu * math.cos(a))
+    assert st["final_speed"][0] ** 2 == pytest.approx(expect, rel=1e-6)
+
+
+@pytest.mark.parametrize("rolling", [True, False])
+def test_a_block_in_a_bowl_comes_to_rest_in_it(rolling):
+    # a bowl steeper than friction everywhere but near its bottom: the block swings and
+    # comes to rest inside it (stopped, not caught by a safety limit)
+    from rockgis.rockfall import Terrain
+    n = 61
+    c = (np.arange(n) + 0.5) - n / 2.0
+    dem = 0.02 * (c[None, :] ** 2 + c[:, None] ** 2) + 0.3 * np.sin(c[None, :]) * np.cos(
+        c[:, None])
+    terr = Terrain(dem, 0.0, float(n), 1.0, 1.0)
+    rel = Releases([15.3, 44.1, 30.7], [20.2, 40.9, 12.0], 0.0, 1.0, vx=[1.0, -2.0, 0.5],
+                   vy=[3.0, 0.0, 2.0])
+    res = run(terr, rel, exact(rolling=rolling), table(0.3, 0.6, 0.05))
+    st = res.stops
+    assert np.all(st["status"] == 0)
+    assert np.all(np.hypot(st["x"] - n / 2.0, st["y"] - n / 2.0) < 20.0)

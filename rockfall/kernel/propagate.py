@@ -56,7 +56,8 @@ P_MAX_CONTACT_STEPS = 24
 P_RECORD_VERTICES = 25
 P_VERTEX_SPACING = 26
 P_TAKEOFF_ANGLE = 27
-N_PARAMS = 28
+P_HOLLOW_STEPS = 28
+N_PARAMS = 29
 
 # stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
 # connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain)
@@ -69,9 +70,6 @@ NODATA = 3
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_VOL, S_TIME, S_PATH, S_IMPACTS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
 S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN = 10, 11, 12, 13, 14
 S_COLS = 15
-
-#: contact steps within one cell after which a piece is at rest in a hollow or a crease
-HOLLOW_STEPS = 256
 
 # mode of a piece
 FLY = 0
@@ -599,6 +597,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
     takeoff_eps = prm[P_TAKEOFF_ANGLE]
+    hollow_steps = int(prm[P_HOLLOW_STEPS])
     half_g = 0.5 * g
 
     n_zero = 0
@@ -1012,14 +1011,14 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         continue
                     zero_run = 0
                     zero_side = 0
-                    # a piece that circles within one cell for HOLLOW_STEPS contact steps is
+                    # a piece that circles within one cell for hollow_steps contact steps is
                     # caught in a hollow or a crease of the bilinear surface: at rest there
                     if abs(x - anchor_x) > cw or abs(y - anchor_y) > ch:
                         anchor_x = x
                         anchor_y = y
                         anchor_steps = 0
                     anchor_steps += 1
-                    if anchor_steps > HOLLOW_STEPS:
+                    if anchor_steps > hollow_steps:
                         mode = DONE
                         status = STOPPED
                         break
