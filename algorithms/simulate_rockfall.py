@@ -127,7 +127,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         " / released over all runs; energy and height: max over runs, mean weighted by passages, "
         "p95 the largest of the runs' p95. The numbers are totals over all runs. The same inputs "
         "and seed give the same outputs.<br>The first run on a computer compiles the simulation "
-        "kernel (about a minute on a 2-core machine); later runs load it from a cache. In QGIS "
+        "kernel (on a 2-core machine about a minute with numba 0.56, about six with numba 0.61); "
+        "later runs load it from a cache. In QGIS "
         "desktop this happens in the background when the plugin loads (a message bar shows it); a"
         " run started meanwhile waits for it.")
 

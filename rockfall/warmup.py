@@ -15,10 +15,27 @@ import sys
 
 import numpy as np
 
-#: What compiling the kernels from a cold cache takes, for messages and help texts: measured
-#: on a 2-core machine (Debian 12, numba 0.56) at 34 s of CPU, 66 s of wall-clock time while
-#: other work shared the cores.
-COMPILE_TIME = "about a minute on a 2-core machine"
+
+def _compile_time():
+    """What compiling the kernels from a cold cache takes, for messages and help texts, by the
+    numba that will compile them (read from its metadata: importing numba takes seconds).
+
+    Measured on a 2-core machine with compile_kernels: Debian 12, numba 0.56: 34 s of CPU, 66 s
+    of wall-clock time while other work shared the cores; Debian 13, numba 0.61: 334 s of CPU,
+    388 s of wall-clock time beside a test run (the parallel kernel takes LLVM far longer).
+    """
+    try:
+        from importlib.metadata import version
+
+        major, minor = (int(p) for p in version("numba").split(".")[:2])
+    except Exception:  # no metadata (a numba copied by hand): give the range
+        return "one to about six minutes on a 2-core machine, by numba version"
+    if (major, minor) >= (0, 60):
+        return "about six minutes on a 2-core machine with numba {}.{}".format(major, minor)
+    return "about a minute on a 2-core machine"
+
+
+COMPILE_TIME = _compile_time()
 
 #: Printed (stdout) once the cache is filled: the parent reads it as success.
 DONE_LINE = "rockgis-kernel-warmup: done"

@@ -40,8 +40,9 @@ from ..rockfall.warmup import COMPILE_TIME, DONE_LINE
 #: and the raster merge, the two that take nearly all of the compile time.
 MAIN_KERNELS = (("propagate", "run_roots"), ("rasters", "merge_parallel"))
 
-#: A simulation waits at most this long for the warm-up, then compiles in its own task.
-WAIT_LIMIT_S = 600
+#: A simulation waits at most this long for the warm-up, then compiles in its own task (numba
+#: 0.61 took 6.5 minutes for it beside other work on 2 cores: rockfall.warmup.COMPILE_TIME).
+WAIT_LIMIT_S = 1200
 
 #: Characters of the warm-up's error output shown in the failure message.
 ERROR_TAIL = 1500

@@ -16,6 +16,7 @@ import sys
 import pytest
 
 from rockgis.rockfall import warmup as model_warmup
+from rockgis.rockfall.warmup import COMPILE_TIME
 from rockgis.rockgis_plugin import kernel_warmup
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -66,7 +67,8 @@ def test_cold_cache_starts_the_warmup_with_a_busy_message(cold):
     assert cold["started"] is True and cold["pid"] > 0
     [item] = cold["items_at_start"]
     assert item["text"].startswith(
-        "RockGIS: preparing the simulation kernel (first run on this computer, about a minute")
+        "RockGIS: preparing the simulation kernel (first run on this computer, "
+        + COMPILE_TIME)
     assert item["busy"] == [[0, 0]]  # a busy indicator
     assert item["level"] == INFO
 
@@ -101,7 +103,7 @@ def test_simulation_started_meanwhile_waits_and_compiles_nothing(cold):
     assert task["done"] is True, task["messages"]
     [waiting] = [m for m in task["messages"] if "compiled in the background" in m]
     assert "waiting for it" in waiting
-    assert "about a minute on a 2-core machine" in waiting
+    assert COMPILE_TIME in waiting
     # it waits before the simulation starts: no run report before it
     assert not any(m.startswith("Run 1/") for m in task["messages"][
         :task["messages"].index(waiting)])
@@ -147,7 +149,7 @@ def test_failure_shows_the_error_output_and_the_fallback(fake):
     assert item["level"] == WARNING
     assert "exit code 1" in item["text"] and "numba exploded" in item["text"]
     assert "The first simulation will compile the kernel in its task instead" in item["text"]
-    assert "about a minute" in item["text"]
+    assert COMPILE_TIME in item["text"]
     assert "this run compiles it itself" in failure["feedback"][-1]
 
 
