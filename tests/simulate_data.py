@@ -129,6 +129,16 @@ def outputs(folder, prefix="out"):
     }
 
 
+def sim_params(folder, n_blocks=2, **extra):
+    """simulaterockfall parameters on the test DEM and release points, without fragmentation,
+    every output into ``folder``; ``extra`` overrides or adds parameters."""
+    params = {"DEM": write_dem(folder), "SOURCES": write_points(folder),
+              "N_BLOCKS": n_blocks, "FRAGMENTATION": False}
+    params.update(outputs(folder))
+    params.update(extra)
+    return params
+
+
 def read_features(path):
     """[(fid, geometry WKT, {field: value})] of the first layer of a vector file."""
     ds = ogr.Open(str(path))

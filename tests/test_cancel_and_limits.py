@@ -35,12 +35,7 @@ SHATTER = dict(FRAGMENTATION=True, ENERGY_THRESHOLD=0.0, SURVIVAL_PROBABILITY=0.
                POWER_LAW_C=0.01, POWER_LAW_B=1.0, BLOCK_VOLUME=1000.0, N_BLOCKS=1)
 
 
-def sim_params(tmp_path, n_blocks=2, **extra):
-    params = {"DEM": data.write_dem(tmp_path), "SOURCES": data.write_points(tmp_path),
-              "N_BLOCKS": n_blocks, "FRAGMENTATION": False}
-    params.update(data.outputs(tmp_path))
-    params.update(extra)
-    return params
+sim_params = data.sim_params
 
 
 def leftovers(folder):

@@ -14,12 +14,7 @@ import simulate_data as data  # loaded by conftest from tests/
 GIB = 2 ** 30
 
 
-def sim_params(tmp_path, n_blocks=2, **extra):
-    params = {"DEM": data.write_dem(tmp_path), "SOURCES": data.write_points(tmp_path),
-              "N_BLOCKS": n_blocks, "FRAGMENTATION": False}
-    params.update(data.outputs(tmp_path))
-    params.update(extra)
-    return params
+sim_params = data.sim_params
 
 
 # --- the model ----------------------------------------------------------------------------
