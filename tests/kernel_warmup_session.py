@@ -136,14 +136,21 @@ class RecordingFeedback(QgsProcessingFeedback):
         super().reportError(text, fatalError)
 
 
-def scenario_cold():
+def load_plugin():
+    """The plugin loaded into a fake iface on the cache as it is: (iface, plugin, warm-up or
+    None), recording whether the cache was warm and whether a warm-up started."""
     iface = Iface()
     record["warm_before"] = kernel_warmup.cache_is_warm()
-    record["cache_folder"] = kernel_warmup.kernel_cache_folder()
     plugin = package.classFactory(iface)
     plugin.initGui()
     warmup = plugin.warmup
     record["started"] = warmup is not None and warmup.is_running()
+    return iface, plugin, warmup
+
+
+def scenario_cold():
+    record["cache_folder"] = kernel_warmup.kernel_cache_folder()
+    iface, plugin, warmup = load_plugin()
     if warmup is None:
         return
     record["pid"] = int(warmup.process.processId()) if spin(
@@ -197,12 +204,7 @@ def scenario_cold():
 
 
 def scenario_kill():
-    iface = Iface()
-    record["warm_before"] = kernel_warmup.cache_is_warm()
-    plugin = package.classFactory(iface)
-    plugin.initGui()
-    warmup = plugin.warmup
-    record["started"] = warmup is not None and warmup.is_running()
+    iface, plugin, warmup = load_plugin()
     if warmup is None:
         return
     spin(lambda: warmup.process.processId() or warmup.done(), 10)
