@@ -26,14 +26,27 @@ MAX_MAP_SCALE_FACTOR = 1.01
 CONTACT_TOLERANCE_M = 1e-5
 
 # --- Contact (rolling / sliding) phase ---------------------------------------------------
-#: A contact step moves the block at most this fraction of the smaller cell side.
-CONTACT_STEP_FRACTION = 0.5
+#: A contact step moves the block at most this fraction of the smaller cell side; it also
+#: ends where its half cell ends (kernel.propagate: the walk of the contact phase), so with
+#: 1.0 a step is in practice one half cell (half-cell steps cost 27 % less time than steps of
+#: half a cell inside them on the example site, for the same impacts).
+CONTACT_STEP_FRACTION = 1.0
 #: After a rebound, a normal speed below this (m/s) means the block no longer flies: it
 #: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
 ROLL_NORMAL_SPEED = 1.0
 #: While in contact, a speed component into the new surface larger than this (m/s) is an
-#: impact (rebound, breakage check), not a smooth change of direction.
+#: impact (rebound, breakage check), not a smooth change of direction at the same speed; a
+#: block that took off from the contact phase and lands slower than this (normal speed) is
+#: back in contact, not in an impact.
 CONTACT_IMPACT_SPEED = 1.0
+#: At a slope break in the contact phase, a velocity leaving the patch ahead at an angle
+#: larger than this (rad) takes off; a smaller one is the rounding of a plane (the patches
+#: of a planar DEM meet at about 1e-16 rad) and goes on along the ground.
+CONTACT_TAKEOFF_ANGLE = 1e-9
+#: A piece in the contact phase that makes this many steps without leaving a cell's width of
+#: where they began is caught in a hollow or a crease of the bilinear surface (swinging or
+#: circling ever shorter): it is at rest there.
+CONTACT_HOLLOW_STEPS = 256
 
 # --- Safety limits (status `limit`) --------------------------------------------------------
 MAX_IMPACTS = 5000

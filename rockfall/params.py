@@ -142,7 +142,10 @@ PARAMETERS = (
     Parameter("STOP_VELOCITY", "stop_velocity", "m/s", 0.5, "float",
               title=QT_TRANSLATE_NOOP("RockGISParameters", "Stop velocity (m/s)"),
               help=QT_TRANSLATE_NOOP("RockGISParameters",
-                                     "A block slower than this stops (m/s)."),
+                                     "A piece slower than this (m/s) comes to rest where "
+                                     "the slope is within the friction angle of its ground "
+                                     "(or in a hollow); elsewhere it slides on, in both "
+                                     "modes (rolling on or off)."),
               minimum=0.0, open_min=True, dialog_minimum=0.001, advanced=True),
     Parameter("ROLLING", "rolling", "", True, "bool",
               title=QT_TRANSLATE_NOOP("RockGISParameters", "Rolling / sliding phase"),
@@ -278,10 +281,13 @@ class Params:
 
     rock_density (kg/m3); restitution_variation: relative perturbation of rn and rt at every
     impact; size_effect: relative growth of rn and rt from 1 m3 to very large blocks; stop_velocity
-    (m/s); rolling: the contact phase; fragmentation: the breakage model (Eqs. 1-8);
-    energy_threshold_kj: E_threshold of Eq. 4 (kJ); survival_probability: P_br of Eq. 4;
-    breakage_energy_loss: C_b of Eq. 2; power_law_c, power_law_b: Eqs. 5-6; cone_angle_deg: FULL
-    apex angle of the fragments' cone (deg); max_fragments: final pieces per released block;
+    (m/s): a piece slower than this comes to rest where the slope is within the friction angle
+    of its ground (or in a hollow), elsewhere it slides on; rolling: the contact phase (off:
+    the paper's pure bouncing, slow pieces still slide to a place to rest); fragmentation: the
+    breakage model (Eqs. 1-8); energy_threshold_kj: E_threshold of Eq. 4 (kJ);
+    survival_probability: P_br of Eq. 4; breakage_energy_loss: C_b of Eq. 2; power_law_c,
+    power_law_b: Eqs. 5-6; cone_angle_deg: FULL apex angle of the fragments' cone (deg);
+    max_fragments: final pieces per released block;
     max_impacts, max_time_s, max_path_m: safety limits of one piece (status ``limit``).
     """
 

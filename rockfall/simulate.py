@@ -101,6 +101,8 @@ def _param_vector(params, terrain):
     prm[k.P_TOL] = config.CONTACT_TOLERANCE_M
     prm[k.P_ROLL_VN] = config.ROLL_NORMAL_SPEED
     prm[k.P_CONTACT_IMPACT_VN] = config.CONTACT_IMPACT_SPEED
+    prm[k.P_TAKEOFF_ANGLE] = config.CONTACT_TAKEOFF_ANGLE
+    prm[k.P_HOLLOW_STEPS] = config.CONTACT_HOLLOW_STEPS
     prm[k.P_REF_VOLUME] = config.REFERENCE_VOLUME_M3
     prm[k.P_SIZE_DECADES] = config.SIZE_EFFECT_DECADES
     prm[k.P_CEILING] = config.RESTITUTION_CEILING
@@ -265,7 +267,7 @@ class _Pool:
 
     def take(self, n_roots, n_p, n_c, n_v):
         if self.counts is None or self.counts.shape[0] != n_roots:
-            self.counts = np.zeros((n_roots, 6), dtype=np.int64)
+            self.counts = np.zeros((n_roots, 7), dtype=np.int64)
         return (self._get("p", self._P_TYPES, n_p), self._get("c", self.c_types, n_c),
                 self._get("v", self._V_TYPES, n_v), self.counts)
 
@@ -314,6 +316,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     pieces_per_root = np.zeros(n, np.int64)
     breakages = 0
     capped = 0
+    zero_flights = 0
     vert_parts = []
 
     kernel_args = (root_key, np.uint64(seed & 0xFFFFFFFFFFFFFFFF), releases.x, releases.y,
@@ -367,6 +370,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             pieces_per_root[ids] = b.counts[ids, 3]
             breakages += int(b.counts[ids, 4].sum())
             capped += int(b.counts[ids, 5].sum())
+            zero_flights += int(b.counts[ids, 6].sum())
             t0 = _time.perf_counter()
             rasters.add(ids, b.c_off, b.counts, *b.rec, merge=merge_parallel)
             t_raster += _time.perf_counter() - t0
@@ -408,6 +412,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     result._sums_builder = lambda: _sums_with_histograms(rasters, terrain.shape)
     # where the time went: trajectories (kernel), raster merge and summaries (raster)
     result.summary["kernel_time_s"] = t_kernel
+    # flights that ended where they started (a contact at no time): 0 by design
+    result.summary["zero_length_flights"] = zero_flights
     result.summary["raster_time_s"] = t_raster
     return result
 

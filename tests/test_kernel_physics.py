@@ -44,14 +44,15 @@ def _first_contact(terr, x0, y0, z0, vx, vy, vz, dx=1e-3):
 
 @pytest.mark.nojit
 def test_landing_is_the_exact_root_of_the_clearance():
-    # rn = rt = 0: the block stays where it first touches the ground. The kernel solves the
-    # clearance in closed form on every half cell: no time step, no tolerance to converge.
+    # rn = rt = 0 and friction 1 (45 deg, steeper than the slope): the block stays where it
+    # first touches the ground. The kernel solves the clearance in closed form on every half
+    # cell: no time step, no tolerance to converge.
     terr = bumpy_slope()
     for x0, back, h, vx, vy in [(60.0, 10.0, 15.0, 2.0, -8.0), (100.0, 30.0, 3.0, -6.0, -1.0),
                                 (40.0, 60.0, 8.0, 5.0, 5.0)]:
         y0 = terr.y_max - back
         rel = Releases([x0], [y0], h, 1.0, vx=vx, vy=vy)
-        res = run(terr, rel, exact(rolling=False), table(0.0, 0.0))
+        res = run(terr, rel, exact(rolling=False), table(0.0, 0.0, 1.0))
         t = _first_contact(terr, x0, y0, terr.height(x0, y0) + h, vx, vy, 0.0)
         s = res.stops
         assert math.hypot(s["x"][0] - (x0 + vx * t), s["y"][0] - (y0 + vy * t)) < 1e-9
@@ -73,7 +74,7 @@ def test_a_graze_over_a_bump_is_not_stepped_over():
     t_node = (xn - x0) / vx
     z0 = 101.0 - 1e-4 + 0.5 * G * t_node * t_node  # at the apex, 0.1 mm under the top there
     rel = Releases([x0], [yn], z0 - 100.0, 1.0, vx=vx)
-    res = run(tent, rel, exact(rolling=False), table(0.0, 0.0))
+    res = run(tent, rel, exact(rolling=False), table(0.0, 0.0, 2.0))  # rests on the tent
     s = res.stops
     t = _first_contact(tent, x0, yn, z0, vx, 0.0, 0.0, dx=1e-5)
     assert abs(s["x"][0] - (x0 + vx * t)) < 1e-9
@@ -384,7 +385,8 @@ def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
     y = terr.y_max - rng.uniform(8.0, 16.0, n)
     rel = Releases(x, y, 6.0, 1.0)
     params = exact(rolling=False, restitution_variation=0.15)
-    res = run(terr, rel, params, table(0.45, 0.6), seed=3)
+    # friction 1 (45 deg): every stop of the bouncing oracle is also a place to rest
+    res = run(terr, rel, params, table(0.45, 0.6, 1.0), seed=3)
     for k in range(n):
         z0 = terr.height(x[k], y[k]) + 6.0
         ox, oy, oz, imp, status = oracle.bounce(terr, x[k], y[k], z0, 0.0, 0.0, 0.0, 0.45,
@@ -396,7 +398,7 @@ def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
         assert math.hypot(s["x"][k] - ox, s["y"][k] - oy) < 1e-2
     # the first rebounds agree to a micrometre
     early = run(terr, rel, exact(rolling=False, restitution_variation=0.15, max_impacts=2),
-                table(0.45, 0.6), seed=3)
+                table(0.45, 0.6, 1.0), seed=3)
     for k in range(n):
         z0 = terr.height(x[k], y[k]) + 6.0
         ox, oy, oz, imp, status = oracle.bounce(terr, x[k], y[k], z0, 0.0, 0.0, 0.0, 0.45,
@@ -422,3 +424,265 @@ def test_a_window_of_the_dem_computes_what_the_whole_dem_computes():
     for name in full.RASTERS:
         np.testing.assert_array_equal(getattr(part, name),
                                       getattr(full, name)[r0:, c0:-2], err_msg=name)
+
+
+# ---- the contact phase (rolling / sliding): slope breaks, take-off, closed forms ----------
+
+def _profile(slopes, breaks, rows=300, cols=12, cell=1.0, z0=1000.0):
+    """A DEM constant along x that falls to the south with slope slopes[k] (tan) between
+    the distances breaks[k - 1] and breaks[k] from the northern edge. Breaks at cell centres
+    are sharp: two bilinear patches meet there with the two slopes."""
+    d = (np.arange(rows) + 0.5) * cell
+    z = np.empty(rows)
+    z[0] = z0
+    for k in range(1, rows):
+        z[k] = z[k - 1] - slopes[int(np.searchsorted(breaks, d[k - 1], side="right"))] * cell
+    from rockgis.rockfall import Terrain
+    return Terrain(z[:, None] + np.zeros((1, cols)), 0.0, rows * cell, cell, cell)
+
+
+def _slide(terr, d0, v0, slope, **kw):
+    """A block on the ground at distance d0 from the northern edge, sliding south at v0
+    along the ground of the given slope."""
+    a = math.atan(slope)
+    return Releases([5.3], [terr.y_max - d0], 0.0, 1.0, vy=-v0 * math.cos(a),
+                    vz=-v0 * math.sin(a), **kw)
+
+
+@pytest.mark.nojit
+def test_sliding_over_convex_breaks_is_never_caught():
+    # rt = 1, no perturbation: before, the take-off test looked ahead and the flight started
+    # on the patch behind the break: impacts of no length on the spot, for ever (status limit)
+    breaks = [40.5, 80.5, 120.5, 160.5]
+    terr = _profile([0.1, 0.2, 0.35, 0.5, 0.7], breaks)
+    for v0 in (0.6, 3.0, 8.0):
+        res = run(terr, _slide(terr, 10.5, v0, 0.1), exact(rolling=True),
+                  table(0.3, 1.0, 0.1))
+        s = res.stops
+        assert s["status"][0] == 1  # slid off the DEM's southern edge
+        assert s["impacts"][0] <= 2 * len(breaks)
+        assert res.summary["zero_length_flights"] == 0
+
+
+@pytest.mark.nojit
+def test_take_off_at_the_break_and_landing_on_the_parabola():
+    # frictionless: the speed at the break is known; the block takes off exactly there and
+    # lands where the parabola meets the plane below
+    s1, s2, d_break, d0, v0 = 0.2, 0.5, 50.5, 20.5, 8.0
+    terr = _profile([s1, s2], [d_break])
+    res = run(terr, _slide(terr, d0, v0, s1), exact(rolling=True), table(0.3, 1.0, 0.0),
+              trajectories=True)
+    xyz = res.trajectories[0][2]
+    y_b = terr.y_max - d_break
+    z_b = terr.height(5.3, y_b)
+    v_b = math.sqrt(v0 * v0 + 2.0 * G * s1 * (d_break - d0))
+    # a vertex at every take-off (and landing): the last one near the break is the take-off
+    near = np.hypot(xyz[:, 1] - y_b, xyz[:, 2] - z_b)
+    k = int(np.nonzero(near < 1e-3)[0][-1])
+    assert near[k] < 1e-6 and xyz[k, 0] == 5.3
+    # the parabola from the break, v_b along the upper slope, meets z = z_b - s2 (y_b - y)
+    vh = v_b / math.sqrt(1.0 + s1 * s1)
+    t = 2.0 * vh * (s2 - s1) / G
+    d_land = vh * t
+    after = xyz[k + 1:]
+    ground = np.abs(after[:, 2] - terr.height(after[:, 0], after[:, 1])) < 1e-9
+    land = after[int(np.argmax(ground))]
+    assert ground.any()
+    assert abs(land[1] - (y_b - d_land)) < 1e-6
+    assert abs(land[2] - (z_b - s2 * d_land)) < 1e-6
+    # in flight in between: above the ground
+    between = after[:int(np.argmax(ground))]
+    assert between.size and np.all(between[:, 2] > terr.height(between[:, 0], between[:, 1]))
+
+
+@pytest.mark.nojit
+def test_a_concave_break_is_one_impact_with_the_normal_speed_of_the_geometry():
+    # frictionless slide down 0.7 onto 0.2; rn = 0, rt = 1: the impact takes exactly the
+    # normal speed v sin(delta) away, once; the rest of the slide keeps the energy
+    s1, s2, d_break, d0, v0 = 0.7, 0.2, 60.5, 20.5, 5.0
+    terr = _profile([s1, s2], [d_break], rows=120)
+    res = run(terr, _slide(terr, d0, v0, s1), exact(rolling=True), table(0.0, 1.0, 0.0))
+    s = res.stops
+    assert s["status"][0] == 1 and s["impacts"][0] == 1
+    v_b = math.sqrt(v0 * v0 + 2.0 * G * s1 * (d_break - d0))
+    delta = math.atan(s1) - math.atan(s2)
+    z_b = terr.height(5.3, terr.y_max - d_break)
+    v_after2 = s["final_speed"][0] ** 2 - 2.0 * G * (z_b - s["z"][0])
+    vn = math.sqrt(v_b * v_b - v_after2)
+    assert vn == pytest.approx(v_b * math.sin(delta), rel=1e-6)
+
+
+@pytest.mark.nojit
+@pytest.mark.parametrize("mu,v0", [(0.3, 3.0), (0.9, 16.0)])
+def test_oblique_sliding_across_many_cells_follows_the_energy_balance(mu, v0):
+    # a plane whose fall line crosses the grid at 30 deg: the block slides down it, straight
+    # across cell and patch boundaries, v^2 = v0^2 + 2 g L (sin a - mu cos a)
+    phi, slope = math.radians(30.0), 0.6
+    terr = plane(rows=160, cols=160, slope_x=slope * math.cos(phi),
+                 slope_y=slope * math.sin(phi), z0=0.0)
+    a = math.atan(slope)
+    ex, ey = -math.cos(phi), -math.sin(phi)  # downhill, horizontal
+    vh, vz = v0 * math.cos(a), -v0 * math.sin(a)
+    x0, y0 = 120.2, 130.7
+    rel = Releases([x0], [y0], 0.0, 1.0, vx=vh * ex, vy=vh * ey, vz=vz)
+    res = run(terr, rel, exact(rolling=True, stop_velocity=0.01), table(0.3, 0.5, mu))
+    s = res.stops
+    dist = s["runout_m"][0]
+    assert dist > 40.0  # across many cells
+    # on the fall line through the start
+    assert abs((s["x"][0] - x0) * ey - (s["y"][0] - y0) * ex) < 1e-6
+    ell = dist / math.cos(a)
+    expect = v0 * v0 + 2.0 * G * ell * (math.sin(a) - mu * math.cos(a))
+    if s["status"][0] == 0:
+        assert expect == pytest.approx(0.0, abs=1e-6 * v0 * v0)
+    else:
+        assert s["final_speed"][0] ** 2 == pytest.approx(expect, rel=1e-6)
+
+
+@pytest.mark.nojit
+def test_a_limit_in_the_contact_phase_reports_speed_and_position_of_one_instant():
+    # sliding up an incline, stopped by max_time_s: the reported speed is the one at the
+    # reported position (closed form), not the one at the start of the last step
+    theta, mu, v0 = math.radians(12.0), 0.6, 12.0
+    slope = math.tan(theta)
+    terr = plane(rows=400, cols=60, slope_y=slope, z0=0.0)
+    rel = Releases([30.2], [200.0], 0.0, 1.0, vy=v0 * math.cos(theta), vz=v0 * math.sin(theta))
+    for t_max in (0.3, 0.77, 1.4):
+        res = run(terr, rel, exact(rolling=True, max_time_s=t_max), table(0.3, 0.5, mu))
+        s = res.stops
+        assert s["status"][0] == 2
+        ell = s["runout_m"][0] / math.cos(theta)
+        expect = v0 * v0 - 2.0 * G * ell * (math.sin(theta) + mu * math.cos(theta))
+        assert s["final_speed"][0] ** 2 == pytest.approx(expect, rel=1e-6)
+
+
+def test_energy_never_increases_over_any_event_with_rolling():
+    # rolling on, perturbation and size effect on: stopped by max_time_s at ever later
+    # times, the piece's energy (per unit mass) at the stop never grows
+    terr = bumpy_slope()
+    from rockgis.rockfall import Params
+    params = dict(restitution_variation=0.15, size_effect=0.1, fragmentation=False,
+                  rolling=True)
+    for x0, vol in ((70.0, 30.0), (95.0, 0.2)):
+        rel = Releases([x0], [225.0], 12.0, vol, vx=1.0, vy=-4.0)
+        energies = []
+        for t in np.arange(0.05, 40.0, 0.05):
+            res = run(terr, rel, Params(max_time_s=t, **params), table(0.9, 0.95, 0.5),
+                      seed=2)
+            s = res.stops
+            if s["status"][0] != 2:
+                break
+            energies.append(0.5 * s["final_speed"][0] ** 2 + G * s["z"][0])
+        assert len(energies) > 100
+        assert np.all(np.diff(energies) <= 1e-9 * np.abs(energies[:-1]))
+
+
+@pytest.mark.nojit
+def test_the_ceiling_holds_after_the_perturbation():
+    from rockgis.rockfall.kernel.propagate import restitution, size_factor
+    from rockgis.rockfall.simulate import _param_vector
+    from rockgis.rockfall import Params
+    prm = _param_vector(Params(), plane(rows=4, cols=4))
+    f = size_factor(1e4, prm)
+    assert f > 1.09
+    for r0 in (0.8, 0.87, 0.9, 0.97):
+        top = restitution(r0, f, 0.15, 1.0 - 2.0 ** -53, prm)
+        assert top <= config.RESTITUTION_CEILING < 1.0
+    # below the ceiling: the law and the perturbation as they are
+    assert restitution(0.5, f, 0.15, 0.75, prm) == pytest.approx(0.5 * f * 1.075, rel=1e-15)
+    # a table value of 1 (asked for: no loss) is kept, never exceeded
+    assert restitution(1.0, f, 0.15, 0.99, prm) == 1.0
+    assert restitution(1.0, 1.0, 0.0, 0.5, prm) == 1.0
+
+
+@pytest.mark.parametrize("rolling", [False, True])
+def test_nothing_comes_to_rest_on_a_face_steeper_than_friction(rolling):
+    # a 60 deg cliff over a 30 deg talus; friction 0.7 (35 deg): blocks may rest on the
+    # talus, never on the face (before, with rolling off, a quarter stopped on the face)
+    import oracle
+    terr = _profile([math.tan(math.radians(60.0)), math.tan(math.radians(30.0))], [60.5],
+                    rows=400, cols=40)
+    rng = np.random.default_rng(4)
+    n = 200
+    rel = Releases(rng.uniform(5.0, 35.0, n), terr.y_max - rng.uniform(2.0, 8.0, n), 2.0,
+                   rng.uniform(0.1, 10.0, n))
+    from rockgis.rockfall import Params
+    res = run(terr, rel, Params(fragmentation=False, rolling=rolling),
+              table(0.52, 0.70, 0.7), seed=3)
+    s = res.stops
+    stopped = s["status"] == 0
+    assert stopped.sum() > n // 2
+    for x, y in zip(s["x"][stopped], s["y"][stopped]):
+        # the gentler of the patches on either side of the point (a stop on a break)
+        grads = [oracle.bilinear(terr, x, y + e)[1:] for e in (-1e-7, 1e-7)]
+        assert min(math.hypot(gx, gy) for gx, gy in grads) <= 0.7 + 1e-9
+    assert np.all(terr.y_max - s["y"][stopped] > 60.5)
+
+
+@pytest.mark.nojit
+def test_the_momentum_of_the_fragments_is_bounded_by_the_cone():
+    # Eq. 8 gives every fragment the same speed v; the directions spread in the cone, so
+    # the fragments' momentum is M v times the mass-weighted mean direction: within
+    # 1 - cos(theta/2) of M v along the axis and sin(theta/2) across it (directions folded
+    # back above the ground are closer to the axis, not farther). Exact conservation is out
+    # of reach: the same speed for all and any spread cannot give |P| = M v.
+    from rockgis.rockfall.kernel.propagate import cone_direction
+    rng = np.random.default_rng(1)
+    for theta in (10.0, 40.0):
+        half = math.radians(theta) / 2.0
+        for _ in range(200):
+            n = np.array([0.0, -0.4, 1.0]) / math.sqrt(1.16)
+            ax = rng.normal(size=3)
+            ax -= min(0.0, ax @ n) * n * rng.uniform(1.0, 2.0)  # above the ground or on it
+            ax /= np.linalg.norm(ax)
+            m = rng.uniform(0.01, 5.0, 12)
+            d = np.array([cone_direction(*ax, math.cos(half), *n, rng.random(), rng.random())
+                          for _ in m])
+            assert np.all(d @ ax >= math.cos(half) - 1e-12)
+            assert np.all(d @ n >= -1e-12)
+            p = (m[:, None] * d).sum(axis=0) / m.sum()
+            along = p @ ax
+            assert 1.0 - along <= 1.0 - math.cos(half) + 1e-12
+            assert np.linalg.norm(p - along * ax) <= math.sin(half) + 1e-12
+
+
+@pytest.mark.nojit
+def test_a_block_follows_a_crease_along_its_line():
+    # a V-shaped gully: two planes meet along a patch boundary that falls to the south with
+    # slope s; a block sliding down the gully line stays on it and keeps the line's energy
+    # balance v^2 = v0^2 + 2 g L (sin a - mu cos a) (friction of the line's inclination)
+    from rockgis.rockfall import Terrain
+    s, k, mu, v0 = 0.5, 0.3, 0.2, 2.0
+    rows, cols = 200, 41
+    xc = np.arange(cols) + 0.5
+    yc = rows - (np.arange(rows) + 0.5)
+    x_line = xc[20]
+    dem = s * yc[:, None] + k * np.abs(xc[None, :] - x_line)
+    terr = Terrain(dem, 0.0, float(rows), 1.0, 1.0)
+    a = math.atan(s)
+    rel = Releases([x_line], [180.2], 0.0, 1.0, vy=-v0 * math.cos(a), vz=-v0 * math.sin(a))
+    res = run(terr, rel, exact(rolling=True), table(0.3, 0.5, mu))
+    st = res.stops
+    assert st["status"][0] == 1 and st["impacts"][0] == 0
+    assert st["x"][0] == pytest.approx(x_line, abs=1e-9)
+    ell = st["runout_m"][0] / math.cos(a)
+    expect = v0 * v0 + 2.0 * G * ell * (math.sin(a) - mu * math.cos(a))
+    assert st["final_speed"][0] ** 2 == pytest.approx(expect, rel=1e-6)
+
+
+@pytest.mark.parametrize("rolling", [True, False])
+def test_a_block_in_a_bowl_comes_to_rest_in_it(rolling):
+    # a bowl steeper than friction everywhere but near its bottom: the block swings and
+    # comes to rest inside it (stopped, not caught by a safety limit)
+    from rockgis.rockfall import Terrain
+    n = 61
+    c = (np.arange(n) + 0.5) - n / 2.0
+    dem = 0.02 * (c[None, :] ** 2 + c[:, None] ** 2) + 0.3 * np.sin(c[None, :]) * np.cos(
+        c[:, None])
+    terr = Terrain(dem, 0.0, float(n), 1.0, 1.0)
+    rel = Releases([15.3, 44.1, 30.7], [20.2, 40.9, 12.0], 0.0, 1.0, vx=[1.0, -2.0, 0.5],
+                   vy=[3.0, 0.0, 2.0])
+    res = run(terr, rel, exact(rolling=rolling), table(0.3, 0.6, 0.05))
+    st = res.stops
+    assert np.all(st["status"] == 0)
+    assert np.all(np.hypot(st["x"] - n / 2.0, st["y"] - n / 2.0) < 20.0)

@@ -55,7 +55,9 @@ P_CEILING = 23
 P_MAX_CONTACT_STEPS = 24
 P_RECORD_VERTICES = 25
 P_VERTEX_SPACING = 26
-N_PARAMS = 27
+P_TAKEOFF_ANGLE = 27
+P_HOLLOW_STEPS = 28
+N_PARAMS = 29
 
 # stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
 # connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain)
@@ -95,6 +97,18 @@ def sized(r0, factor, prm):
 def size_law(r0, volume, prm):
     """The size law r(V) of size_factor and sized, for one coefficient and one volume."""
     return sized(r0, size_factor(volume, prm), prm)
+
+
+@njit(cache=True)
+def restitution(r0, factor, variation, u, prm):
+    """The coefficient of one impact: the table value r0 times the size factor, times the
+    stochastic perturbation 1 + variation (2u - 1) (paper section 4.2), and only then held
+    under the ceiling (unless r0 itself is above it) and above 0: the perturbation can never
+    lift a coefficient to 1 (no loss) from a table value under the ceiling (MODEL.md 2)."""
+    r = r0 * factor
+    if variation > 0.0:
+        r *= 1.0 + variation * (2.0 * u - 1.0)
+    return max(0.0, min(r, max(prm[P_CEILING], r0)))
 
 
 @njit(cache=True)
@@ -243,7 +257,7 @@ def parabola_length(vh, vz0, t, g):
 def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0, c0, g,
         rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell,
         record_vertices, vertex_spacing, since_vertex, vx_out, vy_out, vz_out, v_piece,
-        vstart, vcap, n_verts):
+        vstart, vcap, n_verts, given, kw_in, kq_in, lift):
     """One flight from (x, y, z) with velocity (vx, vy, vz) on the exact parabola, to the
     first contact with the bilinear terrain or to the edge of the usable terrain.
 
@@ -255,6 +269,11 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     No time step, no tolerance: the contact is exact to rounding, and no bump is stepped
     over. Every raster cell crossed gets one record with the largest kinetic energy (kJ)
     and clearance (m) over its part of the flight (the maxima of the quadratics).
+
+    A take-off from the contact phase passes the half cell it starts in (given, kw_in, kq_in:
+    the one ahead at a slope break, which decides the flight, however the start's
+    coordinates round) and, when the velocity is tangent to the ground and the patch curves
+    away faster than the parabola (lift), a clearance that does not start downwards.
 
     Returns (t, hit, hole, n_cells, last_cell, since_vertex, n_verts): hit is False when
     the flight leaves the usable terrain (domain edge or a patch with a nodata corner) at t;
@@ -269,12 +288,16 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     v0 = (y_max - y) / ch - 0.5
     w0 = 2.0 * u0 + 1.0
     q0 = 2.0 * v0 + 1.0
-    kw = int(math.floor(w0))
-    kq = int(math.floor(q0))
-    if aw < 0.0 and kw == w0:
-        kw -= 1  # on a boundary, moving into the half cell before it
-    if aq < 0.0 and kq == q0:
-        kq -= 1
+    if given:
+        kw = kw_in
+        kq = kq_in
+    else:
+        kw = int(math.floor(w0))
+        kq = int(math.floor(q0))
+        if aw < 0.0 and kw == w0:
+            kw -= 1  # on a boundary, moving into the half cell before it
+        if aq < 0.0 and kq == q0:
+            kq -= 1
     step_w = 1 if aw > 0.0 else -1
     step_q = 1 if aq > 0.0 else -1
     inv_aw = 1.0 / aw if aw != 0.0 else 0.0
@@ -352,6 +375,9 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         f_e = f_a + (b1 + a2 * length) * length  # clearance at the exit
         if first:
             f_a = max(f_a, 0.0)
+            if lift and b1 < 0.0:
+                b1 = 0.0  # tangent to the ground (rounding aside), which falls away (a2 > 0)
+            f_e = f_a + (b1 + a2 * length) * length
             s = first_root(f_a, b1, a2, length)
             first = False
         elif f_a < 0.0:
@@ -422,6 +448,69 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
 
 
 @njit(cache=True)
+def half_cell_at(x, y, dx, dy, x_min, y_max, cw, ch):
+    """The half cell (kw, kq) holding (x, y), on a boundary the one that the horizontal
+    direction (dx, dy) moves into (half-cell coordinates w = 2 (x - x_min) / cw,
+    q = 2 (y_max - y) / ch; q grows southwards)."""
+    w = 2.0 * (x - x_min) / cw
+    q = 2.0 * (y_max - y) / ch
+    kw = int(math.floor(w))
+    kq = int(math.floor(q))
+    if dx < 0.0 and kw == w:
+        kw -= 1
+    if dy > 0.0 and kq == q:
+        kq -= 1
+    return kw, kq
+
+
+@njit(cache=True)
+def exit_time(c, b1, b2, length):
+    """The first time in [0, length] at which a displacement b1 t + b2 t^2 towards a
+    boundary at distance c >= 0 reaches it, or -1.0. On the boundary (c = 0) a motion away
+    from it (or none) is no exit, one towards it an exit at once; so is a motion away from it
+    that turns back within 1e-9 of the step (the rounding of a velocity along it)."""
+    if c <= 0.0:
+        if b1 > 0.0 or (b1 == 0.0 and b2 > 0.0):
+            return 0.0
+        if b1 < 0.0 and b2 > 0.0:
+            t = -b1 / b2  # back onto it
+            if t <= 1e-9 * length:
+                return 0.0
+            return t if t <= length else -1.0
+        return -1.0
+    return first_root(c, -b1, -b2, length)
+
+
+@njit(cache=True)
+def leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch):
+    """The side (1: w up, 2: w down, 3: q up, 4: q down) through which a horizontal velocity
+    (vx, vy) leaves half cell (kw, kq) at once from (x, y) on its boundary (to 1e-12 of a
+    half cell), or 0."""
+    w = 2.0 * (x - x_min) / cw
+    q = 2.0 * (y_max - y) / ch
+    if vx > 0.0 and kw + 1 - w <= 1e-12:
+        return 1
+    if vx < 0.0 and w - kw <= 1e-12:
+        return 2
+    if vy < 0.0 and kq + 1 - q <= 1e-12:
+        return 3
+    if vy > 0.0 and q - kq <= 1e-12:
+        return 4
+    return 0
+
+
+@njit(cache=True)
+def _next_half_cell(kw, kq, side):
+    if side == 1:
+        return kw + 1, kq
+    if side == 2:
+        return kw - 1, kq
+    if side == 3:
+        return kw, kq + 1
+    return kw, kq - 1
+
+
+@njit(cache=True)
 def cone_direction(axx, axy, axz, cos_half, nx, ny, nz, u_polar, u_azimuth):
     """A unit vector uniform in solid angle inside the cone of half apex angle acos(cos_half)
     around the unit axis (paper section 3.3, Fig. 5): cos(polar) uniform in [cos_half, 1],
@@ -475,7 +564,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     """Propagate released block r and all its fragments.
 
     counts[r, :] = final pieces, cell records, vertices, all pieces (including broken ones),
-    breakages, breakages refused by the piece cap.
+    breakages, breakages refused by the piece cap, flights of no length (0 by design).
     """
     x_min = geo[0]  # origin of the whole grid (see kernel.terrain.surface)
     y_max = geo[1]
@@ -507,7 +596,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
+    takeoff_eps = prm[P_TAKEOFF_ANGLE]
+    hollow_steps = int(prm[P_HOLLOW_STEPS])
+    half_g = 0.5 * g
 
+    n_zero = 0
     n_final = 0
     n_cells = 0
     n_verts = 0
@@ -572,6 +665,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         frozen = stack[top, S_FROZEN] > 0.5
         h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
         t_fin = 0.0
+        pending = False  # an impact at the start (a piece thrown into the ground)
         if ok <= 0:
             # released (or born) off the usable terrain: nothing to propagate
             mode = DONE
@@ -595,29 +689,65 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 nz = 1.0 / nrm
                 vn = vx * nx + vy * ny + vz * nz
                 speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                if rolling and vn < roll_vn:
-                    vx -= vn * nx
-                    vy -= vn * ny
-                    vz -= vn * nz
+                if speed < vstop:
+                    # at rest only where the slope is within the friction angle (D4)
+                    cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
+                    mu = mu_t[cls[cidx // cols, cidx % cols]]
+                    if 1.0 - nz * nz <= mu * mu * nz * nz:
+                        mode = DONE
+                    else:
+                        mode = CONTACT
+                elif rolling and vn < roll_vn:
                     mode = CONTACT
-                elif speed < vstop:
-                    mode = DONE
+                elif vn < -takeoff_eps * speed:
+                    pending = True  # thrown into the ground: an impact on the spot
+                elif vn <= takeoff_eps * speed:
+                    mode = CONTACT  # along the ground: sliding, not a flight of no length
             n_cells, last_cell = record_segment(
                 x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
                 cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
 
         broken = False
         contact_steps = 0
-        carried = False  # h, gx, gy hold the surface at (x, y) from the last contact step
+        enter = True  # entering the contact phase: find the half cell, test the ground ahead
+        given = False  # the next flight is a take-off: it starts in half cell (kw, kq)
+        lift = False
+        from_contact = False  # the current flight is a take-off from the contact phase
+        kw = 0
+        kq = 0
+        pig = -1  # the contact phase's current patch (whole grid) and its coefficients
+        pjg = -1
+        z00 = 0.0
+        ca = 0.0
+        cb = 0.0
+        cc = 0.0
+        fresh = True
+        launch = False  # the contact phase is entered to launch a rebound's flight
+        crease = 0  # the next contact step follows a crease along w (1) or q (2)
+        zero_run = 0  # contact steps in a row that left their half cell at once
+        zero_side = 0  # the side the last of them left by
+        turns = 0  # slow turns in the contact phase (a hollow: see below), the last one's place
+        anchor_x = 0.0  # where the contact phase's steps have stayed within a cell of
+        anchor_y = 0.0
+        anchor_steps = 0
+        turn_x = 0.0
+        turn_y = 0.0
         while mode != DONE:
             impact = False
-            if mode == FLY:
+            if pending:
+                pending = False
+                impact = True
+            elif mode == FLY:
                 # ---- flight: the exact parabola to the first contact (see fly) ----------
                 t_fin, hit, hole, n_cells, last_cell, since_vertex, n_verts = fly(
                     x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
                     c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
                     last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
-                    vz_out, v_piece, vstart, vcap, n_verts)
+                    vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift)
+                given = False
+                lift = False
+                if hit and t_fin <= 0.0:
+                    n_zero += 1  # a flight of no length (bench figure: must stay 0)
                 path += parabola_length(math.sqrt(vx * vx + vy * vy), vz, t_fin, g)
                 x = x + vx * t_fin
                 y = y + vy * t_fin
@@ -631,11 +761,27 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
                 if hit and ok > 0:
                     z = h  # onto the surface: the root is exact to rounding
-                    impact = True
+                    if record_vertices:
+                        n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                                v_piece, vstart, vcap, n_verts)
+                        since_vertex = 0.0
                     if time > max_time or path > max_path:
                         status = LIMIT
                         mode = DONE
                         break
+                    landed = from_contact
+                    from_contact = False
+                    if landed:
+                        nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+                        vn = (vz - vx * gx - vy * gy) / nrm
+                        if vn >= -contact_impact_vn:
+                            # back on the ground after a take-off, as gently as a gentle
+                            # concave break: the contact phase goes on (without the normal
+                            # speed, see there)
+                            mode = CONTACT
+                            enter = True
+                            continue
+                    impact = True
                 else:
                     # left the usable terrain (domain edge or nodata) at the last position on it
                     if ok > 0 and z < h:
@@ -644,147 +790,345 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     mode = DONE
                     break
             else:
-                # ---- contact phase: sliding / rolling along the surface -------------------
-                if carried:
-                    # the surface where the last contact step ended (computed there)
-                    carried = False
-                else:
-                    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+                # ---- contact phase: sliding / rolling, walked half cell by half cell -------
+                # Every step ends at the latest where the half cell ends, so no slope break
+                # (the patches meet at the half cells' boundaries) is crossed unseen; there
+                # the velocity is compared with the patch ahead: it leaves the ground (a
+                # convex break: take-off at the break), meets it (a concave break: an impact
+                # when the normal speed exceeds contact_impact_vn, else a smooth change of
+                # direction at the same speed) or goes on along it.
+                if enter:
+                    enter = False
+                    fresh = True
+                    turns = 0
+                    anchor_x = x
+                    anchor_y = y
+                    anchor_steps = 0
+                    pig = -1
+                    if vx != 0.0 or vy != 0.0:
+                        kw, kq = half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
+                    else:
+                        kw, kq = half_cell_at(x, y, -gx, -gy, x_min, y_max, cw, ch)
+                jg = (kw - 1) >> 1
+                ig = (kq - 1) >> 1
+                if ig != pig or jg != pjg:
+                    i = ig - r0
+                    j = jg - c0
+                    if (i < 0 or j < 0 or i > rows - 2 or j > cols - 2 or nodata[i, j]
+                            or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]):
+                        hole = (i >= 0 and j >= 0 and i <= rows - 2 and j <= cols - 2
+                                and (nodata[i, j] == 2 or nodata[i, j + 1] == 2
+                                     or nodata[i + 1, j] == 2 or nodata[i + 1, j + 1] == 2))
+                        status = NODATA if hole else LEFT_DEM
+                        mode = DONE
+                        break
+                    z00 = dem[i, j]
+                    ca = dem[i, j + 1] - z00
+                    cb = dem[i + 1, j] - z00
+                    cc = dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00
+                    pig = ig
+                    pjg = jg
+                    fresh = True
+                fu = (x - x_min) / cw - 0.5 - jg
+                fv = (y_max - y) / ch - 0.5 - ig
+                h = z00 + ca * fu + cb * fv + cc * fu * fv
+                gx = (ca + cc * fv) / cw
+                gy = -(cb + cc * fu) / ch
+                z = h
                 nrm = math.sqrt(gx * gx + gy * gy + 1.0)
                 nx = -gx / nrm
                 ny = -gy / nrm
                 nz = 1.0 / nrm
-                cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
-                mu = mu_t[cls[cidx // cols, cidx % cols]]
-                # keep the velocity in the tangent plane
-                vn = vx * nx + vy * ny + vz * nz
-                vx -= vn * nx
-                vy -= vn * ny
-                vz -= vn * nz
                 speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                # gravity's tangential part and the Coulomb friction it works against
-                gtx = g * nz * nx
-                gty = g * nz * ny
-                gtz = -g + g * nz * nz
-                gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
-                friction = mu * g * nz
-                if speed < vstop and gt <= friction:
-                    mode = DONE
-                    status = STOPPED
-                    break
-                if speed > 1e-9:
-                    ax = gtx - friction * vx / speed
-                    ay = gty - friction * vy / speed
-                    az = gtz - friction * vz / speed
-                else:
-                    # from rest on a slope steeper than the friction angle
-                    scale = 1.0 - friction / gt
-                    ax = gtx * scale
-                    ay = gty * scale
-                    az = gtz * scale
-                amag = math.sqrt(ax * ax + ay * ay + az * az)
-                # a step moves at most contact_step, whether speed or acceleration dominates
-                dt = math.sqrt(2.0 * contact_step / (amag + 1e-12))
-                if speed * dt > contact_step:
-                    dt = contact_step / speed
-                # take-off: does the free-fall parabola stay above the ground?
-                xb = x + vx * dt
-                yb = y + vy * dt
-                zb = z + vz * dt - 0.5 * g * dt * dt
-                hb, gxb, gyb, okb = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, xb, yb)
-                if okb > 0 and zb > hb + tol and speed > vstop:
-                    mode = FLY
-                    continue
-                x1 = x + vx * dt + 0.5 * ax * dt * dt
-                y1 = y + vy * dt + 0.5 * ay * dt * dt
-                h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x1, y1)
-                if ok1 <= 0:
-                    mode = DONE
-                    status = NODATA if ok1 == -2 else LEFT_DEM
-                    break
-                ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
-                # energy-consistent speed: kinetic + potential - friction work
-                s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
-                frac = 1.0
-                if s2 <= 0.0 and speed < vstop:
-                    # slow, and the step would have to climb: at rest in a hollow or crease
-                    # of the surface (a local slope steeper than friction, but no way down)
-                    mode = DONE
-                    status = STOPPED
-                    break
-                if s2 <= 0.0:
-                    # the block comes to rest inside the step: where, from the linear
-                    # energy balance along it
-                    denom = speed * speed - s2
-                    frac = speed * speed / denom if denom > 0.0 else 0.0
-                    x1 = x + (x1 - x) * frac
-                    y1 = y + (y1 - y) * frac
-                    h1, gx1, gy1, ok1 = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x1, y1)
-                    s2 = 0.0
-                    ds *= frac
-                    dt *= frac
-                nrm1 = math.sqrt(gx1 * gx1 + gy1 * gy1 + 1.0)
-                nx1 = -gx1 / nrm1
-                ny1 = -gy1 / nrm1
-                nz1 = 1.0 / nrm1
-                wx = vx + ax * dt
-                wy = vy + ay * dt
-                wz = vz + az * dt
-                wn = wx * nx1 + wy * ny1 + wz * nz1
-                n_cells, last_cell = record_segment(
-                    x, y, x1, y1, 1e-3 * 0.5 * mass * speed * speed, 0.0, piece, x_min, y_max,
-                    cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e, rec_h, cstart,
-                    ccap, n_cells, last_cell)
-                path += ds
-                time += dt
-                x = x1
-                y = y1
-                z = h1
-                s1 = math.sqrt(s2)
-                if s1 * s1 * 0.5 * mass > e_max:
-                    e_max = 0.5 * mass * s1 * s1
-                if record_vertices:
-                    since_vertex += ds
-                    if since_vertex >= vertex_spacing:
-                        since_vertex = 0.0
-                        n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
-                                                v_piece, vstart, vcap, n_verts)
-                contact_steps += 1
-                if (time > max_time or path > max_path or contact_steps > max_contact_steps):
-                    mode = DONE
-                    status = LIMIT
-                    break
-                wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
-                if wn < -contact_impact_vn and wmag > 0.0:
-                    # the surface turns into the block's path sharply: an impact
-                    vx = wx * s1 / wmag
-                    vy = wy * s1 / wmag
-                    vz = wz * s1 / wmag
-                    impact = True
-                    gx = gx1
-                    gy = gy1
-                    h = h1
-                else:
-                    tx = wx - wn * nx1
-                    ty = wy - wn * ny1
-                    tz = wz - wn * nz1
-                    tmag = math.sqrt(tx * tx + ty * ty + tz * tz)
-                    if tmag > 0.0:
-                        vx = tx * s1 / tmag
-                        vy = ty * s1 / tmag
-                        vz = tz * s1 / tmag
+                vn = vx * nx + vy * ny + vz * nz
+                if fresh:
+                    # a new patch ahead (or the phase begins): is there a slope break?
+                    fresh = False
+                    if vn > takeoff_eps * speed:
+                        # convex: the ground falls away from the velocity, faster than any
+                        # parabola: take-off at the break (fly starts on the patch ahead),
+                        # unless the velocity leaves this half cell at once (along its
+                        # boundary): then the half cell it enters decides
+                        out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch)
+                        if out != 0:
+                            zero_run += 1
+                            if zero_run > 8:
+                                mode = DONE
+                                status = STOPPED
+                                break
+                            zero_side = out
+                            kw, kq = _next_half_cell(kw, kq, out)
+                            continue
+                        mode = FLY
+                        given = True
+                        from_contact = not launch
+                        if record_vertices and not launch:
+                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                                    v_piece, vstart, vcap, n_verts)
+                            since_vertex = 0.0
+                        launch = False
+                        continue
+                    launch = False
+                    if vn < -contact_impact_vn:
+                        impact = True  # concave and sharp: an impact (Eq. 3) on this patch
+                if not impact:
+                    # along the surface: a gentle concave break (or landing) takes the normal
+                    # part of the velocity away, as a contact without rebound (Eq. 3 with
+                    # Rn = 0, Rt = 1: -vn^2 / 2 of energy per unit mass, second order in the
+                    # angle of the break); elsewhere vn is rounding
+                    vx -= vn * nx
+                    vy -= vn * ny
+                    vz -= vn * nz
+                    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+                    # inside the patch: along the track the ground's height is a quadratic
+                    # in time whose curvature is -2 cc au av; it falls away faster than the
+                    # parabola where that exceeds g: take-off here
+                    au = vx / cw
+                    av = -vy / ch
+                    if (speed > 0.0 and -half_g - cc * au * av > 0.0
+                            and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch) == 0):
+                        mode = FLY
+                        given = True
+                        lift = True
+                        from_contact = True
+                        if record_vertices:
+                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                                    v_piece, vstart, vcap, n_verts)
+                            since_vertex = 0.0
+                        continue
+                    mu = mu_t[cls[(kq >> 1) - r0, (kw >> 1) - c0]]
+                    if crease == 0:
+                        # gravity's tangential part and the Coulomb friction against it
+                        gtx = g * nz * nx
+                        gty = g * nz * ny
+                        gtz = -g + g * nz * nz
+                        friction = mu * g * nz
+                    else:
+                        # in a crease (a concave line where two patches meet, both pushing
+                        # the block back onto it): along the line, the rest of the velocity
+                        # absorbed; gravity's part along it, friction of its inclination
+                        if crease == 1:
+                            lx = 0.0
+                            ly = 1.0
+                            lz = gy
+                        else:
+                            lx = 1.0
+                            ly = 0.0
+                            lz = gx
+                        nl = math.sqrt(1.0 + lz * lz)
+                        lx /= nl
+                        ly /= nl
+                        lz /= nl
+                        vl = vx * lx + vy * ly + vz * lz
+                        vx = vl * lx
+                        vy = vl * ly
+                        vz = vl * lz
+                        speed = abs(vl)
+                        gtx = -g * lz * lx
+                        gty = -g * lz * ly
+                        gtz = -g * lz * lz
+                        friction = mu * g / nl
+                    gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
+                    if speed < vstop and gt <= friction:
+                        # slow on a slope within the friction angle: at rest
+                        mode = DONE
+                        status = STOPPED
+                        break
+                    if speed > 1e-9:
+                        ax = gtx - friction * vx / speed
+                        ay = gty - friction * vy / speed
+                        az = gtz - friction * vz / speed
+                    else:
+                        # from rest on a slope steeper than the friction angle
+                        scale = 1.0 - friction / gt
+                        ax = gtx * scale
+                        ay = gty * scale
+                        az = gtz * scale
+                    amag = math.sqrt(ax * ax + ay * ay + az * az)
+                    # a step moves at most contact_step, whether speed or acceleration rules
+                    dt = math.sqrt(2.0 * contact_step / (amag + 1e-12))
+                    if speed * dt > contact_step:
+                        dt = contact_step / speed
+                    # ... ends at the latest where the velocity's own direction would be
+                    # slowed to a halt (friction turns with the velocity, the constant
+                    # acceleration of a step does not) ...
+                    va = vx * ax + vy * ay + vz * az
+                    capped = False
+                    if va < 0.0 and dt * va < -speed * speed:
+                        dt = -speed * speed / va
+                        capped = True
+                    # ... and ends where its ground track (a parabola) leaves the half cell
+                    w = 2.0 * (x - x_min) / cw
+                    q = 2.0 * (y_max - y) / ch
+                    dw1 = 2.0 * vx / cw
+                    dw2 = ax / cw
+                    dq1 = -2.0 * vy / ch
+                    dq2 = -ay / ch
+                    side = 0
+                    if crease != 1:
+                        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 1
+                        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 2
+                    if crease != 2:
+                        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 3
+                        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt)
+                        if te >= 0.0 and te < dt:
+                            dt = te
+                            side = 4
+                    crease = 0
+                    if dt <= 0.0 and side != 0:
+                        # leaving through a boundary at once
+                        zero_run += 1
+                        if zero_run > 8:
+                            # no way along the surface that does not climb into it: at rest
+                            # in a hollow
+                            mode = DONE
+                            status = STOPPED
+                            break
+                        if zero_side != 0 and (zero_side - 1) // 2 == (side - 1) // 2 \
+                                and zero_side != side:
+                            # and straight back through it: a crease along that boundary
+                            crease = 1 if side <= 2 else 2
+                            zero_side = 0
+                            continue
+                        zero_side = side
+                        if side == 1:
+                            kw += 1
+                        elif side == 2:
+                            kw -= 1
+                        elif side == 3:
+                            kq += 1
+                        else:
+                            kq -= 1
+                        continue
+                    zero_run = 0
+                    zero_side = 0
+                    # a piece that circles within one cell for hollow_steps contact steps is
+                    # caught in a hollow or a crease of the bilinear surface: at rest there
+                    if abs(x - anchor_x) > cw or abs(y - anchor_y) > ch:
+                        anchor_x = x
+                        anchor_y = y
+                        anchor_steps = 0
+                    anchor_steps += 1
+                    if anchor_steps > hollow_steps:
+                        mode = DONE
+                        status = STOPPED
+                        break
+                    x1 = x + (vx + 0.5 * ax * dt) * dt
+                    y1 = y + (vy + 0.5 * ay * dt) * dt
+                    if side == 1:
+                        x1 = x_min + (kw + 1) * 0.5 * cw
+                    elif side == 2:
+                        x1 = x_min + kw * 0.5 * cw
+                    elif side == 3:
+                        y1 = y_max - (kq + 1) * 0.5 * ch
+                    elif side == 4:
+                        y1 = y_max - kq * 0.5 * ch
+                    fu1 = (x1 - x_min) / cw - 0.5 - jg
+                    fv1 = (y_max - y1) / ch - 0.5 - ig
+                    h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                    ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
+                    # energy-consistent speed: kinetic + potential - friction work
+                    s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
+                    if s2 <= 0.0 and speed < vstop:
+                        # slow, and the step would have to climb: at rest in a hollow or a
+                        # crease of the surface (steeper than friction, but no way down)
+                        mode = DONE
+                        status = STOPPED
+                        break
+                    if s2 <= 0.0:
+                        # the block comes to rest inside the step: where, from the linear
+                        # energy balance along it (inside the half cell)
+                        denom = speed * speed - s2
+                        frac = speed * speed / denom if denom > 0.0 else 0.0
+                        x1 = x + (x1 - x) * frac
+                        y1 = y + (y1 - y) * frac
+                        fu1 = (x1 - x_min) / cw - 0.5 - jg
+                        fv1 = (y_max - y1) / ch - 0.5 - ig
+                        h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                        s2 = 0.0
+                        ds *= frac
+                        dt *= frac
+                        side = 0
+                    # the direction at the end: the velocity's change, in the tangent plane
+                    # of the patch there
+                    gx1 = (ca + cc * fv1) / cw
+                    gy1 = -(cb + cc * fu1) / ch
+                    nrm1 = math.sqrt(gx1 * gx1 + gy1 * gy1 + 1.0)
+                    nx1 = -gx1 / nrm1
+                    ny1 = -gy1 / nrm1
+                    nz1 = 1.0 / nrm1
+                    wx = vx + ax * dt
+                    wy = vy + ay * dt
+                    wz = vz + az * dt
+                    wn = wx * nx1 + wy * ny1 + wz * nz1
+                    wx -= wn * nx1
+                    wy -= wn * ny1
+                    wz -= wn * nz1
+                    wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
+                    s1 = math.sqrt(s2)
+                    n_cells, last_cell = record_segment(
+                        x, y, x1, y1, 0.5e-3 * mass * max(speed * speed, s2), 0.0, piece,
+                        x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e,
+                        rec_h, cstart, ccap, n_cells, last_cell)
+                    path += ds
+                    time += dt
+                    x = x1
+                    y = y1
+                    z = h1
+                    # position and velocity of the same instant, whatever follows (D2)
+                    if wmag > 0.0:
+                        vx = wx * s1 / wmag
+                        vy = wy * s1 / wmag
+                        vz = wz * s1 / wmag
                     else:
                         vx = 0.0
                         vy = 0.0
                         vz = 0.0
-                    h = h1
-                    gx = gx1
-                    gy = gy1
-                    carried = True
+                    if 0.5 * mass * s2 > e_max:
+                        e_max = 0.5 * mass * s2
+                    if capped and s2 < vstop * vstop and side == 0:
+                        # slowed down to a turn: the second slow turn within a cell of the
+                        # first is a block rocking in a hollow, which friction would stop
+                        # there (rather than in a never-ending sequence of shorter swings)
+                        if turns > 0 and (abs(x - turn_x) <= cw and abs(y - turn_y) <= ch):
+                            mode = DONE
+                            status = STOPPED
+                            break
+                        turns = 1
+                        turn_x = x
+                        turn_y = y
+                    if record_vertices:
+                        since_vertex += ds
+                        if since_vertex >= vertex_spacing:
+                            since_vertex = 0.0
+                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                                    v_piece, vstart, vcap, n_verts)
+                    # into the next half cell
+                    if side == 1:
+                        kw += 1
+                    elif side == 2:
+                        kw -= 1
+                    elif side == 3:
+                        kq += 1
+                    elif side == 4:
+                        kq -= 1
+                    contact_steps += 1
+                    if (time > max_time or path > max_path
+                            or contact_steps > max_contact_steps):
+                        mode = DONE
+                        status = LIMIT
+                        break
                     continue
 
-            if not impact:
-                continue
             # ---- impact: rebound (Eq. 3), then fragmentation (Eqs. 1-8) -------------------
             impacts += 1
             if impacts > max_impacts:
@@ -806,16 +1150,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 e_max = e_before
             cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
             k_cls = cls[cidx // cols, cidx % cols]
-            rn = sized(rn_t[k_cls], size_fac, prm)
-            rt = sized(rt_t[k_cls], size_fac, prm)
-            if variation > 0.0:
-                # stochastic perturbation of each coefficient at every impact (paper 4.2)
-                rn *= 1.0 + variation * (2.0 * uniform(base, impacts, REBOUND_N, 0) - 1.0)
-                rt *= 1.0 + variation * (2.0 * uniform(base, impacts, REBOUND_T, 0) - 1.0)
-            if rn > 1.0:
-                rn = 1.0
-            if rt > 1.0:
-                rt = 1.0
+            # perturbed at every impact (paper 4.2), then held under the ceiling (D3)
+            u_n = uniform(base, impacts, REBOUND_N, 0) if variation > 0.0 else 0.5
+            u_t = uniform(base, impacts, REBOUND_T, 0) if variation > 0.0 else 0.5
+            rn = restitution(rn_t[k_cls], size_fac, variation, u_n, prm)
+            rt = restitution(rt_t[k_cls], size_fac, variation, u_t, prm)
             # Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t-
             vx = -rn * vn * nx + rt * tx
             vy = -rn * vn * ny + rt * ty
@@ -893,32 +1232,33 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                             n_pieces += 1
                         mode = DONE
                         break
-            # ---- after the rebound: fly on, roll, or stop --------------------------------
+            # ---- after the rebound: fly on, slide, or stop --------------------------------
             if speed < vstop:
-                if rolling:
-                    # stays if the slope is within the friction angle, else slides on
-                    mu = mu_t[k_cls]
-                    gtn = g * math.sqrt(max(0.0, 1.0 - nz * nz))
-                    if gtn <= mu * g * nz:
-                        mode = DONE
-                        status = STOPPED
-                        break
-                    vx -= vn_out * nx
-                    vy -= vn_out * ny
-                    vz -= vn_out * nz
-                    mode = CONTACT
-                else:
+                # at rest only where the slope is within the friction angle of the ground
+                # (in both modes); elsewhere the slow piece slides on
+                mu = mu_t[k_cls]
+                if 1.0 - nz * nz <= mu * mu * nz * nz:
                     mode = DONE
                     status = STOPPED
                     break
-            elif rolling and vn_out < roll_vn:
-                # bounces too low to fly: contact phase with the tangential velocity
+                contact_now = True
+            else:
+                # a rebound that does not leave the ground (no normal speed) slides on
+                # rather than fly for no time; with rolling, so does one too low to fly
+                contact_now = vn_out <= takeoff_eps * speed or (rolling and vn_out < roll_vn)
+            if contact_now:
                 vx -= vn_out * nx
                 vy -= vn_out * ny
                 vz -= vn_out * nz
                 mode = CONTACT
+                enter = True
             else:
-                mode = FLY
+                # a flight, from the patch the rebound moves into (the one ahead where the
+                # impact lies on a patch boundary): the contact phase's test of the ground
+                # ahead launches it (see there), so that it never ends where it starts
+                mode = CONTACT
+                enter = True
+                launch = True
 
         if record_vertices:
             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
@@ -954,6 +1294,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     counts[r, 3] = n_pieces
     counts[r, 4] = n_break
     counts[r, 5] = n_capped
+    counts[r, 6] = n_zero
 
 
 @njit(parallel=True, nogil=True, cache=True)

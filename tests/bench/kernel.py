@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Kernel benchmark: figures, never assertions.
 
-1. The yardstick: ../shared/bench/minimal_loop.py (fixed 5 ms Euler steps, pure bouncing)
-   and the RockGIS kernel on the same slope, same blocks, same threads, in this one run;
-   the kernel in the minimal loop's physics (pure bouncing, Rn 0.52, Rt 0.85, 15 %
-   perturbation) and with everything on (rolling, rasters).
+1. The yardstick: ../shared/bench/minimal_loop.py (fixed 5 ms Euler steps, pure bouncing
+   about the normal of its bilinear surface) and the RockGIS kernel on the same slope, same
+   blocks, same threads, in this one run; the kernel in the minimal loop's physics (pure
+   bouncing, Rn 0.52, Rt 0.85, 15 % perturbation) and with rolling on, both with their
+   rasters; time per trajectory, runouts, impacts per block and flights of no length.
 2. The paper's 10,000 m3 event: about 3,000 IBSD blocks on the 1 m example site with the
    paper's Table 1 parameters and fragmentation, in a child process so that its peak
-   memory is its own.
+   memory is its own; then the same blocks without fragmentation (impacts per block,
+   flights of no length, c.o.g. runout).
 
     /usr/bin/python3 tests/bench/kernel.py [--blocks 20000] [--threads 2] [--shared DIR]
 
@@ -87,15 +89,16 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
     return {"blocks": blocks, "threads": threads, "rolling": rolling, "wall_s": round(wall, 4),
             "trajectories_per_s": round(blocks / wall, 1),
             "impacts_per_s": round(float(s["impacts"].sum()) / wall, 1),
-            "mean_impacts": round(float(s["impacts"].mean()), 1),
+            "impacts_per_block": round(float(s["impacts"].mean()), 2),
+            "zero_length_flights": int(res.summary["zero_length_flights"]),
             "mean_runout_m": round(float((-s["y"] - y0).mean()), 2),
             "left_dem": round(float((s["status"] == 1).mean()), 3),
             # where the time goes: trajectories, raster merge, the rest (set-up, assembly)
             "split_s": {k: round(res.summary[k + "_time_s"], 3) for k in ("kernel", "raster")}}
 
 
-def event(threads):
-    """The 10,000 m3 event on the example site (run in a child process)."""
+def example_site():
+    """The example site's DEM, coverage, release points, IBSD and table."""
     from osgeo import gdal, ogr
     rf = load_model()
     site = ROOT / "resources" / "example" / "vilanova_like"
@@ -111,6 +114,13 @@ def event(threads):
                    for f in src.GetLayer(0)])
     vols = np.loadtxt(site / "ibsd.csv", delimiter=",", skiprows=1, usecols=1)
     table = rf.CoverageTable.from_csv(site / "coverage_table.csv")
+    return rf, terr, cov, xs, ys, vols, table
+
+
+def event(threads):
+    """The 10,000 m3 event on the example site (run in a child process), and the same
+    blocks without fragmentation (impacts per block, flights of no length)."""
+    rf, terr, cov, xs, ys, vols, table = example_site()
     rel = rf.Releases.from_ibsd(vols, xs, ys, 20.0, seed=1)
     params = rf.Params()  # the paper's Table 1: 8000 kJ, P_br 0.7, c 0.02, b 1, 10 deg
     rf.simulate(terr, rf.Releases(xs[:2], ys[:2], 20.0, 1.0), params, coverage=cov,
@@ -122,14 +132,24 @@ def event(threads):
     rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     s = res.stops
     w = s["volume_m3"]
+    whole = rf.simulate(terr, rel, rf.Params(fragmentation=False), coverage=cov, table=table,
+                        seed=1, threads=threads)
+    sw = whole.stops
+    ww = sw["volume_m3"]
     return {"ibsd_blocks": int(vols.size), "released_m3": round(float(vols.sum()), 3),
             "final_pieces": int(w.size), "breakages": res.summary["breakages"],
             "kernel_wall_s": round(wall, 3), "pieces_per_s": round(w.size / wall, 1),
             "cog_runout_m": round(float((s["runout_m"] * w).sum() / w.sum()), 1),
             "largest_piece_m3": round(float(w.max()), 2),
+            "zero_length_flights": int(res.summary["zero_length_flights"]),
             "peak_rss_mb": round(rss1 / 1024.0, 1),
             "rss_growth_during_run_mb": round((rss1 - rss0) / 1024.0, 1),
-            "threads": threads}
+            "threads": threads,
+            "no_fragmentation": {
+                "impacts_per_block": round(float(sw["impacts"].mean()), 2),
+                "zero_length_flights": int(whole.summary["zero_length_flights"]),
+                "cog_runout_m": round(float((sw["runout_m"] * ww).sum() / ww.sum()), 1),
+                "stopped_share": round(float((sw["status"] == 0).mean()), 3)}}
 
 
 def main():
@@ -154,16 +174,17 @@ def main():
         print("minimal loop (5 ms Euler, yardstick):", json.dumps(ref))
         print("RockGIS kernel, same physics:         ", json.dumps(ours))
         print("RockGIS kernel, rolling on:           ", json.dumps(full))
-        print(f"cost per trajectory, kernel / minimal loop: "
-              f"{ref['trajectories_per_s'] / ours['trajectories_per_s']:.2f} "
-              f"(same physics), {ref['trajectories_per_s'] / full['trajectories_per_s']:.2f}"
-              f" (rolling on); target <= 3")
-        # the two do not do the same work: exact contacts lose less energy than 5 ms Euler
-        # steps, so RockGIS blocks travel farther; per metre of path:
-        per_m = ((ref["trajectories_per_s"] * ref["mean_runout_m"])
-                 / (ours["trajectories_per_s"] * ours["mean_runout_m"]))
-        print(f"cost per metre of runout, kernel / minimal loop: {per_m:.2f} (same physics; "
-              f"mean runouts {ours['mean_runout_m']} m and {ref['mean_runout_m']} m)")
+        same = ours["wall_s"] / ref["wall_s"]
+        rolled = full["wall_s"] / ref["wall_s"]
+        print(f"time per trajectory, kernel (with its rasters) / minimal loop: {same:.2f} "
+              f"(same physics: pure bouncing; target <= 0.5), {rolled:.2f} (rolling on; "
+              f"target <= 1)")
+        print(f"mean runouts: minimal loop {ref['mean_runout_m']} m, kernel "
+              f"{ours['mean_runout_m']} m (same physics), {full['mean_runout_m']} m "
+              f"(rolling on)")
+        print(f"kernel impacts per block {ours['impacts_per_block']} (same physics), "
+              f"{full['impacts_per_block']} (rolling on); flights of no length "
+              f"{ours['zero_length_flights']} and {full['zero_length_flights']} (must be 0)")
     else:
         print(f"(no {loop}: the yardstick comparison is skipped; pass --shared DIR)")
     out = subprocess.run([sys.executable, __file__, "--event-only", "--threads",
@@ -172,6 +193,11 @@ def main():
     print("10,000 m3 event, paper Table 1, fragmentation on:", json.dumps(ev))
     print(f"event kernel time {ev['kernel_wall_s']} s on {a.threads} threads "
           f"(target < 5 s; the paper: 30-40 min)")
+    nf = ev["no_fragmentation"]
+    print(f"example site, {ev['ibsd_blocks']} blocks without fragmentation: "
+          f"{nf['impacts_per_block']} impacts per block, {nf['zero_length_flights']} flights "
+          f"of no length (must be 0), c.o.g. runout {nf['cog_runout_m']} m; with "
+          f"fragmentation: {ev['zero_length_flights']} flights of no length")
 
 
 if __name__ == "__main__":
