@@ -12,7 +12,7 @@ from rockgis.rockfall import calibration as cal
 from rockgis.rockfall.streams import derive_seed
 
 CELL = 2.0
-ROWS, COLS = 80, 40
+ROWS, COLS = 200, 40
 EPSG = 25831
 X0, Y0 = 300000.0, 4600000.0
 
