@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from rockgis.rockfall import Releases, config
+from rockgis.rockfall import CoverageTable, Params, Releases, config
 from kernel_cases import bumpy_slope, exact, plane, run, slope_run, table
 
 G = config.GRAVITY
@@ -686,3 +686,42 @@ def test_a_block_in_a_bowl_comes_to_rest_in_it(rolling):
     st = res.stops
     assert np.all(st["status"] == 0)
     assert np.all(np.hypot(st["x"] - n / 2.0, st["y"] - n / 2.0) < 20.0)
+
+
+def test_rebounds_that_keep_no_speed_make_no_flights_of_no_length():
+    # Rn = Rt = 5e-324 (the smallest double): after a rebound the velocity's squares underflow
+    # to 0, so "speed" is 0 while the normal part is a positive denormal. Before, the contact
+    # phase read that as a take-off at a convex break; the flight had no length, landed at
+    # once, and the two took turns for ever (a hang found by the property test). A speed
+    # under the kernel's floor is rest: the ground alone decides whether the piece slides on.
+    from rockgis.rockfall import Terrain
+    rng = np.random.default_rng(7)
+    terr = Terrain(100.0 + rng.normal(0.0, 5.0, (30, 21)), 1000.0, 5000.0, 2.0, 2.0)
+    x0, y0, x1, y1 = terr.extent()
+    n = 200
+    rel = Releases(rng.uniform(x0 + 2.0, x1 - 2.0, n), rng.uniform(y0 + 2.0, y1 - 2.0, n),
+                   rng.uniform(0.0, 30.0, n), 10.0, vx=rng.normal(0.0, 3.0, n),
+                   vy=rng.normal(0.0, 3.0, n))
+    tbl = CoverageTable([1], ["any"], [5e-324], [5e-324], [1.0])
+    res = run(terr, rel, Params(rolling=True, fragmentation=False), tbl, seed=3)
+    assert res.summary["zero_length_flights"] == 0
+    assert not np.any(res.stops["status"] == 2)  # none caught by a safety limit
+
+
+def test_a_stop_on_the_edge_of_a_nodata_patch_is_on_the_terrain():
+    # the contact phase ends its steps on patch edges; a piece stopped on the edge between a
+    # patch on data and one with a nodata corner is on the terrain (the edge's height is the
+    # same from both sides), whichever patch a point on the edge is assigned to
+    from rockgis.rockfall import Terrain
+    dem = np.full((6, 6), 50.0)
+    mask = np.zeros((6, 6), bool)
+    mask[4, 2] = True
+    terr = Terrain(dem, 0.0, 6.0, 1.0, 1.0, nodata_mask=mask)
+    # cell centres at x, y = 0.5 ... 5.5; the nodata cell (row 4, column 2) is the corner of
+    # patches (3, 1), (3, 2), (4, 1), (4, 2). y = 2.5 is the edge between patch rows 2 (on
+    # data) and 3; x = 1.5 the edge between patch columns 0 (on data) and 1
+    assert terr.height(2.2, 2.5) == pytest.approx(50.0)
+    assert terr.height(1.5, 1.7) == pytest.approx(50.0)
+    assert math.isnan(terr.height(2.2, 2.4))  # inside patch (3, 1)
+    assert math.isnan(terr.height(2.5, 2.0))  # on the edge between (3, 1) and (3, 2)
+    assert terr.height(1.4, 1.7) == pytest.approx(50.0)  # inside patch (3, 0)

@@ -76,6 +76,14 @@ FLY = 0
 CONTACT = 1
 DONE = 2
 
+# below this speed (m/s) a piece in the contact phase is at rest as far as take-off and the
+# direction of friction go: rebounds with Rn, Rt near 0 leave velocities of 1e-300 m/s whose
+# squares underflow to 0, and a "take-off" at such a speed is a flight of no length
+SPEED_FLOOR = 1e-9
+# flights of no length a piece may make before the kernel gives up on it (status `limit`):
+# none happen by design (make bench counts them); this only guarantees that the loop ends
+ZERO_FLIGHTS_MAX = 16
+
 
 @njit(cache=True)
 def size_factor(volume, prm):
@@ -732,7 +740,16 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
         anchor_steps = 0
         turn_x = 0.0
         turn_y = 0.0
+        loops = 0
         while mode != DONE:
+            # every pass is a flight, a contact step, an impact or a change of half cell; the
+            # ones that do not advance time come in short runs (each bounded below), so this
+            # bound is never reached by design: it guarantees that the loop ends
+            loops += 1
+            if loops > 4 * max_contact_steps:
+                status = LIMIT
+                mode = DONE
+                break
             impact = False
             if pending:
                 pending = False
@@ -748,6 +765,11 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 lift = False
                 if hit and t_fin <= 0.0:
                     n_zero += 1  # a flight of no length (bench figure: must stay 0)
+                    if n_zero > ZERO_FLIGHTS_MAX:
+                        # never reached by design; a guard that the loop always ends
+                        status = LIMIT
+                        mode = DONE
+                        break
                 path += parabola_length(math.sqrt(vx * vx + vy * vy), vz, t_fin, g)
                 x = x + vx * t_fin
                 y = y + vy * t_fin
@@ -841,10 +863,18 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 nz = 1.0 / nrm
                 speed = math.sqrt(vx * vx + vy * vy + vz * vz)
                 vn = vx * nx + vy * ny + vz * nz
+                if speed <= SPEED_FLOOR:
+                    # no speed worth the name (a rebound with Rn, Rt near 0 leaves a velocity
+                    # whose squares underflow): from rest, the ground decides alone
+                    vx = 0.0
+                    vy = 0.0
+                    vz = 0.0
+                    speed = 0.0
+                    vn = 0.0
                 if fresh:
                     # a new patch ahead (or the phase begins): is there a slope break?
                     fresh = False
-                    if vn > takeoff_eps * speed:
+                    if speed > 0.0 and vn > takeoff_eps * speed:
                         # convex: the ground falls away from the velocity, faster than any
                         # parabola: take-off at the break (fly starts on the patch ahead),
                         # unless the velocity leaves this half cell at once (along its
@@ -934,7 +964,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         mode = DONE
                         status = STOPPED
                         break
-                    if speed > 1e-9:
+                    if speed > SPEED_FLOOR:
                         ax = gtx - friction * vx / speed
                         ay = gty - friction * vy / speed
                         az = gtz - friction * vz / speed

@@ -32,6 +32,24 @@ def surface(dem, nodata, x0, y0, cw, ch, r0, c0, x, y):
         i = rows - 2
         fv = v - (r0 + i)
     if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
+        # a point on the western or northern edge of this patch lies on its neighbour's
+        # too: on the terrain if that patch is on data (the contact phase ends steps on
+        # patch edges, and the edge's height is the same from either side)
+        if fu == 0.0 and j > 0 and not (nodata[i, j - 1] or nodata[i + 1, j - 1]
+                                        or nodata[i, j] or nodata[i + 1, j]):
+            j -= 1
+            fu = 1.0
+        elif fv == 0.0 and i > 0 and not (nodata[i - 1, j] or nodata[i - 1, j + 1]
+                                          or nodata[i, j] or nodata[i, j + 1]):
+            i -= 1
+            fv = 1.0
+        elif (fu == 0.0 and fv == 0.0 and i > 0 and j > 0 and not nodata[i, j]
+              and not (nodata[i - 1, j - 1] or nodata[i - 1, j] or nodata[i, j - 1])):
+            i -= 1
+            j -= 1
+            fu = 1.0
+            fv = 1.0
+    if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
         if (nodata[i, j] == 2 or nodata[i, j + 1] == 2 or nodata[i + 1, j] == 2
                 or nodata[i + 1, j + 1] == 2):
             return 0.0, 0.0, 0.0, -2
