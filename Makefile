@@ -14,8 +14,9 @@ APT_PACKAGES := qgis python3-qgis qgis-providers python3-numpy python3-numba pyt
 
 # The interpreter with the QGIS bindings; offscreen Qt, so no display is needed.
 PYTEST := QT_QPA_PLATFORM=offscreen $(PYTHON) -m pytest --import-mode=importlib
+MODEL_TESTS := $(PYTHON) tests/support/without_qgis.py --import-mode=importlib tests/model
 
-.PHONY: deps test test-other-debian demo lint package bench
+.PHONY: deps test test-model test-other-debian demo lint package bench
 
 deps:
 	@missing=""; \
@@ -39,8 +40,15 @@ deps:
 	echo "deps: installing:$$missing"; \
 	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing
 
+# Two tiers: the model tier (tests/model) with QGIS and GDAL blocked, then the plugin tier.
 test: deps
-	$(PYTEST) tests
+	$(MODEL_TESTS)
+	$(PYTEST) tests --ignore=tests/model
+
+# The model tier alone: needs only numpy, scipy, numba, pytest and hypothesis for $(PYTHON)
+# (make test-model PYTHON=python3 on a machine without QGIS).
+test-model:
+	$(MODEL_TESTS)
 
 # The whole suite on the other Debian release (Debian 13 / QGIS 3.40 on a Debian 12 host,
 # Debian 12 / QGIS 3.22 on a Debian 13 host), in a chroot that debootstrap builds and keeps in

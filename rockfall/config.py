@@ -129,7 +129,7 @@ BYTES_PER_CELL = 120
 #: row and record, every cell passed: 136).
 BYTES_PER_CELL_KEPT = 200
 #: Seconds per final piece on one thread: 25 us measured on the 200 m x 120 m test slope
-#: (2 m cells, tests/simulate_data.py; 3,000 whole blocks and 2.7 million fragments of 50 m3
+#: (2 m cells, tests/support/simulate_data.py; 3,000 whole blocks and 2.7 million fragments of 50 m3
 #: blocks both cost 25-28 us a piece) on this project's 2-core machine. Longer paths cost more.
 SECONDS_PER_PIECE = 25e-6
 #: Runs estimated to take longer than this (s) are announced with a warning.

@@ -89,7 +89,7 @@ from qgis.core import QgsCoordinateReferenceSystem, QgsProcessingException, QgsR
 from rockgis.rockfall.coverage import CoverageTable
 from rockgis.rockfall.params import Params
 
-import simulate_data as data  # loaded by conftest from tests/
+from rockgis_dev import simulate_data as data
 
 
 def output_files(folder):

@@ -27,7 +27,7 @@ from qgis.core import QgsProcessingException, QgsProcessingFeedback
 from rockgis.rockfall import STATUS_NAMES, CoverageTable, Params, Releases, config, simulate
 from rockgis.rockfall.terrain import Terrain
 
-import simulate_data as data  # loaded by conftest from tests/
+from rockgis_dev import simulate_data as data
 
 #: Huge fragmentation: every impact breaks (threshold 0, P_br 0) 1000 m3 blocks into pieces
 #: of at least c = 0.01 m3.

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from osgeo import gdal
 
-from kernel_cases import run, slope_run
+from rockgis_dev.kernel_cases import run, slope_run
 
 distributed = pytest.importorskip("distributed")
 

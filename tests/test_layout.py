@@ -539,3 +539,46 @@ def test_registered_via_plugin_class(registry):
     assert QgsApplication.processingRegistry() is registry
     mod = importlib.import_module("rockgis.rockgis_plugin.plugin")
     assert mod.MAIN_ALGORITHM_ID == "rockgis:simulaterockfall"
+
+
+def _model_tier_run(tmp_path, source):
+    """tests/support/without_qgis.py on one test file with ``source`` in tmp_path."""
+    (tmp_path / "test_probe.py").write_text(textwrap.dedent(source))
+    return subprocess.run(
+        [sys.executable, str(REPO_ROOT / "tests" / "support" / "without_qgis.py"), "-q",
+         "-p", "no:cacheprovider", str(tmp_path)],
+        cwd=str(tmp_path), capture_output=True, text=True, timeout=300)
+
+
+def test_the_model_tier_runner_blocks_qgis_and_gdal(tmp_path):
+    # make test runs tests/model through this runner: a model test that needs QGIS or GDAL
+    # must fail there, and a tier that collects nothing must not pass
+    ok = _model_tier_run(tmp_path, """
+        import numpy
+        def test_numpy_is_there():
+            assert numpy.zeros(2).sum() == 0
+    """)
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    for module in ("qgis.core", "osgeo.gdal", "PyQt5.QtCore"):
+        bad = _model_tier_run(tmp_path, """
+            def test_needs_it():
+                import {}
+        """.format(module))
+        assert bad.returncode == 1 and "is blocked" in bad.stdout, bad.stdout + bad.stderr
+    (tmp_path / "test_probe.py").unlink()
+    empty = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "tests" / "support" / "without_qgis.py"), "-q",
+         "-p", "no:cacheprovider", str(tmp_path)],
+        cwd=str(tmp_path), capture_output=True, text=True, timeout=300)
+    assert empty.returncode == 1 and "no tests collected" in empty.stderr
+
+
+def test_the_model_tier_imports_no_qgis():
+    # the tier's own files, read statically (the runner checks what they import when run)
+    for path in sorted((REPO_ROOT / "tests" / "model").glob("*.py")):
+        tree = ast.parse(path.read_text(), str(path))
+        for node in ast.walk(tree):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            for name in names:
+                assert name.split(".")[0] not in FORBIDDEN_IN_MODEL, (path.name, name)

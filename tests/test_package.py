@@ -8,7 +8,7 @@ import zipfile
 
 import pytest
 
-from qgis_process_harness import QgisProcess
+from rockgis_dev.qgis_process_runner import QgisProcess
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent
 

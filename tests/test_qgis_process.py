@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from osgeo import gdal
 
-import qgis_process_harness
-from qgis_process_harness import QgisProcessError, parse_json, parameter_args
+from rockgis_dev import qgis_process_runner
+from rockgis_dev.qgis_process_runner import QgisProcessError, parse_json, parameter_args
 from rockgis.algorithms import ALGORITHMS
 
 
@@ -57,4 +57,4 @@ def test_parse_json_tolerates_noise():
 def test_parameter_args():
     assert parameter_args({"A": 1.5, "FLAG": True, "OFF": False, "L": ["x", "y"]}) == [
         "A=1.5", "FLAG=true", "OFF=false", "L=x", "L=y"]
-    assert qgis_process_harness.PROVIDER == "rockgis"
+    assert qgis_process_runner.PROVIDER == "rockgis"

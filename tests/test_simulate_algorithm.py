@@ -16,7 +16,7 @@ from qgis.core import (
     QgsProject,
 )
 
-import simulate_data as data  # loaded by conftest from tests/
+from rockgis_dev import simulate_data as data
 
 STOP_FIELDS = ["block_id", "root_id", "parent_id", "generation", "source_id", "run",
                "volume_m3", "mass_kg", "runout_m", "max_energy_kj", "impacts", "status"]

@@ -8,7 +8,7 @@ import pytest
 from osgeo import gdal, ogr
 from qgis.core import QgsProcessingException
 
-import simulate_data as data  # loaded by conftest from tests/
+from rockgis_dev import simulate_data as data
 
 
 def assert_fails(run_alg, params, *words):

@@ -9,7 +9,7 @@ from qgis.core import QgsProcessingException
 
 from rockgis.rockfall import Params, Releases, Terrain, config, simulate, sizing
 
-import simulate_data as data  # loaded by conftest from tests/
+from rockgis_dev import simulate_data as data
 
 GIB = 2 ** 30
 

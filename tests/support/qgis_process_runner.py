@@ -1,6 +1,6 @@
 """Run ``qgis_process.bin`` against the plugin, as a user of the command line does.
 
-Shared by the test suite (``tests/qgis_process_harness.py`` re-exports it), the demo
+Shared by the test suite (the qgis_process fixture of tests/support/qgis_fixtures.py), the demo
 (``resources/demo/run_demo.py``) and the validation script: one piece of code sets up the
 private environment. Development code: it lives in ``tests/support`` (package ``rockgis_dev``,
 see ``bootstrap.py``), outside the plugin zip.

@@ -6,7 +6,7 @@ import pytest
 from scipy import stats
 
 from rockgis.rockfall import Params, Releases, config
-from kernel_cases import plane, run, slope_run, table
+from rockgis_dev.kernel_cases import plane, run, slope_run, table
 
 G = config.GRAVITY
 pytestmark = pytest.mark.kernel

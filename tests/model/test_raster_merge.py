@@ -194,7 +194,7 @@ def test_a_local_runs_percentiles_equal_those_of_its_histogram_tables():
     # a local run takes its percentiles straight from the merge's windows and builds the
     # histogram tables only when SimulationResult.sums is asked for: both give the same bits
     from rockgis.rockfall.accumulate import derived_rasters
-    from kernel_cases import run, slope_run
+    from rockgis_dev.kernel_cases import run, slope_run
 
     terr, rel, params = slope_run(n=60, fragmentation=True, energy_threshold_kj=20.0,
                                   survival_probability=0.3)

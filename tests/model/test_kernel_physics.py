@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from rockgis.rockfall import CoverageTable, Params, Releases, config
-from kernel_cases import bumpy_slope, exact, plane, run, slope_run, table
+from rockgis_dev.kernel_cases import bumpy_slope, exact, plane, run, slope_run, table
 
 G = config.GRAVITY
 pytestmark = pytest.mark.kernel
@@ -30,7 +30,7 @@ def test_horizontal_throw_lands_on_the_parabola():
 def _first_contact(terr, x0, y0, z0, vx, vy, vz, dx=1e-3):
     """The first root of the clearance along a flight, independently of the kernel: the
     oracle's bilinear surface sampled every dx metres of ground track, then brentq."""
-    import oracle
+    from rockgis_dev import oracle
     from scipy.optimize import brentq
 
     def f(t):
@@ -375,7 +375,7 @@ def test_validation_names_the_culprit():
 
 
 def test_kernel_agrees_with_the_plain_python_oracle(monkeypatch):
-    import oracle
+    from rockgis_dev import oracle
     # the oracle finds its contacts near machine precision, as the kernel does (closed form)
     monkeypatch.setattr(config, "CONTACT_TOLERANCE_M", 1e-11)
     terr = bumpy_slope()
@@ -599,7 +599,7 @@ def test_the_ceiling_holds_after_the_perturbation():
 def test_nothing_comes_to_rest_on_a_face_steeper_than_friction(rolling):
     # a 60 deg cliff over a 30 deg talus; friction 0.7 (35 deg): blocks may rest on the
     # talus, never on the face (before, with rolling off, a quarter stopped on the face)
-    import oracle
+    from rockgis_dev import oracle
     terr = _profile([math.tan(math.radians(60.0)), math.tan(math.radians(30.0))], [60.5],
                     rows=400, cols=40)
     rng = np.random.default_rng(4)
