@@ -69,7 +69,7 @@ from dataclasses import dataclass, field, fields as dc_fields
 import numpy as np
 
 from . import density as _density
-from .coverage import CoverageTable
+from .coverage import COEFFICIENTS, CoverageTable
 from .params import Params
 from .simulate import Cancelled
 from .statistics import weighted_centre
@@ -79,7 +79,7 @@ from .streams import derive_seed
 MAX_SETS = 10_000
 
 #: Table parameters that can be swept per coverage class, as ``name[class]``.
-TABLE_PARAMETERS = ("rn", "rt", "friction")
+TABLE_PARAMETERS = COEFFICIENTS
 
 #: Params fields that cannot be swept (switches, not numbers).
 NOT_SWEEPABLE = ("rolling", "fragmentation")
@@ -222,7 +222,7 @@ def apply_set(axes, values, params, table):
     above 1, a negative cone angle...): :func:`calibrate` applies every set before running any.
     """
     p_values = dict(params.__dict__)
-    cols = {"rn": table.rn.copy(), "rt": table.rt.copy(), "friction": table.friction.copy()}
+    cols = {column: getattr(table, column).copy() for column in COEFFICIENTS}
     for axis, value in zip(axes, values):
         if axis.target[0] == "table":
             _kind, column, code = axis.target

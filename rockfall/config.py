@@ -94,8 +94,6 @@ MERGE_BAND_ROWS = 16
 HIGH_PERCENTILE = 95.0
 
 # --- Work organisation ------------------------------------------------------------------------
-#: Released blocks per chunk between progress reports and raster merges.
-DEFAULT_CHUNK_SIZE = 256
 #: First-attempt capacity per released block (pieces, raster cell records, path vertices);
 #: blocks that need more are re-run with exactly what they need.
 PIECES_PER_BLOCK_FIRST = 16
@@ -105,12 +103,17 @@ CHUNK_RECORD_BUDGET = 64_000_000
 VERTICES_PER_BLOCK_FIRST = 4096
 #: Trajectory lines are only recorded for runs up to this many released blocks.
 MAX_TRAJECTORY_BLOCKS = 1000
-#: Largest adaptive chunk (released blocks).
+#: Chunks (released blocks between progress reports, cancel checks and raster merges) are
+#: sized to take about CHUNK_SECONDS each once the kernel runs, between MIN_CHUNK (or the
+#: first chunk, if smaller) and MAX_CHUNK blocks. Chunking never changes a result.
+CHUNK_SECONDS = 0.25
+MIN_CHUNK = 8
 MAX_CHUNK = 4096
 #: A chunk's first size: about this many pieces (the expected pieces of a block, see
-#: simulate._room_estimate), at least one block per thread and at most 32 blocks, so that
-#: progress moves when every block shatters into very many pieces.
+#: simulate._room_estimate), at least one block per thread and at most FIRST_CHUNK_MAX
+#: blocks, so that progress moves when every block shatters into very many pieces.
 PIECES_PER_FIRST_CHUNK = 20_000
+FIRST_CHUNK_MAX = 32
 
 # --- Sizing (rockfall.sizing: a run is refused before it starts if it would not fit) ----------
 #: Bytes per released block: the release arrays (8 x 8), the run's per-block arrays (ground,

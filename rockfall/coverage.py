@@ -10,7 +10,13 @@ import math
 
 import numpy as np
 
+#: The columns of a coverage table, in order: the one spelling that readers, writers, help
+#: texts and the calibration use (friction may be left out when read).
 COLUMNS = ("class", "name", "rn", "rt", "friction")
+#: The per-class coefficients among them (what rockgis:calibrate can sweep per class).
+COEFFICIENTS = COLUMNS[2:]
+#: The columns a table must have (friction has a default).
+REQUIRED = COLUMNS[:4]
 
 #: Column separators of a coverage table, as error messages name them.
 _SEPARATORS = {",": "commas", ";": "semicolons", "\t": "tabs"}
@@ -20,7 +26,7 @@ def _delimiter(header_line):
     """The separator of a table from its header line: the first of comma, semicolon, tab that
     gives the required columns; failing that, the one that splits the line into most fields
     (so that the error names the columns as the user will see them)."""
-    required = ("class", "name", "rn", "rt")
+    required = REQUIRED
     best, best_count = ",", 0
     for delimiter in _SEPARATORS:
         fields = [f.strip().lower() for f in next(csv.reader([header_line],
@@ -90,7 +96,7 @@ class CoverageTable:
             handle.seek(0)
             reader = csv.reader(handle, delimiter=delimiter)
             header = [h.strip().lower() for h in next(reader)]
-            missing = [c for c in ("class", "name", "rn", "rt") if c not in header]
+            missing = [c for c in REQUIRED if c not in header]
             if missing:
                 raise ValueError(f"{where}, line 1: missing column(s) "
                                  f"{', '.join(missing)}; the header must be "
@@ -148,6 +154,13 @@ class CoverageTable:
         if not codes:
             raise ValueError(f"{where}: no classes below the header")
         return cls(codes, names, rn, rt, fr)
+
+    def rows(self):
+        """The table as one dict a class, keyed by COLUMNS (class int, name str, the
+        coefficients float): what a CSV writer or a report needs."""
+        return [dict(zip(COLUMNS, (int(c), str(n), float(rn), float(rt), float(f))))
+                for c, n, rn, rt, f in zip(self.codes, self.names, self.rn, self.rt,
+                                           self.friction)]
 
     def __len__(self):
         return int(self.codes.size)

@@ -326,8 +326,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
                                                    trajectories)
     adaptive = chunk_size is None
     # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
-    # least, 32 at most), so that progress moves when every block shatters
-    first_chunk = int(min(32, max(numba_threads(), config.PIECES_PER_FIRST_CHUNK
+    # least, FIRST_CHUNK_MAX at most), so that progress moves when every block shatters
+    first_chunk = int(min(config.FIRST_CHUNK_MAX, max(numba_threads(), config.PIECES_PER_FIRST_CHUNK
                                   // max(1, int(piece_est.max()) if n else 1))))
     chunk = first_chunk if adaptive else max(1, int(chunk_size))
     done = 0
@@ -390,9 +390,10 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         done += m
         elapsed = _time.perf_counter() - t_chunk
         if adaptive and compiled_probe:
-            # aim at about a quarter second per chunk, so progress and cancel stay responsive
+            # aim at about CHUNK_SECONDS per chunk, so progress and cancel stay responsive
             rate = m / max(elapsed, 1e-6)
-            chunk = int(min(config.MAX_CHUNK, max(min(8, first_chunk), 0.25 * rate)))
+            chunk = int(min(config.MAX_CHUNK, max(min(config.MIN_CHUNK, first_chunk),
+                                                  config.CHUNK_SECONDS * rate)))
         compiled_probe = True
         if progress is not None and progress(done / n):
             raise Cancelled("cancelled by the user")

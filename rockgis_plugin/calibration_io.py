@@ -14,6 +14,7 @@ import tempfile
 
 import numpy as np
 
+from ..rockfall.coverage import COEFFICIENTS, COLUMNS
 from .report import HtmlReport, plot_deposit_map
 
 #: How many of the best sets the report lists.
@@ -36,21 +37,18 @@ def _replace_atomically(path, write):
 
 
 def coverage_rows(table):
-    """The coverage table as a list of dicts (class, name, rn, rt, friction)."""
-    return [{"class": int(c), "name": n, "rn": float(rn), "rt": float(rt),
-             "friction": float(f)}
-            for c, n, rn, rt, f in zip(table.codes, table.names, table.rn, table.rt,
-                                       table.friction)]
+    """The coverage table as a list of dicts keyed by rockfall.coverage.COLUMNS."""
+    return table.rows()
 
 
 def write_coverage_csv(path, table):
     """Write ``table`` as the CSV rockfall.CoverageTable.from_csv reads."""
     def write(handle):
         writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(["class", "name", "rn", "rt", "friction"])
+        writer.writerow(COLUMNS)
         for row in coverage_rows(table):
-            writer.writerow([row["class"], row["name"], "{:.6g}".format(row["rn"]),
-                             "{:.6g}".format(row["rt"]), "{:.6g}".format(row["friction"])])
+            writer.writerow([row["class"], row["name"]]
+                            + ["{:.6g}".format(row[c]) for c in COEFFICIENTS])
     _replace_atomically(path, write)
 
 

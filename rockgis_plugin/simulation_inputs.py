@@ -25,7 +25,7 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QCoreApplication
 
-from ..rockfall.coverage import CoverageTable
+from ..rockfall.coverage import COLUMNS as COVERAGE_COLUMNS, CoverageTable
 from ..rockfall.params import (MODEL_PARAMETERS, PARAMETERS, TRANSLATION_CONTEXT,
                                ParameterError, Params)
 from . import simulation_io as sio
@@ -90,11 +90,11 @@ def _layer_parameters():
     table = QgsProcessingParameterFile(COVERAGE_TABLE, tr("Coverage table (CSV)"),
                                        extension="csv", optional=True)
     table.setHelp(tr(
-        "Optional CSV with header class,name,rn,rt,friction: the normal and tangential "
+        "Optional CSV with header {}: the normal and tangential "
         "restitution coefficients (0-1) and the rolling friction coefficient of every "
         "class. Columns separated by commas, or by semicolons or tabs (then decimal commas "
         "such as 0,37 are read too). Default: the paper's Table 1 (1 forest 0.20/0.40, 2 "
-        "talus deposit 0.37/0.50, 3 bare rock 0.52/0.70)."))
+        "talus deposit 0.37/0.50, 3 bare rock 0.52/0.70).").format(",".join(COVERAGE_COLUMNS)))
     sources = QgsProcessingParameterFeatureSource(SOURCES, tr("Release points"),
                                                   [SOURCE_POINT])
     sources.setHelp(tr(

@@ -70,6 +70,8 @@ restitution coefficients; the rolling friction coefficients are defaults beyond 
 import argparse
 import csv
 import os
+import pathlib
+import runpy
 import sys
 
 import numpy as np
@@ -77,6 +79,12 @@ from osgeo import gdal, ogr, osr
 
 gdal.UseExceptions()
 ogr.UseExceptions()
+
+# the repository as package ``rockgis`` (tests/support/bootstrap.py), for the coverage table's
+# columns as the model spells them
+runpy.run_path(str(pathlib.Path(__file__).resolve().parents[2] / "tests" / "support"
+                   / "bootstrap.py"))["register"]()
+from rockgis.rockfall.coverage import COLUMNS as COVERAGE_COLUMNS  # noqa: E402
 
 SEED = 20111108  # the Vilanova de Banat rockfall happened in November 2011
 EPSG = 25831
@@ -325,7 +333,7 @@ def write_site(out_dir, seed=SEED):
     with open(os.path.join(out_dir, "coverage_table.csv"), "w", newline="",
               encoding="utf-8") as fh:
         writer = csv.writer(fh, lineterminator="\n")
-        writer.writerow(["class", "name", "rn", "rt", "friction"])
+        writer.writerow(COVERAGE_COLUMNS)
         for row in COVERAGE_TABLE:
             writer.writerow(["{:d}".format(row[0]), row[1]] + ["{:.2f}".format(v) for v in row[2:]])
 

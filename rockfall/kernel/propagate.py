@@ -8,7 +8,7 @@ block never leaves its thread. Outputs go into the block's own slices of flat bu
 slice still finishes its simulation and reports how much it needed; the caller re-runs it
 with exactly that room (the simulation is deterministic, so the re-run is identical).
 
-Physics (Matas et al. 2017; MODEL.md sections 2 and 3):
+Physics (Matas et al. 2017; docs/model.md, "Equations of the paper" and "Numerics"):
 - flight: the exact parabola under gravity (no drag); the contact is the first root of the
   clearance z(t) - z_dem(x(t), y(t)), a quadratic on every half cell of the ground track
   (closed form, see fly);
@@ -112,7 +112,8 @@ def restitution(r0, factor, variation, u, prm):
     """The coefficient of one impact: the table value r0 times the size factor, times the
     stochastic perturbation 1 + variation (2u - 1) (paper section 4.2), and only then held
     under the ceiling (unless r0 itself is above it) and above 0: the perturbation can never
-    lift a coefficient to 1 (no loss) from a table value under the ceiling (MODEL.md 2)."""
+    lift a coefficient to 1 (no loss) from a table value under the ceiling (docs/model.md,
+    "Gaps the paper leaves")."""
     r = r0 * factor
     if variation > 0.0:
         r *= 1.0 + variation * (2.0 * u - 1.0)

@@ -1,4 +1,4 @@
-"""The trajectory kernel against closed-form expectations (MODEL.md section 2, Eq. 3)."""
+"""The trajectory kernel against closed-form expectations (docs/model.md, "Numerics"; paper Eq. 3)."""
 import math
 
 import numpy as np

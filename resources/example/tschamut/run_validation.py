@@ -45,7 +45,7 @@ REPETITIONS = 20
 SEED = 1
 
 #: The meadow's start values (all three are swept; the CSV only declares the class).
-START_TABLE = "class,name,rn,rt,friction\n1,meadow,0.3,0.7,0.4\n"
+START_ROW = (1, "meadow", 0.3, 0.7, 0.4)
 
 PERCENTAGES = (50, 80, 95)
 
@@ -294,7 +294,9 @@ def main(argv=None):
     images.mkdir(parents=True, exist_ok=True)
     work = pathlib.Path(tempfile.mkdtemp(prefix="rockgis_tschamut_"))
     start_table = work / "meadow.csv"
-    start_table.write_text(START_TABLE, encoding="utf-8")
+    from rockgis.rockfall.coverage import COLUMNS
+    start_table.write_text(",".join(COLUMNS) + "\n" + ",".join(map(str, START_ROW)) + "\n",
+                           encoding="utf-8")
     qp = QgisProcess(str(work / "qgis_process"), plugin_source=REPO_ROOT)
     qp.enable()
 
