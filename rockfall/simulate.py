@@ -327,8 +327,9 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     adaptive = chunk_size is None
     # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
     # least, FIRST_CHUNK_MAX at most), so that progress moves when every block shatters
-    first_chunk = int(min(config.FIRST_CHUNK_MAX, max(numba_threads(), config.PIECES_PER_FIRST_CHUNK
-                                  // max(1, int(piece_est.max()) if n else 1))))
+    per_block = max(1, int(piece_est.max()) if n else 1)
+    first_chunk = int(min(config.FIRST_CHUNK_MAX,
+                          max(numba_threads(), config.PIECES_PER_FIRST_CHUNK // per_block)))
     chunk = first_chunk if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False

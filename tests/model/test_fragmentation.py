@@ -1,4 +1,4 @@
-"""The breakage model (docs/model.md, "Equations of the paper"; paper Eqs. 1-8) inside the kernel."""
+"""The breakage model (docs/model.md, "Equations of the paper"; Eqs. 1-8) inside the kernel."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The trajectory kernel against closed-form expectations (docs/model.md, "Numerics"; paper Eq. 3)."""
+"""The trajectory kernel against closed-form expectations (docs/model.md, "Numerics"; Eq. 3)."""
 import math
 
 import numpy as np
