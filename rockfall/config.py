@@ -48,6 +48,32 @@ CONTACT_TAKEOFF_ANGLE = 1e-9
 #: circling ever shorter): it is at rest there.
 CONTACT_HOLLOW_STEPS = 256
 
+# --- Kernel numerics: the tolerances of the walk (kernel.propagate) --------------------------
+#: Below this speed (m/s) a piece in the contact phase is at rest as far as take-off and the
+#: direction of friction go: rebounds with Rn, Rt near 0 leave velocities of 1e-300 m/s whose
+#: squares underflow to 0, and a "take-off" at such a speed would be a flight of no length.
+SPEED_FLOOR_M_S = 1e-9
+#: A position within this fraction of a half cell of its boundary is on it (the velocity
+#: decides which half cell it is in).
+HALF_CELL_BOUNDARY_TOLERANCE = 1e-12
+#: A contact step moving away from a boundary it starts on, whose ground track turns back
+#: onto it within this fraction of the step, leaves through it at once (rounding).
+CONTACT_TURN_BACK = 1e-9
+#: Added to an acceleration (m/s2) before dividing by it, and the speed (m/s) under which a
+#: breakage's cone has no axis of its own (the normal is taken): guards against 0 / 0.
+KERNEL_TINY = 1e-12
+#: Steps in a row that leave their half cell at once (along a boundary, or straight back
+#: through it) before a piece is at rest in a hollow of the surface.
+ZERO_RUN_MAX = 8
+#: Flights of no length a released block's pieces may make before the kernel gives up on
+#: the piece (status `limit`). None happen by design (make bench counts them): a guard that
+#: the loop always ends.
+ZERO_FLIGHTS_MAX = 16
+#: Passes of a piece's loop (flights, contact steps, impacts, changes of half cell) per
+#: allowed contact step before the piece is given up (status `limit`): never reached by
+#: design, a guard that the loop always ends.
+LOOP_PASSES_PER_CONTACT_STEP = 4
+
 # --- Safety limits (status `limit`) --------------------------------------------------------
 MAX_IMPACTS = 5000
 MAX_TIME_S = 1200.0

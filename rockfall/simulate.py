@@ -107,6 +107,13 @@ def _param_vector(params, terrain):
     prm[k.P_SIZE_DECADES] = config.SIZE_EFFECT_DECADES
     prm[k.P_CEILING] = config.RESTITUTION_CEILING
     prm[k.P_MAX_CONTACT_STEPS] = config.MAX_CONTACT_STEPS
+    prm[k.P_SPEED_FLOOR] = config.SPEED_FLOOR_M_S
+    prm[k.P_ZERO_RUN_MAX] = config.ZERO_RUN_MAX
+    prm[k.P_ZERO_FLIGHTS_MAX] = config.ZERO_FLIGHTS_MAX
+    prm[k.P_BOUNDARY_TOL] = config.HALF_CELL_BOUNDARY_TOLERANCE
+    prm[k.P_TURN_BACK] = config.CONTACT_TURN_BACK
+    prm[k.P_TINY] = config.KERNEL_TINY
+    prm[k.P_LOOP_PASSES] = config.LOOP_PASSES_PER_CONTACT_STEP
     prm[k.P_RECORD_VERTICES] = 0.0
     prm[k.P_VERTEX_SPACING] = cell
     return prm
@@ -319,9 +326,10 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     zero_flights = 0
     vert_parts = []
 
-    kernel_args = (root_key, np.uint64(seed & 0xFFFFFFFFFFFFFFFF), releases.x, releases.y,
-                   rz, releases.vx, releases.vy, releases.vz, releases.volume,
-                   terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, geo, prm)
+    kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF),
+                   (root_key, releases.x, releases.y, rz, releases.vx, releases.vy,
+                    releases.vz, releases.volume),
+                   (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, geo), prm)
     piece_est, cell_est, vert_est = _room_estimate(releases.volume, params, terrain,
                                                    trajectories)
     adaptive = chunk_size is None
@@ -475,8 +483,8 @@ def numba_threads():
 
 
 def _call(run_roots, todo, kernel_args, b):
-    run_roots(todo, *kernel_args, b.p_off, b.p_cap, *b.o, b.c_off, b.c_cap, *b.rec,
-              b.v_off, b.v_cap, *b.vert, b.counts)
+    run_roots(todo, *kernel_args, (b.p_off, b.p_cap) + tuple(b.o),
+              (b.c_off, b.c_cap) + tuple(b.rec), (b.v_off, b.v_cap) + tuple(b.vert), b.counts)
 
 
 def _split_vertices(vert_parts):

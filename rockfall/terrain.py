@@ -178,14 +178,13 @@ class Terrain:
 
     def normal(self, x, y):
         """Unit normal (nx, ny, nz) of the bilinear patch at (x, y); NaN outside."""
-        from .kernel.terrain import surface
+        from .kernel.terrain import surface, unit_normal
         g = self.kernel_geometry()
         h, gx, gy, ok = surface(self.dem, self.nodata, g[0], g[1], g[2], g[3], self.row0,
                                 self.col0, float(x), float(y))
         if ok <= 0:
             return (math.nan, math.nan, math.nan)
-        norm = math.sqrt(gx * gx + gy * gy + 1.0)
-        return (-gx / norm, -gy / norm, 1.0 / norm)
+        return tuple(unit_normal(gx, gy))
 
     def inside(self, x, y):
         """True where (x, y) lies in the usable domain on data."""

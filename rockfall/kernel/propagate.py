@@ -25,7 +25,8 @@ from numba import njit, prange
 
 from .rng import (BREAK_CRITERION, CONE_AZIMUTH, CONE_POLAR, FRAGMENT_VOLUME, REBOUND_N,
                   REBOUND_T, piece_key, uniform, uniform_open0)
-from .terrain import cell_index, surface
+from ..config import J_PER_KJ
+from .terrain import cell_index, surface, unit_normal
 
 # indices into the float64 parameter vector `prm` (see rockfall/simulate.py::_param_vector)
 P_G = 0
@@ -57,7 +58,14 @@ P_RECORD_VERTICES = 25
 P_VERTEX_SPACING = 26
 P_TAKEOFF_ANGLE = 27
 P_HOLLOW_STEPS = 28
-N_PARAMS = 29
+P_SPEED_FLOOR = 29
+P_ZERO_RUN_MAX = 30
+P_ZERO_FLIGHTS_MAX = 31
+P_BOUNDARY_TOL = 32
+P_TURN_BACK = 33
+P_TINY = 34
+P_LOOP_PASSES = 35
+N_PARAMS = 36
 
 # stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
 # connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain)
@@ -76,13 +84,9 @@ FLY = 0
 CONTACT = 1
 DONE = 2
 
-# below this speed (m/s) a piece in the contact phase is at rest as far as take-off and the
-# direction of friction go: rebounds with Rn, Rt near 0 leave velocities of 1e-300 m/s whose
-# squares underflow to 0, and a "take-off" at such a speed is a flight of no length
-SPEED_FLOOR = 1e-9
-# flights of no length a piece may make before the kernel gives up on it (status `limit`):
-# none happen by design (make bench counts them); this only guarantees that the loop ends
-ZERO_FLIGHTS_MAX = 16
+#: kinetic energies are in J in the kernel and in kJ in its records
+J_TO_KJ = 1.0 / J_PER_KJ
+KJ_PER_HALF_V2 = 0.5 * J_TO_KJ  # kinetic energy (kJ) per kg and squared speed
 
 
 @njit(cache=True)
@@ -313,7 +317,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     inv_aq = 1.0 / aq if aq != 0.0 else 0.0
     vh2 = vx * vx + vy * vy
     half_g = 0.5 * g
-    e_per_v2 = 0.5e-3 * mass  # kinetic energy (kJ) per squared speed
+    e_per_v2 = KJ_PER_HALF_V2 * mass  # kinetic energy (kJ) per squared speed
     lin = 0.0
     a2 = 0.0
     cur = -1  # the raster cell being crossed, with its largest energy and clearance so far
@@ -473,17 +477,18 @@ def half_cell_at(x, y, dx, dy, x_min, y_max, cw, ch):
 
 
 @njit(cache=True)
-def exit_time(c, b1, b2, length):
+def exit_time(c, b1, b2, length, turn_back):
     """The first time in [0, length] at which a displacement b1 t + b2 t^2 towards a
     boundary at distance c >= 0 reaches it, or -1.0. On the boundary (c = 0) a motion away
     from it (or none) is no exit, one towards it an exit at once; so is a motion away from it
-    that turns back within 1e-9 of the step (the rounding of a velocity along it)."""
+    that turns back within the fraction turn_back of the step (the rounding of a velocity
+    along it; config.CONTACT_TURN_BACK)."""
     if c <= 0.0:
         if b1 > 0.0 or (b1 == 0.0 and b2 > 0.0):
             return 0.0
         if b1 < 0.0 and b2 > 0.0:
             t = -b1 / b2  # back onto it
-            if t <= 1e-9 * length:
+            if t <= turn_back * length:
                 return 0.0
             return t if t <= length else -1.0
         return -1.0
@@ -491,19 +496,19 @@ def exit_time(c, b1, b2, length):
 
 
 @njit(cache=True)
-def leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch):
+def leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, tol):
     """The side (1: w up, 2: w down, 3: q up, 4: q down) through which a horizontal velocity
-    (vx, vy) leaves half cell (kw, kq) at once from (x, y) on its boundary (to 1e-12 of a
-    half cell), or 0."""
+    (vx, vy) leaves half cell (kw, kq) at once from (x, y) on its boundary (to tol of a half
+    cell, config.HALF_CELL_BOUNDARY_TOLERANCE), or 0."""
     w = 2.0 * (x - x_min) / cw
     q = 2.0 * (y_max - y) / ch
-    if vx > 0.0 and kw + 1 - w <= 1e-12:
+    if vx > 0.0 and kw + 1 - w <= tol:
         return 1
-    if vx < 0.0 and w - kw <= 1e-12:
+    if vx < 0.0 and w - kw <= tol:
         return 2
-    if vy < 0.0 and kq + 1 - q <= 1e-12:
+    if vy < 0.0 and kq + 1 - q <= tol:
         return 3
-    if vy > 0.0 and q - kq <= 1e-12:
+    if vy > 0.0 and q - kq <= tol:
         return 4
     return 0
 
@@ -562,19 +567,152 @@ def _grow(stack):
     return new
 
 
+#: breakage's outcomes
+BREAK_NONE = 0    # the first fragment would be the whole block: no breakage (Eq. 6)
+BREAK_CAPPED = 1  # refused by the cap on fragments (max_fragments): the block goes on whole
+BREAK_DONE = 2    # the fragments are on the stack
+
+
 @njit(cache=True)
-def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
-                  dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
-                  p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-                  o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
-                  c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
-                  v_off, v_cap, vx_out, vy_out, vz_out, v_piece,
-                  counts):
+def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, time, path,
+             vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm):
+    """The breakage of a piece whose impact met Eq. 4, after its rebound (velocity vx, vy,
+    vz of magnitude speed, unit normal nx, ny, nz, kinetic energy e_before (J) before it).
+
+    Eqs. 6-7: fragment volumes V_i = (c / R_i)^(1/b) until their sum reaches the volume, the
+    last one taking the remainder; Eq. 2: the breakage takes C_b E_k^bi of the energy left
+    after the rebound (Eq. 1); Eq. 8: the rest is shared in proportion to mass, so every
+    fragment leaves with the same speed, in a direction drawn in a cone around the velocity.
+    The fragments are pushed on the stack (grown when full) as pieces n_pieces, n_pieces + 1,
+    ... Returns (outcome, stack, top, n_pieces): BREAK_NONE, BREAK_CAPPED or BREAK_DONE.
+    """
+    density = prm[P_DENSITY]
+    c_b = prm[P_CB]
+    pl_c = prm[P_C]
+    pl_b = prm[P_B]
+    max_pieces = int(prm[P_MAX_PIECES])
+    # First count (draws have addresses, so the second pass below repeats them exactly).
+    first = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, 0)) ** (1.0 / pl_b)
+    if first >= vol:
+        return BREAK_NONE, stack, top, n_pieces
+    final_now = n_final + top + 1  # final pieces if this one stays whole
+    room = max_pieces - final_now + 1  # fragments this breakage may make
+    total = 0.0
+    n_frag = 0
+    while total < vol and n_frag <= room:
+        v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, n_frag)) ** (1.0 / pl_b)
+        total += v_i
+        n_frag += 1
+    if total < vol or n_frag > room:
+        return BREAK_CAPPED, stack, top, n_pieces
+    # Eq. 2: E_b = C_b E_k^bi, taken after the rebound loss (Eq. 1)
+    e_after = 0.5 * mass * speed * speed
+    e_left = e_after - c_b * e_before
+    # Eq. 8: the energy left is shared in proportion to mass, so every fragment leaves with
+    # the same speed
+    v_frag = math.sqrt(2.0 * e_left / mass) if e_left > 0.0 else 0.0
+    # cone axis: the post-rebound velocity (the normal if it has none)
+    if speed > prm[P_TINY]:
+        axx = vx / speed
+        axy = vy / speed
+        axz = vz / speed
+    else:
+        axx = nx
+        axy = ny
+        axz = nz
+    cos_half = math.cos(prm[P_HALF_CONE])
+    remaining = vol
+    for k in range(n_frag):
+        if k < n_frag - 1:
+            v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, k)) ** (1.0 / pl_b)
+            remaining -= v_i
+        else:
+            v_i = remaining  # Eq. 7: the last takes the remainder
+        dx, dy, dz = cone_direction(axx, axy, axz, cos_half, nx, ny, nz,
+                                    uniform(base, impacts, CONE_POLAR, k),
+                                    uniform(base, impacts, CONE_AZIMUTH, k))
+        if top >= stack.shape[0]:
+            stack = _grow(stack)
+        stack[top, S_X] = x
+        stack[top, S_Y] = y
+        stack[top, S_Z] = z
+        stack[top, S_VX] = v_frag * dx
+        stack[top, S_VY] = v_frag * dy
+        stack[top, S_VZ] = v_frag * dz
+        stack[top, S_VOL] = v_i
+        stack[top, S_TIME] = time
+        stack[top, S_PATH] = path
+        stack[top, S_IMPACTS] = impacts
+        stack[top, S_PIECE] = n_pieces
+        stack[top, S_PARENT] = piece
+        stack[top, S_GEN] = gen + 1
+        stack[top, S_BIRTH_E] = 0.5 * v_i * density * v_frag * v_frag
+        stack[top, S_FROZEN] = 1.0 if v_frag <= 0.0 else 0.0
+        top += 1
+        n_pieces += 1
+    return BREAK_DONE, stack, top, n_pieces
+
+
+@njit(cache=True)
+def rebound(vx, vy, vz, nx, ny, nz, rn, rt):
+    """Eq. 3 in the frame of the unit normal (nx, ny, nz): V_n+ = -Rn V_n-, V_t+ = Rt V_t-.
+    A grazing contact (velocity not into the ground) has no normal speed to reverse.
+    Returns the velocity after the rebound and its normal speed (>= 0)."""
+    vn = vx * nx + vy * ny + vz * nz
+    if vn > 0.0:
+        vn = 0.0  # grazing contact: no normal speed into the ground
+    tx = vx - vn * nx
+    ty = vy - vn * ny
+    tz = vz - vn * nz
+    return (-rn * vn * nx + rt * tx, -rn * vn * ny + rt * ty, -rn * vn * nz + rt * tz,
+            -rn * vn)
+
+
+@njit(cache=True)
+def write_stop(stops, k, x, y, z, vol, piece, parent, gen, runout, e_max_j, impacts, status,
+               bx, by, birth_e_j, speed):
+    """The stop record of a final piece in row k of the stop buffers (energies in J here,
+    kJ in the record: the one place the kernel converts them)."""
+    (_off, _cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout, o_emax, o_imp,
+     o_status, o_bx, o_by, o_be, o_speed) = stops
+    o_x[k] = x
+    o_y[k] = y
+    o_z[k] = z
+    o_vol[k] = vol
+    o_piece[k] = piece
+    o_parent[k] = parent
+    o_gen[k] = gen
+    o_runout[k] = runout
+    o_emax[k] = J_TO_KJ * e_max_j
+    o_imp[k] = impacts
+    o_status[k] = status
+    o_bx[k] = bx
+    o_by[k] = by
+    o_be[k] = J_TO_KJ * birth_e_j
+    o_speed[k] = speed
+
+
+@njit(cache=True)
+def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     """Propagate released block r and all its fragments.
 
+    roots: the released blocks (root_key, x, y, z, vx, vy, vz, volume); ground: the terrain
+    and its classes (dem, nodata, cls, rn_t, rt_t, mu_t, geo); prm: the parameter vector
+    (P_* indices); stops, cells, verts: the output buffers (see run_roots).
     counts[r, :] = final pieces, cell records, vertices, all pieces (including broken ones),
     breakages, breakages refused by the piece cap, flights of no length (0 by design).
+
+    A piece goes through phases until it is done: a flight (fly: the exact parabola to the
+    first contact), the contact phase (sliding and rolling, walked half cell by half cell,
+    see contact_patch and the loop below), and at every impact the rebound (rebound, Eq. 3)
+    and the breakage test (breakage, Eqs. 1-8), which may replace it by fragments on the
+    stack. Its stop is written by write_stop.
     """
+    root_key, rx, ry, rz, rvx, rvy, rvz, rvol = roots
+    dem, nodata, cls, rn_t, rt_t, mu_t, geo = ground
+    p_off, p_cap = stops[0], stops[1]
+    c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
+    v_off, v_cap, vx_out, vy_out, vz_out, v_piece = verts
     x_min = geo[0]  # origin of the whole grid (see kernel.terrain.surface)
     y_max = geo[1]
     cw = geo[2]
@@ -590,11 +728,6 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     fragmentation = prm[P_FRAGMENTATION] > 0.5
     e_threshold = prm[P_ETHRESHOLD_J]
     p_br = prm[P_PBR]
-    c_b = prm[P_CB]
-    pl_c = prm[P_C]
-    pl_b = prm[P_B]
-    half_cone = prm[P_HALF_CONE]
-    max_pieces = int(prm[P_MAX_PIECES])
     max_impacts = int(prm[P_MAX_IMPACTS])
     max_time = prm[P_MAX_TIME]
     max_path = prm[P_MAX_PATH]
@@ -607,6 +740,13 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
     vertex_spacing = prm[P_VERTEX_SPACING]
     takeoff_eps = prm[P_TAKEOFF_ANGLE]
     hollow_steps = int(prm[P_HOLLOW_STEPS])
+    speed_floor = prm[P_SPEED_FLOOR]
+    zero_run_max = int(prm[P_ZERO_RUN_MAX])
+    zero_flights_max = int(prm[P_ZERO_FLIGHTS_MAX])
+    bnd_tol = prm[P_BOUNDARY_TOL]
+    turn_back = prm[P_TURN_BACK]
+    tiny = prm[P_TINY]
+    max_passes = int(prm[P_LOOP_PASSES]) * max_contact_steps
     half_g = 0.5 * g
 
     n_zero = 0
@@ -692,10 +832,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             mode = FLY
             if z - h <= tol:
                 z = h
-                nrm = math.sqrt(gx * gx + gy * gy + 1.0)
-                nx = -gx / nrm
-                ny = -gy / nrm
-                nz = 1.0 / nrm
+                nx, ny, nz = unit_normal(gx, gy)
                 vn = vx * nx + vy * ny + vz * nz
                 speed = math.sqrt(vx * vx + vy * vy + vz * vz)
                 if speed < vstop:
@@ -713,7 +850,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 elif vn <= takeoff_eps * speed:
                     mode = CONTACT  # along the ground: sliding, not a flight of no length
             n_cells, last_cell = record_segment(
-                x, y, x, y, 1e-3 * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
+                x, y, x, y, J_TO_KJ * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
                 cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
 
         broken = False
@@ -747,7 +884,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             # ones that do not advance time come in short runs (each bounded below), so this
             # bound is never reached by design: it guarantees that the loop ends
             loops += 1
-            if loops > 4 * max_contact_steps:
+            if loops > max_passes:
                 status = LIMIT
                 mode = DONE
                 break
@@ -766,7 +903,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 lift = False
                 if hit and t_fin <= 0.0:
                     n_zero += 1  # a flight of no length (bench figure: must stay 0)
-                    if n_zero > ZERO_FLIGHTS_MAX:
+                    if n_zero > zero_flights_max:
                         # never reached by design; a guard that the loop always ends
                         status = LIMIT
                         mode = DONE
@@ -858,13 +995,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 gx = (ca + cc * fv) / cw
                 gy = -(cb + cc * fu) / ch
                 z = h
-                nrm = math.sqrt(gx * gx + gy * gy + 1.0)
-                nx = -gx / nrm
-                ny = -gy / nrm
-                nz = 1.0 / nrm
+                nx, ny, nz = unit_normal(gx, gy)
                 speed = math.sqrt(vx * vx + vy * vy + vz * vz)
                 vn = vx * nx + vy * ny + vz * nz
-                if speed <= SPEED_FLOOR:
+                if speed <= speed_floor:
                     # no speed worth the name (a rebound with Rn, Rt near 0 leaves a velocity
                     # whose squares underflow): from rest, the ground decides alone
                     vx = 0.0
@@ -880,10 +1014,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         # parabola: take-off at the break (fly starts on the patch ahead),
                         # unless the velocity leaves this half cell at once (along its
                         # boundary): then the half cell it enters decides
-                        out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch)
+                        out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, bnd_tol)
                         if out != 0:
                             zero_run += 1
-                            if zero_run > 8:
+                            if zero_run > zero_run_max:
                                 mode = DONE
                                 status = STOPPED
                                 break
@@ -917,7 +1051,8 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     au = vx / cw
                     av = -vy / ch
                     if (speed > 0.0 and -half_g - cc * au * av > 0.0
-                            and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch) == 0):
+                            and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
+                                             bnd_tol) == 0):
                         mode = FLY
                         given = True
                         lift = True
@@ -965,7 +1100,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         mode = DONE
                         status = STOPPED
                         break
-                    if speed > SPEED_FLOOR:
+                    if speed > speed_floor:
                         ax = gtx - friction * vx / speed
                         ay = gty - friction * vy / speed
                         az = gtz - friction * vz / speed
@@ -977,7 +1112,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                         az = gtz * scale
                     amag = math.sqrt(ax * ax + ay * ay + az * az)
                     # a step moves at most contact_step, whether speed or acceleration rules
-                    dt = math.sqrt(2.0 * contact_step / (amag + 1e-12))
+                    dt = math.sqrt(2.0 * contact_step / (amag + tiny))
                     if speed * dt > contact_step:
                         dt = contact_step / speed
                     # ... ends at the latest where the velocity's own direction would be
@@ -997,20 +1132,20 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     dq2 = -ay / ch
                     side = 0
                     if crease != 1:
-                        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt)
+                        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back)
                         if te >= 0.0 and te < dt:
                             dt = te
                             side = 1
-                        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt)
+                        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back)
                         if te >= 0.0 and te < dt:
                             dt = te
                             side = 2
                     if crease != 2:
-                        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt)
+                        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back)
                         if te >= 0.0 and te < dt:
                             dt = te
                             side = 3
-                        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt)
+                        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back)
                         if te >= 0.0 and te < dt:
                             dt = te
                             side = 4
@@ -1018,7 +1153,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     if dt <= 0.0 and side != 0:
                         # leaving through a boundary at once
                         zero_run += 1
-                        if zero_run > 8:
+                        if zero_run > zero_run_max:
                             # no way along the surface that does not climb into it: at rest
                             # in a hollow
                             mode = DONE
@@ -1107,7 +1242,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                     wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
                     s1 = math.sqrt(s2)
                     n_cells, last_cell = record_segment(
-                        x, y, x1, y1, 0.5e-3 * mass * max(speed * speed, s2), 0.0, piece,
+                        x, y, x1, y1, KJ_PER_HALF_V2 * mass * max(speed * speed, s2), 0.0, piece,
                         x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e,
                         rec_h, cstart, ccap, n_cells, last_cell)
                     path += ds
@@ -1166,16 +1301,7 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
                 status = LIMIT
                 mode = DONE
                 break
-            nrm = math.sqrt(gx * gx + gy * gy + 1.0)
-            nx = -gx / nrm
-            ny = -gy / nrm
-            nz = 1.0 / nrm
-            vn = vx * nx + vy * ny + vz * nz
-            if vn > 0.0:
-                vn = 0.0  # grazing contact: no normal speed into the ground
-            tx = vx - vn * nx
-            ty = vy - vn * ny
-            tz = vz - vn * nz
+            nx, ny, nz = unit_normal(gx, gy)
             e_before = 0.5 * mass * (vx * vx + vy * vy + vz * vz)  # E_k^bi (J)
             if e_before > e_max:
                 e_max = e_before
@@ -1186,83 +1312,23 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             u_t = uniform(base, impacts, REBOUND_T, 0) if variation > 0.0 else 0.5
             rn = restitution(rn_t[k_cls], size_fac, variation, u_n, prm)
             rt = restitution(rt_t[k_cls], size_fac, variation, u_t, prm)
-            # Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t-
-            vx = -rn * vn * nx + rt * tx
-            vy = -rn * vn * ny + rt * ty
-            vz = -rn * vn * nz + rt * tz
+            vx, vy, vz, vn_out = rebound(vx, vy, vz, nx, ny, nz, rn, rt)
             speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-            vn_out = -rn * vn
 
             if (fragmentation and e_before > e_threshold
                     and p_br < uniform(base, impacts, BREAK_CRITERION, 0)):
-                # Eq. 4 met. Eqs. 6-7: V_i = (c / R_i)^(1/b) until the sum reaches V_0, the
-                # last one taking the remainder. First count (draws have addresses, so the
-                # second pass below repeats them exactly).
-                first = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, 0)) ** (1.0 / pl_b)
-                if first < vol:
-                    final_now = n_final + top + 1  # final pieces if this one stays whole
-                    room = max_pieces - final_now + 1  # fragments this breakage may make
-                    total = 0.0
-                    n_frag = 0
-                    while total < vol and n_frag <= room:
-                        v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, n_frag)) ** (
-                            1.0 / pl_b)
-                        total += v_i
-                        n_frag += 1
-                    if total < vol or n_frag > room:
-                        n_capped += 1  # the cap refuses this breakage: the block goes on whole
-                    else:
-                        n_break += 1
-                        broken = True
-                        # Eq. 2: E_b = C_b E_k^bi, taken after the rebound loss (Eq. 1)
-                        e_after = 0.5 * mass * speed * speed
-                        e_left = e_after - c_b * e_before
-                        # Eq. 8: the energy left is shared in proportion to mass, so every
-                        # fragment leaves with the same speed
-                        v_frag = math.sqrt(2.0 * e_left / mass) if e_left > 0.0 else 0.0
-                        # cone axis: the post-rebound velocity (the normal if it has none)
-                        if speed > 1e-12:
-                            axx = vx / speed
-                            axy = vy / speed
-                            axz = vz / speed
-                        else:
-                            axx = nx
-                            axy = ny
-                            axz = nz
-                        cos_half = math.cos(half_cone)
-                        remaining = vol
-                        for k in range(n_frag):
-                            if k < n_frag - 1:
-                                v_i = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME,
-                                                            k)) ** (1.0 / pl_b)
-                                remaining -= v_i
-                            else:
-                                v_i = remaining  # Eq. 7: the last takes the remainder
-                            dx, dy, dz = cone_direction(
-                                axx, axy, axz, cos_half, nx, ny, nz,
-                                uniform(base, impacts, CONE_POLAR, k),
-                                uniform(base, impacts, CONE_AZIMUTH, k))
-                            if top >= stack.shape[0]:
-                                stack = _grow(stack)
-                            stack[top, S_X] = x
-                            stack[top, S_Y] = y
-                            stack[top, S_Z] = z
-                            stack[top, S_VX] = v_frag * dx
-                            stack[top, S_VY] = v_frag * dy
-                            stack[top, S_VZ] = v_frag * dz
-                            stack[top, S_VOL] = v_i
-                            stack[top, S_TIME] = time
-                            stack[top, S_PATH] = path
-                            stack[top, S_IMPACTS] = impacts
-                            stack[top, S_PIECE] = n_pieces
-                            stack[top, S_PARENT] = piece
-                            stack[top, S_GEN] = gen + 1
-                            stack[top, S_BIRTH_E] = 0.5 * v_i * density * v_frag * v_frag
-                            stack[top, S_FROZEN] = 1.0 if v_frag <= 0.0 else 0.0
-                            top += 1
-                            n_pieces += 1
-                        mode = DONE
-                        break
+                # Eq. 4 met: the piece breaks into fragments unless Eq. 6 makes it whole or
+                # the cap on fragments refuses (see breakage)
+                outcome, stack, top, n_pieces = breakage(
+                    stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, time,
+                    path, vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm)
+                if outcome == BREAK_CAPPED:
+                    n_capped += 1  # the cap refuses this breakage: the block goes on whole
+                elif outcome == BREAK_DONE:
+                    n_break += 1
+                    broken = True
+                    mode = DONE
+                    break
             # ---- after the rebound: fly on, slide, or stop --------------------------------
             if speed < vstop:
                 # at rest only where the slope is within the friction angle of the ground
@@ -1301,22 +1367,10 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
             continue
         # ---- a final piece: write its stop record ----------------------------------------
         if n_final < pcap:
-            k = pstart + n_final
-            o_x[k] = x
-            o_y[k] = y
-            o_z[k] = z
-            o_vol[k] = vol
-            o_piece[k] = piece
-            o_parent[k] = parent
-            o_gen[k] = gen
-            o_runout[k] = math.sqrt((x - x_rel) ** 2 + (y - y_rel) ** 2)
-            o_emax[k] = 1e-3 * e_max
-            o_imp[k] = impacts
-            o_status[k] = status
-            o_bx[k] = bx
-            o_by[k] = by
-            o_be[k] = 1e-3 * birth_e
-            o_speed[k] = math.sqrt(vx * vx + vy * vy + vz * vz) if status != STOPPED else 0.0
+            write_stop(stops, pstart + n_final, x, y, z, vol, piece, parent, gen,
+                       math.sqrt((x - x_rel) ** 2 + (y - y_rel) ** 2), e_max, impacts, status,
+                       bx, by, birth_e,
+                       math.sqrt(vx * vx + vy * vy + vz * vz) if status != STOPPED else 0.0)
         n_final += 1
 
     counts[r, 0] = n_final
@@ -1329,18 +1383,17 @@ def simulate_root(r, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
 
 
 @njit(parallel=True, nogil=True, cache=True)
-def run_roots(todo, root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
-              dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
-              p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-              o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
-              c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
-              v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts):
+def run_roots(todo, seed, roots, ground, prm, stops, cells, verts, counts):
     """Propagate the released blocks listed in `todo` (indices into the root arrays), in
-    parallel; every block writes only into its own slices and row of `counts`."""
+    parallel; every block writes only into its own slices and row of `counts`.
+
+    roots = (root_key, x, y, z, vx, vy, vz, volume) of all released blocks;
+    ground = (dem, nodata, cls, rn_t, rt_t, mu_t, geo): the DEM window, its nodata codes, the
+    class index of every cell, the per-class coefficients, the window's geometry;
+    stops = (p_off, p_cap, x, y, z, volume, piece, parent, generation, runout, max energy,
+    impacts, status, birth x, birth y, birth energy, final speed): each block's slice
+    [p_off, p_off + p_cap) of the final pieces;
+    cells = (c_off, c_cap, cell, piece, energy, height): its slice of raster cell records;
+    verts = (v_off, v_cap, x, y, z, piece): its slice of trajectory vertices."""
     for k in prange(todo.size):
-        simulate_root(todo[k], root_key, seed, rx, ry, rz, rvx, rvy, rvz, rvol,
-                      dem, nodata, cls, rn_t, rt_t, mu_t, geo, prm,
-                      p_off, p_cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout,
-                      o_emax, o_imp, o_status, o_bx, o_by, o_be, o_speed,
-                      c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h,
-                      v_off, v_cap, vx_out, vy_out, vz_out, v_piece, counts)
+        simulate_root(todo[k], seed, roots, ground, prm, stops, cells, verts, counts)

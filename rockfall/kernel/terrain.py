@@ -1,4 +1,6 @@
 """Bilinear terrain on a north-up grid, heights at cell centres."""
+import math
+
 from numba import njit
 
 
@@ -64,6 +66,14 @@ def surface(dem, nodata, x0, y0, cw, ch, r0, c0, x, y):
     dhdv = (z10 - z00) * (1.0 - fu) + (z11 - z01) * fu
     # v grows southwards (y decreases), hence the minus sign on dh/dy.
     return h, dhdu / cw, -dhdv / ch, 1
+
+
+@njit(cache=True)
+def unit_normal(gx, gy):
+    """The upward unit normal (nx, ny, nz) of a surface with gradient (dh/dx, dh/dy): the one
+    formula the kernel, its contact phase and Terrain.normal use."""
+    nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+    return -gx / nrm, -gy / nrm, 1.0 / nrm
 
 
 @njit(cache=True)
