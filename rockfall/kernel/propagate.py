@@ -267,6 +267,25 @@ def parabola_length(vh, vz0, t, g):
 
 
 @njit(cache=True)
+def patch_at(dem, nodata, i, j):
+    """The bilinear patch (i, j) of the window, corners at the centres of cells (i, j),
+    (i, j + 1), (i + 1, j), (i + 1, j + 1): h = z00 + ca u + cb v + cc u v for u, v in
+    [0, 1] (u eastwards, v southwards). Returns (usable, hole, z00, ca, cb, cc): not usable
+    off the window or with a nodata corner; hole when that corner is in a hole inside the DEM
+    (nodata code 2)."""
+    rows, cols = dem.shape
+    if i < 0 or j < 0 or i > rows - 2 or j > cols - 2:
+        return False, False, 0.0, 0.0, 0.0, 0.0
+    if nodata[i, j] or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]:
+        hole = (nodata[i, j] == 2 or nodata[i, j + 1] == 2 or nodata[i + 1, j] == 2
+                or nodata[i + 1, j + 1] == 2)
+        return False, hole, 0.0, 0.0, 0.0, 0.0
+    z00 = dem[i, j]
+    return (True, False, z00, dem[i, j + 1] - z00, dem[i + 1, j] - z00,
+            dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00)
+
+
+@njit(cache=True)
 def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0, c0, g,
         rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell,
         record_vertices, vertex_spacing, since_vertex, vx_out, vy_out, vz_out, v_piece,
@@ -359,19 +378,12 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         i = ig - r0
         j = jg - c0
         if i != pi or j != pj:
-            if (i < 0 or j < 0 or i > rows - 2 or j > cols - 2 or nodata[i, j]
-                    or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]):
+            usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, i, j)
+            if not usable:
                 # off the usable terrain: the domain's edge or a patch with a nodata corner
                 t_end = t_a
                 hit = False
-                hole = (i >= 0 and j >= 0 and i <= rows - 2 and j <= cols - 2
-                        and (nodata[i, j] == 2 or nodata[i, j + 1] == 2
-                             or nodata[i + 1, j] == 2 or nodata[i + 1, j + 1] == 2))
                 break
-            z00 = dem[i, j]
-            ca = dem[i, j + 1] - z00
-            cb = dem[i + 1, j] - z00
-            cc = dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00
             # the patch's parts of the clearance's coefficients that do not depend on t_a
             lin = ca * au + cb * av
             a2 = -half_g - cc * au * av
@@ -565,6 +577,128 @@ def _grow(stack):
     new = np.empty((stack.shape[0] * 2, S_COLS))
     new[:stack.shape[0]] = stack
     return new
+
+
+@njit(cache=True)
+def contact_forces(vx, vy, vz, speed, nx, ny, nz, gx, gy, crease, mu, g):
+    """Gravity's part along the ground (per unit mass) and the Coulomb friction against it,
+    on a patch of unit normal (nx, ny, nz) with friction coefficient mu, or in a crease (a
+    concave line where two patches meet, both pushing the block back onto it: crease 1
+    along y, 2 along x, of gradient gy or gx): along the line, the rest of the velocity
+    absorbed, gravity's part along it, friction of its inclination.
+    Returns (vx, vy, vz, speed, gtx, gty, gtz, friction): the velocity (along the crease's
+    line in a crease), gravity's tangential part and the friction deceleration."""
+    if crease == 0:
+        return (vx, vy, vz, speed, g * nz * nx, g * nz * ny, -g + g * nz * nz,
+                mu * g * nz)
+    if crease == 1:
+        lx = 0.0
+        ly = 1.0
+        lz = gy
+    else:
+        lx = 1.0
+        ly = 0.0
+        lz = gx
+    nl = math.sqrt(1.0 + lz * lz)
+    lx /= nl
+    ly /= nl
+    lz /= nl
+    vl = vx * lx + vy * ly + vz * lz
+    return (vl * lx, vl * ly, vl * lz, abs(vl), -g * lz * lx, -g * lz * ly, -g * lz * lz,
+            mu * g / nl)
+
+
+@njit(cache=True)
+def contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz, speed, speed_floor):
+    """The acceleration of a contact step: gravity's tangential part (gtx, gty, gtz) of
+    magnitude gt, less the friction deceleration against the velocity; from rest (speed
+    under speed_floor) against gravity's part, on a slope steeper than the friction angle."""
+    if speed > speed_floor:
+        return (gtx - friction * vx / speed, gty - friction * vy / speed,
+                gtz - friction * vz / speed)
+    scale = 1.0 - friction / gt
+    return gtx * scale, gty * scale, gtz * scale
+
+
+@njit(cache=True)
+def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw, ch,
+                  contact_step, tiny, turn_back):
+    """The duration of a contact step under constant acceleration (ax, ay, az) from (x, y)
+    in half cell (kw, kq): it moves at most contact_step (whether speed or acceleration
+    rules), ends at the latest where the velocity's own direction would be slowed to a halt
+    (friction turns with the velocity, the constant acceleration of a step does not), and
+    where its ground track (a parabola) leaves the half cell (not across a crease's line).
+    Returns (dt, side, capped): side 1-4 the half cell's side it leaves by (0: none; 1: w
+    up, 2: w down, 3: q up, 4: q down), capped when the halt ends it."""
+    amag = math.sqrt(ax * ax + ay * ay + az * az)
+    dt = math.sqrt(2.0 * contact_step / (amag + tiny))
+    if speed * dt > contact_step:
+        dt = contact_step / speed
+    va = vx * ax + vy * ay + vz * az
+    capped = False
+    if va < 0.0 and dt * va < -speed * speed:
+        dt = -speed * speed / va
+        capped = True
+    w = 2.0 * (x - x_min) / cw
+    q = 2.0 * (y_max - y) / ch
+    dw1 = 2.0 * vx / cw
+    dw2 = ax / cw
+    dq1 = -2.0 * vy / ch
+    dq2 = -ay / ch
+    side = 0
+    if crease != 1:
+        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back)
+        if te >= 0.0 and te < dt:
+            dt = te
+            side = 1
+        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back)
+        if te >= 0.0 and te < dt:
+            dt = te
+            side = 2
+    if crease != 2:
+        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back)
+        if te >= 0.0 and te < dt:
+            dt = te
+            side = 3
+        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back)
+        if te >= 0.0 and te < dt:
+            dt = te
+            side = 4
+    return dt, side, capped
+
+
+@njit(cache=True)
+def step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq, jg, ig, z00, ca, cb, cc, x_min, y_max,
+             cw, ch):
+    """Where a contact step of duration dt ends: its ground track's end, put exactly on the
+    half cell's side it leaves by (side 1-4), in patch (ig, jg) of coefficients z00, ca, cb,
+    cc (whole-grid indices). Returns (x1, y1, fu1, fv1, h1): position, patch coordinates
+    and height there."""
+    x1 = x + (vx + 0.5 * ax * dt) * dt
+    y1 = y + (vy + 0.5 * ay * dt) * dt
+    if side == 1:
+        x1 = x_min + (kw + 1) * 0.5 * cw
+    elif side == 2:
+        x1 = x_min + kw * 0.5 * cw
+    elif side == 3:
+        y1 = y_max - (kq + 1) * 0.5 * ch
+    elif side == 4:
+        y1 = y_max - kq * 0.5 * ch
+    fu1 = (x1 - x_min) / cw - 0.5 - jg
+    fv1 = (y_max - y1) / ch - 0.5 - ig
+    return x1, y1, fu1, fv1, z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+
+
+@njit(cache=True)
+def tangent_velocity(wx, wy, wz, gx, gy):
+    """The velocity (wx, wy, wz) projected on the tangent plane of a surface of gradient
+    (gx, gy), and its magnitude."""
+    nx, ny, nz = unit_normal(gx, gy)
+    wn = wx * nx + wy * ny + wz * nz
+    wx -= wn * nx
+    wy -= wn * ny
+    wz -= wn * nz
+    return wx, wy, wz, math.sqrt(wx * wx + wy * wy + wz * wz)
 
 
 #: breakage's outcomes
@@ -972,20 +1106,11 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                 jg = (kw - 1) >> 1
                 ig = (kq - 1) >> 1
                 if ig != pig or jg != pjg:
-                    i = ig - r0
-                    j = jg - c0
-                    if (i < 0 or j < 0 or i > rows - 2 or j > cols - 2 or nodata[i, j]
-                            or nodata[i, j + 1] or nodata[i + 1, j] or nodata[i + 1, j + 1]):
-                        hole = (i >= 0 and j >= 0 and i <= rows - 2 and j <= cols - 2
-                                and (nodata[i, j] == 2 or nodata[i, j + 1] == 2
-                                     or nodata[i + 1, j] == 2 or nodata[i + 1, j + 1] == 2))
+                    usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - r0, jg - c0)
+                    if not usable:
                         status = NODATA if hole else LEFT_DEM
                         mode = DONE
                         break
-                    z00 = dem[i, j]
-                    ca = dem[i, j + 1] - z00
-                    cb = dem[i + 1, j] - z00
-                    cc = dem[i + 1, j + 1] - dem[i + 1, j] - dem[i, j + 1] + z00
                     pig = ig
                     pjg = jg
                     fresh = True
@@ -1063,92 +1188,19 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                             since_vertex = 0.0
                         continue
                     mu = mu_t[cls[(kq >> 1) - r0, (kw >> 1) - c0]]
-                    if crease == 0:
-                        # gravity's tangential part and the Coulomb friction against it
-                        gtx = g * nz * nx
-                        gty = g * nz * ny
-                        gtz = -g + g * nz * nz
-                        friction = mu * g * nz
-                    else:
-                        # in a crease (a concave line where two patches meet, both pushing
-                        # the block back onto it): along the line, the rest of the velocity
-                        # absorbed; gravity's part along it, friction of its inclination
-                        if crease == 1:
-                            lx = 0.0
-                            ly = 1.0
-                            lz = gy
-                        else:
-                            lx = 1.0
-                            ly = 0.0
-                            lz = gx
-                        nl = math.sqrt(1.0 + lz * lz)
-                        lx /= nl
-                        ly /= nl
-                        lz /= nl
-                        vl = vx * lx + vy * ly + vz * lz
-                        vx = vl * lx
-                        vy = vl * ly
-                        vz = vl * lz
-                        speed = abs(vl)
-                        gtx = -g * lz * lx
-                        gty = -g * lz * ly
-                        gtz = -g * lz * lz
-                        friction = mu * g / nl
+                    vx, vy, vz, speed, gtx, gty, gtz, friction = contact_forces(
+                        vx, vy, vz, speed, nx, ny, nz, gx, gy, crease, mu, g)
                     gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
                     if speed < vstop and gt <= friction:
                         # slow on a slope within the friction angle: at rest
                         mode = DONE
                         status = STOPPED
                         break
-                    if speed > speed_floor:
-                        ax = gtx - friction * vx / speed
-                        ay = gty - friction * vy / speed
-                        az = gtz - friction * vz / speed
-                    else:
-                        # from rest on a slope steeper than the friction angle
-                        scale = 1.0 - friction / gt
-                        ax = gtx * scale
-                        ay = gty * scale
-                        az = gtz * scale
-                    amag = math.sqrt(ax * ax + ay * ay + az * az)
-                    # a step moves at most contact_step, whether speed or acceleration rules
-                    dt = math.sqrt(2.0 * contact_step / (amag + tiny))
-                    if speed * dt > contact_step:
-                        dt = contact_step / speed
-                    # ... ends at the latest where the velocity's own direction would be
-                    # slowed to a halt (friction turns with the velocity, the constant
-                    # acceleration of a step does not) ...
-                    va = vx * ax + vy * ay + vz * az
-                    capped = False
-                    if va < 0.0 and dt * va < -speed * speed:
-                        dt = -speed * speed / va
-                        capped = True
-                    # ... and ends where its ground track (a parabola) leaves the half cell
-                    w = 2.0 * (x - x_min) / cw
-                    q = 2.0 * (y_max - y) / ch
-                    dw1 = 2.0 * vx / cw
-                    dw2 = ax / cw
-                    dq1 = -2.0 * vy / ch
-                    dq2 = -ay / ch
-                    side = 0
-                    if crease != 1:
-                        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back)
-                        if te >= 0.0 and te < dt:
-                            dt = te
-                            side = 1
-                        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back)
-                        if te >= 0.0 and te < dt:
-                            dt = te
-                            side = 2
-                    if crease != 2:
-                        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back)
-                        if te >= 0.0 and te < dt:
-                            dt = te
-                            side = 3
-                        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back)
-                        if te >= 0.0 and te < dt:
-                            dt = te
-                            side = 4
+                    ax, ay, az = contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz,
+                                                      speed, speed_floor)
+                    dt, side, capped = step_duration(
+                        x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw,
+                        ch, contact_step, tiny, turn_back)
                     crease = 0
                     if dt <= 0.0 and side != 0:
                         # leaving through a boundary at once
@@ -1188,19 +1240,9 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                         mode = DONE
                         status = STOPPED
                         break
-                    x1 = x + (vx + 0.5 * ax * dt) * dt
-                    y1 = y + (vy + 0.5 * ay * dt) * dt
-                    if side == 1:
-                        x1 = x_min + (kw + 1) * 0.5 * cw
-                    elif side == 2:
-                        x1 = x_min + kw * 0.5 * cw
-                    elif side == 3:
-                        y1 = y_max - (kq + 1) * 0.5 * ch
-                    elif side == 4:
-                        y1 = y_max - kq * 0.5 * ch
-                    fu1 = (x1 - x_min) / cw - 0.5 - jg
-                    fv1 = (y_max - y1) / ch - 0.5 - ig
-                    h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                    x1, y1, fu1, fv1, h1 = step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq,
+                                                    jg, ig, z00, ca, cb, cc, x_min, y_max,
+                                                    cw, ch)
                     ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
                     # energy-consistent speed: kinetic + potential - friction work
                     s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
@@ -1226,20 +1268,9 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                         side = 0
                     # the direction at the end: the velocity's change, in the tangent plane
                     # of the patch there
-                    gx1 = (ca + cc * fv1) / cw
-                    gy1 = -(cb + cc * fu1) / ch
-                    nrm1 = math.sqrt(gx1 * gx1 + gy1 * gy1 + 1.0)
-                    nx1 = -gx1 / nrm1
-                    ny1 = -gy1 / nrm1
-                    nz1 = 1.0 / nrm1
-                    wx = vx + ax * dt
-                    wy = vy + ay * dt
-                    wz = vz + az * dt
-                    wn = wx * nx1 + wy * ny1 + wz * nz1
-                    wx -= wn * nx1
-                    wy -= wn * ny1
-                    wz -= wn * nz1
-                    wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
+                    wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
+                                                        vz + az * dt, (ca + cc * fv1) / cw,
+                                                        -(cb + cc * fu1) / ch)
                     s1 = math.sqrt(s2)
                     n_cells, last_cell = record_segment(
                         x, y, x1, y1, KJ_PER_HALF_V2 * mass * max(speed * speed, s2), 0.0, piece,
