@@ -11,30 +11,21 @@ from osgeo import gdal, osr
 from qgis.core import QgsProcessingException, QgsRasterLayer
 
 from rockgis.rockgis_plugin import raster_io
+from rockgis_dev import simulate_data as data
 from rockgis.rockgis_plugin.raster_io import RasterGrid, read_raster, warp_to_grid, write_raster
 
 UTM31N = 25831  # ETRS89 / UTM zone 31N (the Pyrenees)
 
 
 def srs_wkt(epsg):
-    srs = osr.SpatialReference()
-    srs.ImportFromEPSG(epsg)
-    return srs.ExportToWkt()
+    return data.srs(epsg).ExportToWkt()
 
 
 def make_tif(path, array, geotransform, epsg=UTM31N, nodata=None, dtype=gdal.GDT_Float32):
-    array = np.asarray(array)
-    ds = gdal.GetDriverByName("GTiff").Create(str(path), array.shape[1], array.shape[0], 1,
-                                              dtype)
-    ds.SetGeoTransform(geotransform)
-    if epsg is not None:
-        ds.SetProjection(srs_wkt(epsg))
-    band = ds.GetRasterBand(1)
-    if nodata is not None:
-        band.SetNoDataValue(nodata)
-    band.WriteArray(array)
-    ds = None
-    return str(path)
+    """A one-band GeoTIFF (rockgis_dev.simulate_data.write_raster with a required
+    geotransform; epsg None: no CRS)."""
+    return data.write_raster(path, np.asarray(array), geotransform, epsg=epsg, nodata=nodata,
+                             dtype=dtype)
 
 
 @pytest.fixture

@@ -647,24 +647,24 @@ def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_
     dq2 = -ay / ch
     side = 0
     if crease != 1:
-        te = exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back)
-        if te >= 0.0 and te < dt:
-            dt = te
-            side = 1
-        te = exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back)
-        if te >= 0.0 and te < dt:
-            dt = te
-            side = 2
+        dt, side = _sooner(exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back), 1, dt,
+                           side)
+        dt, side = _sooner(exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back), 2, dt,
+                           side)
     if crease != 2:
-        te = exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back)
-        if te >= 0.0 and te < dt:
-            dt = te
-            side = 3
-        te = exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back)
-        if te >= 0.0 and te < dt:
-            dt = te
-            side = 4
+        dt, side = _sooner(exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back), 3, dt,
+                           side)
+        dt, side = _sooner(exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back), 4, dt,
+                           side)
     return dt, side, capped
+
+
+@njit(cache=True)
+def _sooner(te, new_side, dt, side):
+    """(te, new_side) when the exit time te (-1: none) comes before dt, else (dt, side)."""
+    if te >= 0.0 and te < dt:
+        return te, new_side
+    return dt, side
 
 
 @njit(cache=True)
