@@ -701,6 +701,318 @@ def tangent_velocity(wx, wy, wz, gx, gy):
     return wx, wy, wz, math.sqrt(wx * wx + wy * wy + wz * wz)
 
 
+@njit(cache=True)
+def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
+                  zero_side, contact_steps, launch, loops, mass, piece, ground, prm, cells, verts,
+                  cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts, since_vertex):
+    """The contact phase of a piece (sliding / rolling), from where it enters it to its next
+    event: a take-off (mode FLY; given: the flight starts in half cell (kw, kq); lift: from
+    inside a patch that curves away), an impact (impact True: a sharp concave break; the
+    rebound follows in simulate_root), or its end (mode DONE with its status: at rest, off
+    the terrain, a safety limit).
+
+    It is walked half cell by half cell: every step ends at the latest where the half cell
+    ends, so no slope break (the patches meet at the half cells' boundaries) is crossed
+    unseen; there the velocity is compared with the patch ahead: it leaves the ground (a
+    convex break: take-off at the break), meets it (a concave break: an impact when the
+    normal speed exceeds contact_impact_vn, else a smooth change of direction at the same
+    speed) or goes on along it. Inside a patch a step (step_duration, step_end) moves under
+    gravity's tangential part and Coulomb friction (contact_forces, contact_acceleration),
+    with the speed from the energy balance and the direction projected on the patch at the
+    step's end (tangent_velocity).
+
+    (gx, gy): the gradient where the piece is (its downhill direction when it enters at
+    rest); crease, zero_run, zero_side, contact_steps and loops carry over from phase to
+    phase; launch: entered to launch a rebound's flight. Returns the piece's state after the
+    phase (unpacked in simulate_root).
+    """
+    dem, nodata, cls, rn_t, rt_t, mu_t, geo = ground
+    _c_off, _c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
+    _v_off, _v_cap, vx_out, vy_out, vz_out, v_piece = verts
+    x_min = geo[0]
+    y_max = geo[1]
+    cw = geo[2]
+    ch = geo[3]
+    r0 = int(geo[4])
+    c0 = int(geo[5])
+    rows, cols = dem.shape
+    g = prm[P_G]
+    half_g = 0.5 * g
+    vstop = prm[P_VSTOP]
+    max_time = prm[P_MAX_TIME]
+    max_path = prm[P_MAX_PATH]
+    contact_step = prm[P_CONTACT_STEP]
+    contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
+    max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
+    record_vertices = prm[P_RECORD_VERTICES] > 0.5
+    vertex_spacing = prm[P_VERTEX_SPACING]
+    takeoff_eps = prm[P_TAKEOFF_ANGLE]
+    hollow_steps = int(prm[P_HOLLOW_STEPS])
+    speed_floor = prm[P_SPEED_FLOOR]
+    zero_run_max = int(prm[P_ZERO_RUN_MAX])
+    bnd_tol = prm[P_BOUNDARY_TOL]
+    turn_back = prm[P_TURN_BACK]
+    tiny = prm[P_TINY]
+    max_passes = int(prm[P_LOOP_PASSES]) * max_contact_steps
+
+    mode = CONTACT
+    impact = False
+    given = False
+    lift = False
+    from_contact = False
+    # the half cell it starts in: the one its velocity (at rest: the slope) points into
+    if vx != 0.0 or vy != 0.0:
+        kw, kq = half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
+    else:
+        kw, kq = half_cell_at(x, y, -gx, -gy, x_min, y_max, cw, ch)
+    loaded = False  # the current patch (whole grid) and its coefficients
+    pig = -1
+    pjg = -1
+    z00 = 0.0
+    ca = 0.0
+    cb = 0.0
+    cc = 0.0
+    fresh = True  # a new patch: test the ground ahead (slope break)
+    turns = 0  # slow turns (a hollow: see below), the last one's place
+    turn_x = 0.0
+    turn_y = 0.0
+    anchor_x = x  # where the steps have stayed within a cell of
+    anchor_y = y
+    anchor_steps = 0
+    while mode == CONTACT and not impact:
+        loops += 1
+        if loops > max_passes:
+            status = LIMIT
+            mode = DONE
+            break
+        jg = (kw - 1) >> 1
+        ig = (kq - 1) >> 1
+        if not loaded or ig != pig or jg != pjg:
+            usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - r0, jg - c0)
+            if not usable:
+                status = NODATA if hole else LEFT_DEM
+                mode = DONE
+                break
+            pig = ig
+            pjg = jg
+            loaded = True
+            fresh = True
+        fu = (x - x_min) / cw - 0.5 - jg
+        fv = (y_max - y) / ch - 0.5 - ig
+        h = z00 + ca * fu + cb * fv + cc * fu * fv
+        gx = (ca + cc * fv) / cw
+        gy = -(cb + cc * fu) / ch
+        z = h
+        nx, ny, nz = unit_normal(gx, gy)
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+        vn = vx * nx + vy * ny + vz * nz
+        if speed <= speed_floor:
+            # no speed worth the name (a rebound with Rn, Rt near 0 leaves a velocity
+            # whose squares underflow): from rest, the ground decides alone
+            vx = 0.0
+            vy = 0.0
+            vz = 0.0
+            speed = 0.0
+            vn = 0.0
+        if fresh:
+            # a new patch ahead (or the phase begins): is there a slope break?
+            fresh = False
+            if speed > 0.0 and vn > takeoff_eps * speed:
+                # convex: the ground falls away from the velocity, faster than any
+                # parabola: take-off at the break (fly starts on the patch ahead),
+                # unless the velocity leaves this half cell at once (along its
+                # boundary): then the half cell it enters decides
+                out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, bnd_tol)
+                if out != 0:
+                    zero_run += 1
+                    if zero_run > zero_run_max:
+                        mode = DONE
+                        status = STOPPED
+                        break
+                    zero_side = out
+                    kw, kq = _next_half_cell(kw, kq, out)
+                    continue
+                mode = FLY
+                given = True
+                from_contact = not launch
+                if record_vertices and not launch:
+                    n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                            v_piece, vstart, vcap, n_verts)
+                    since_vertex = 0.0
+                launch = False
+                continue
+            launch = False
+            if vn < -contact_impact_vn:
+                impact = True  # concave and sharp: an impact (Eq. 3) on this patch
+        if not impact:
+            # along the surface: a gentle concave break (or landing) takes the normal
+            # part of the velocity away, as a contact without rebound (Eq. 3 with
+            # Rn = 0, Rt = 1: -vn^2 / 2 of energy per unit mass, second order in the
+            # angle of the break); elsewhere vn is rounding
+            vx -= vn * nx
+            vy -= vn * ny
+            vz -= vn * nz
+            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            # inside the patch: along the track the ground's height is a quadratic
+            # in time whose curvature is -2 cc au av; it falls away faster than the
+            # parabola where that exceeds g: take-off here
+            au = vx / cw
+            av = -vy / ch
+            if (speed > 0.0 and -half_g - cc * au * av > 0.0
+                    and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
+                                     bnd_tol) == 0):
+                mode = FLY
+                given = True
+                lift = True
+                from_contact = True
+                if record_vertices:
+                    n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                            v_piece, vstart, vcap, n_verts)
+                    since_vertex = 0.0
+                continue
+            mu = mu_t[cls[(kq >> 1) - r0, (kw >> 1) - c0]]
+            vx, vy, vz, speed, gtx, gty, gtz, friction = contact_forces(
+                vx, vy, vz, speed, nx, ny, nz, gx, gy, crease, mu, g)
+            gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
+            if speed < vstop and gt <= friction:
+                # slow on a slope within the friction angle: at rest
+                mode = DONE
+                status = STOPPED
+                break
+            ax, ay, az = contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz,
+                                              speed, speed_floor)
+            dt, side, capped = step_duration(
+                x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw,
+                ch, contact_step, tiny, turn_back)
+            crease = 0
+            if dt <= 0.0 and side != 0:
+                # leaving through a boundary at once
+                zero_run += 1
+                if zero_run > zero_run_max:
+                    # no way along the surface that does not climb into it: at rest
+                    # in a hollow
+                    mode = DONE
+                    status = STOPPED
+                    break
+                if zero_side != 0 and (zero_side - 1) // 2 == (side - 1) // 2 \
+                        and zero_side != side:
+                    # and straight back through it: a crease along that boundary
+                    crease = 1 if side <= 2 else 2
+                    zero_side = 0
+                    continue
+                zero_side = side
+                if side == 1:
+                    kw += 1
+                elif side == 2:
+                    kw -= 1
+                elif side == 3:
+                    kq += 1
+                else:
+                    kq -= 1
+                continue
+            zero_run = 0
+            zero_side = 0
+            # a piece that circles within one cell for hollow_steps contact steps is
+            # caught in a hollow or a crease of the bilinear surface: at rest there
+            if abs(x - anchor_x) > cw or abs(y - anchor_y) > ch:
+                anchor_x = x
+                anchor_y = y
+                anchor_steps = 0
+            anchor_steps += 1
+            if anchor_steps > hollow_steps:
+                mode = DONE
+                status = STOPPED
+                break
+            x1, y1, fu1, fv1, h1 = step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq,
+                                            jg, ig, z00, ca, cb, cc, x_min, y_max,
+                                            cw, ch)
+            ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
+            # energy-consistent speed: kinetic + potential - friction work
+            s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
+            if s2 <= 0.0 and speed < vstop:
+                # slow, and the step would have to climb: at rest in a hollow or a
+                # crease of the surface (steeper than friction, but no way down)
+                mode = DONE
+                status = STOPPED
+                break
+            if s2 <= 0.0:
+                # the block comes to rest inside the step: where, from the linear
+                # energy balance along it (inside the half cell)
+                denom = speed * speed - s2
+                frac = speed * speed / denom if denom > 0.0 else 0.0
+                x1 = x + (x1 - x) * frac
+                y1 = y + (y1 - y) * frac
+                fu1 = (x1 - x_min) / cw - 0.5 - jg
+                fv1 = (y_max - y1) / ch - 0.5 - ig
+                h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                s2 = 0.0
+                ds *= frac
+                dt *= frac
+                side = 0
+            # the direction at the end: the velocity's change, in the tangent plane
+            # of the patch there
+            wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
+                                                vz + az * dt, (ca + cc * fv1) / cw,
+                                                -(cb + cc * fu1) / ch)
+            s1 = math.sqrt(s2)
+            n_cells, last_cell = record_segment(
+                x, y, x1, y1, KJ_PER_HALF_V2 * mass * max(speed * speed, s2), 0.0, piece,
+                x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e,
+                rec_h, cstart, ccap, n_cells, last_cell)
+            path += ds
+            time += dt
+            x = x1
+            y = y1
+            z = h1
+            # position and velocity of the same instant, whatever follows (D2)
+            if wmag > 0.0:
+                vx = wx * s1 / wmag
+                vy = wy * s1 / wmag
+                vz = wz * s1 / wmag
+            else:
+                vx = 0.0
+                vy = 0.0
+                vz = 0.0
+            if 0.5 * mass * s2 > e_max:
+                e_max = 0.5 * mass * s2
+            if capped and s2 < vstop * vstop and side == 0:
+                # slowed down to a turn: the second slow turn within a cell of the
+                # first is a block rocking in a hollow, which friction would stop
+                # there (rather than in a never-ending sequence of shorter swings)
+                if turns > 0 and (abs(x - turn_x) <= cw and abs(y - turn_y) <= ch):
+                    mode = DONE
+                    status = STOPPED
+                    break
+                turns = 1
+                turn_x = x
+                turn_y = y
+            if record_vertices:
+                since_vertex += ds
+                if since_vertex >= vertex_spacing:
+                    since_vertex = 0.0
+                    n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                            v_piece, vstart, vcap, n_verts)
+            # into the next half cell
+            if side == 1:
+                kw += 1
+            elif side == 2:
+                kw -= 1
+            elif side == 3:
+                kq += 1
+            elif side == 4:
+                kq -= 1
+            contact_steps += 1
+            if (time > max_time or path > max_path
+                    or contact_steps > max_contact_steps):
+                mode = DONE
+                status = LIMIT
+                break
+            continue
+    return (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy, time,
+            path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops, n_cells,
+            last_cell, n_verts, since_vertex)
+
+
 #: breakage's outcomes
 BREAK_NONE = 0    # the first fragment would be the whole block: no breakage (Eq. 6)
 BREAK_CAPPED = 1  # refused by the cap on fragments (max_fragments): the block goes on whole
@@ -865,7 +1177,6 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     max_impacts = int(prm[P_MAX_IMPACTS])
     max_time = prm[P_MAX_TIME]
     max_path = prm[P_MAX_PATH]
-    contact_step = prm[P_CONTACT_STEP]
     tol = prm[P_TOL]
     roll_vn = prm[P_ROLL_VN]
     contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
@@ -873,15 +1184,8 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
     takeoff_eps = prm[P_TAKEOFF_ANGLE]
-    hollow_steps = int(prm[P_HOLLOW_STEPS])
-    speed_floor = prm[P_SPEED_FLOOR]
-    zero_run_max = int(prm[P_ZERO_RUN_MAX])
     zero_flights_max = int(prm[P_ZERO_FLIGHTS_MAX])
-    bnd_tol = prm[P_BOUNDARY_TOL]
-    turn_back = prm[P_TURN_BACK]
-    tiny = prm[P_TINY]
     max_passes = int(prm[P_LOOP_PASSES]) * max_contact_steps
-    half_g = 0.5 * g
 
     n_zero = 0
     n_final = 0
@@ -989,29 +1293,15 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
 
         broken = False
         contact_steps = 0
-        enter = True  # entering the contact phase: find the half cell, test the ground ahead
         given = False  # the next flight is a take-off: it starts in half cell (kw, kq)
         lift = False
         from_contact = False  # the current flight is a take-off from the contact phase
         kw = 0
         kq = 0
-        pig = -1  # the contact phase's current patch (whole grid) and its coefficients
-        pjg = -1
-        z00 = 0.0
-        ca = 0.0
-        cb = 0.0
-        cc = 0.0
-        fresh = True
         launch = False  # the contact phase is entered to launch a rebound's flight
         crease = 0  # the next contact step follows a crease along w (1) or q (2)
         zero_run = 0  # contact steps in a row that left their half cell at once
         zero_side = 0  # the side the last of them left by
-        turns = 0  # slow turns in the contact phase (a hollow: see below), the last one's place
-        anchor_x = 0.0  # where the contact phase's steps have stayed within a cell of
-        anchor_y = 0.0
-        anchor_steps = 0
-        turn_x = 0.0
-        turn_y = 0.0
         loops = 0
         while mode != DONE:
             # every pass is a flight, a contact step, an impact or a change of half cell; the
@@ -1073,7 +1363,6 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                             # concave break: the contact phase goes on (without the normal
                             # speed, see there)
                             mode = CONTACT
-                            enter = True
                             continue
                     impact = True
                 else:
@@ -1084,247 +1373,19 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                     mode = DONE
                     break
             else:
-                # ---- contact phase: sliding / rolling, walked half cell by half cell -------
-                # Every step ends at the latest where the half cell ends, so no slope break
-                # (the patches meet at the half cells' boundaries) is crossed unseen; there
-                # the velocity is compared with the patch ahead: it leaves the ground (a
-                # convex break: take-off at the break), meets it (a concave break: an impact
-                # when the normal speed exceeds contact_impact_vn, else a smooth change of
-                # direction at the same speed) or goes on along it.
-                if enter:
-                    enter = False
-                    fresh = True
-                    turns = 0
-                    anchor_x = x
-                    anchor_y = y
-                    anchor_steps = 0
-                    pig = -1
-                    if vx != 0.0 or vy != 0.0:
-                        kw, kq = half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
-                    else:
-                        kw, kq = half_cell_at(x, y, -gx, -gy, x_min, y_max, cw, ch)
-                jg = (kw - 1) >> 1
-                ig = (kq - 1) >> 1
-                if ig != pig or jg != pjg:
-                    usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - r0, jg - c0)
-                    if not usable:
-                        status = NODATA if hole else LEFT_DEM
-                        mode = DONE
-                        break
-                    pig = ig
-                    pjg = jg
-                    fresh = True
-                fu = (x - x_min) / cw - 0.5 - jg
-                fv = (y_max - y) / ch - 0.5 - ig
-                h = z00 + ca * fu + cb * fv + cc * fu * fv
-                gx = (ca + cc * fv) / cw
-                gy = -(cb + cc * fu) / ch
-                z = h
-                nx, ny, nz = unit_normal(gx, gy)
-                speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                vn = vx * nx + vy * ny + vz * nz
-                if speed <= speed_floor:
-                    # no speed worth the name (a rebound with Rn, Rt near 0 leaves a velocity
-                    # whose squares underflow): from rest, the ground decides alone
-                    vx = 0.0
-                    vy = 0.0
-                    vz = 0.0
-                    speed = 0.0
-                    vn = 0.0
-                if fresh:
-                    # a new patch ahead (or the phase begins): is there a slope break?
-                    fresh = False
-                    if speed > 0.0 and vn > takeoff_eps * speed:
-                        # convex: the ground falls away from the velocity, faster than any
-                        # parabola: take-off at the break (fly starts on the patch ahead),
-                        # unless the velocity leaves this half cell at once (along its
-                        # boundary): then the half cell it enters decides
-                        out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, bnd_tol)
-                        if out != 0:
-                            zero_run += 1
-                            if zero_run > zero_run_max:
-                                mode = DONE
-                                status = STOPPED
-                                break
-                            zero_side = out
-                            kw, kq = _next_half_cell(kw, kq, out)
-                            continue
-                        mode = FLY
-                        given = True
-                        from_contact = not launch
-                        if record_vertices and not launch:
-                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
-                                                    v_piece, vstart, vcap, n_verts)
-                            since_vertex = 0.0
-                        launch = False
-                        continue
-                    launch = False
-                    if vn < -contact_impact_vn:
-                        impact = True  # concave and sharp: an impact (Eq. 3) on this patch
+                # ---- contact phase: sliding / rolling, to its next event ------------------
+                (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy,
+                 time, path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops,
+                 n_cells, last_cell, n_verts, since_vertex) = contact_phase(
+                    x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
+                    zero_side, contact_steps, launch, loops, mass, piece, ground, prm, cells,
+                    verts, cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts,
+                    since_vertex)
+                launch = False
+                if mode == DONE:
+                    break
                 if not impact:
-                    # along the surface: a gentle concave break (or landing) takes the normal
-                    # part of the velocity away, as a contact without rebound (Eq. 3 with
-                    # Rn = 0, Rt = 1: -vn^2 / 2 of energy per unit mass, second order in the
-                    # angle of the break); elsewhere vn is rounding
-                    vx -= vn * nx
-                    vy -= vn * ny
-                    vz -= vn * nz
-                    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                    # inside the patch: along the track the ground's height is a quadratic
-                    # in time whose curvature is -2 cc au av; it falls away faster than the
-                    # parabola where that exceeds g: take-off here
-                    au = vx / cw
-                    av = -vy / ch
-                    if (speed > 0.0 and -half_g - cc * au * av > 0.0
-                            and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
-                                             bnd_tol) == 0):
-                        mode = FLY
-                        given = True
-                        lift = True
-                        from_contact = True
-                        if record_vertices:
-                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
-                                                    v_piece, vstart, vcap, n_verts)
-                            since_vertex = 0.0
-                        continue
-                    mu = mu_t[cls[(kq >> 1) - r0, (kw >> 1) - c0]]
-                    vx, vy, vz, speed, gtx, gty, gtz, friction = contact_forces(
-                        vx, vy, vz, speed, nx, ny, nz, gx, gy, crease, mu, g)
-                    gt = math.sqrt(gtx * gtx + gty * gty + gtz * gtz)
-                    if speed < vstop and gt <= friction:
-                        # slow on a slope within the friction angle: at rest
-                        mode = DONE
-                        status = STOPPED
-                        break
-                    ax, ay, az = contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz,
-                                                      speed, speed_floor)
-                    dt, side, capped = step_duration(
-                        x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw,
-                        ch, contact_step, tiny, turn_back)
-                    crease = 0
-                    if dt <= 0.0 and side != 0:
-                        # leaving through a boundary at once
-                        zero_run += 1
-                        if zero_run > zero_run_max:
-                            # no way along the surface that does not climb into it: at rest
-                            # in a hollow
-                            mode = DONE
-                            status = STOPPED
-                            break
-                        if zero_side != 0 and (zero_side - 1) // 2 == (side - 1) // 2 \
-                                and zero_side != side:
-                            # and straight back through it: a crease along that boundary
-                            crease = 1 if side <= 2 else 2
-                            zero_side = 0
-                            continue
-                        zero_side = side
-                        if side == 1:
-                            kw += 1
-                        elif side == 2:
-                            kw -= 1
-                        elif side == 3:
-                            kq += 1
-                        else:
-                            kq -= 1
-                        continue
-                    zero_run = 0
-                    zero_side = 0
-                    # a piece that circles within one cell for hollow_steps contact steps is
-                    # caught in a hollow or a crease of the bilinear surface: at rest there
-                    if abs(x - anchor_x) > cw or abs(y - anchor_y) > ch:
-                        anchor_x = x
-                        anchor_y = y
-                        anchor_steps = 0
-                    anchor_steps += 1
-                    if anchor_steps > hollow_steps:
-                        mode = DONE
-                        status = STOPPED
-                        break
-                    x1, y1, fu1, fv1, h1 = step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq,
-                                                    jg, ig, z00, ca, cb, cc, x_min, y_max,
-                                                    cw, ch)
-                    ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
-                    # energy-consistent speed: kinetic + potential - friction work
-                    s2 = speed * speed + 2.0 * g * (h - h1) - 2.0 * friction * ds
-                    if s2 <= 0.0 and speed < vstop:
-                        # slow, and the step would have to climb: at rest in a hollow or a
-                        # crease of the surface (steeper than friction, but no way down)
-                        mode = DONE
-                        status = STOPPED
-                        break
-                    if s2 <= 0.0:
-                        # the block comes to rest inside the step: where, from the linear
-                        # energy balance along it (inside the half cell)
-                        denom = speed * speed - s2
-                        frac = speed * speed / denom if denom > 0.0 else 0.0
-                        x1 = x + (x1 - x) * frac
-                        y1 = y + (y1 - y) * frac
-                        fu1 = (x1 - x_min) / cw - 0.5 - jg
-                        fv1 = (y_max - y1) / ch - 0.5 - ig
-                        h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
-                        s2 = 0.0
-                        ds *= frac
-                        dt *= frac
-                        side = 0
-                    # the direction at the end: the velocity's change, in the tangent plane
-                    # of the patch there
-                    wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
-                                                        vz + az * dt, (ca + cc * fv1) / cw,
-                                                        -(cb + cc * fu1) / ch)
-                    s1 = math.sqrt(s2)
-                    n_cells, last_cell = record_segment(
-                        x, y, x1, y1, KJ_PER_HALF_V2 * mass * max(speed * speed, s2), 0.0, piece,
-                        x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e,
-                        rec_h, cstart, ccap, n_cells, last_cell)
-                    path += ds
-                    time += dt
-                    x = x1
-                    y = y1
-                    z = h1
-                    # position and velocity of the same instant, whatever follows (D2)
-                    if wmag > 0.0:
-                        vx = wx * s1 / wmag
-                        vy = wy * s1 / wmag
-                        vz = wz * s1 / wmag
-                    else:
-                        vx = 0.0
-                        vy = 0.0
-                        vz = 0.0
-                    if 0.5 * mass * s2 > e_max:
-                        e_max = 0.5 * mass * s2
-                    if capped and s2 < vstop * vstop and side == 0:
-                        # slowed down to a turn: the second slow turn within a cell of the
-                        # first is a block rocking in a hollow, which friction would stop
-                        # there (rather than in a never-ending sequence of shorter swings)
-                        if turns > 0 and (abs(x - turn_x) <= cw and abs(y - turn_y) <= ch):
-                            mode = DONE
-                            status = STOPPED
-                            break
-                        turns = 1
-                        turn_x = x
-                        turn_y = y
-                    if record_vertices:
-                        since_vertex += ds
-                        if since_vertex >= vertex_spacing:
-                            since_vertex = 0.0
-                            n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
-                                                    v_piece, vstart, vcap, n_verts)
-                    # into the next half cell
-                    if side == 1:
-                        kw += 1
-                    elif side == 2:
-                        kw -= 1
-                    elif side == 3:
-                        kq += 1
-                    elif side == 4:
-                        kq -= 1
-                    contact_steps += 1
-                    if (time > max_time or path > max_path
-                            or contact_steps > max_contact_steps):
-                        mode = DONE
-                        status = LIMIT
-                        break
-                    continue
+                    continue  # a take-off: the flight is next
 
             # ---- impact: rebound (Eq. 3), then fragmentation (Eqs. 1-8) -------------------
             impacts += 1
@@ -1379,13 +1440,11 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                 vy -= vn_out * ny
                 vz -= vn_out * nz
                 mode = CONTACT
-                enter = True
             else:
                 # a flight, from the patch the rebound moves into (the one ahead where the
                 # impact lies on a patch boundary): the contact phase's test of the ground
                 # ahead launches it (see there), so that it never ends where it starts
                 mode = CONTACT
-                enter = True
                 launch = True
 
         if record_vertices:
