@@ -61,7 +61,6 @@ def test_no_fragment_below_the_minimum_except_remainders():
         assert vols.sum() == pytest.approx(4.0, rel=1e-12)
 
 
-@pytest.mark.nojit
 def test_eq8_same_speed_for_all_fragments_and_energy_left_after_eq2():
     # one vertical impact on flat ground with rn = 0.6: E_after = rn^2 E_bi (Eq. 3),
     # the fragments share E_after - C_b E_bi (Eq. 2) in proportion to mass (Eq. 8)
@@ -85,7 +84,6 @@ def test_eq8_same_speed_for_all_fragments_and_energy_left_after_eq2():
     np.testing.assert_allclose(s["birth_y"], 100.0, atol=1e-9)
 
 
-@pytest.mark.nojit
 def test_fragments_left_without_energy_stop_at_the_impact_point():
     res, rel = shatter(n_blocks=20, volume=3.0, breakage_energy_loss=0.5, rn=0.3, rt=0.3)
     s = res.stops
@@ -191,7 +189,6 @@ def test_mass_balance_whatever_the_end():
     assert len(np.unique(s["block_id"])) == s["block_id"].size
 
 
-@pytest.mark.nojit
 def test_fragment_cap_refuses_breakage_and_is_counted():
     res, rel = shatter(n_blocks=10, volume=10.0, max_fragments=20)
     s = res.stops

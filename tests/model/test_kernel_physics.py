@@ -11,7 +11,6 @@ G = config.GRAVITY
 pytestmark = pytest.mark.kernel
 
 
-@pytest.mark.nojit
 def test_horizontal_throw_lands_on_the_parabola():
     # rn = rt = 0: the block stays where it first touches the ground
     terr = plane(rows=100, cols=100)
@@ -42,7 +41,6 @@ def _first_contact(terr, x0, y0, z0, vx, vy, vz, dx=1e-3):
     return brentq(f, t, t + dt, xtol=1e-15, rtol=1e-15)
 
 
-@pytest.mark.nojit
 def test_landing_is_the_exact_root_of_the_clearance():
     # rn = rt = 0 and friction 1 (45 deg, steeper than the slope): the block stays where it
     # first touches the ground. The kernel solves the clearance in closed form on every half
@@ -58,7 +56,6 @@ def test_landing_is_the_exact_root_of_the_clearance():
         assert math.hypot(s["x"][0] - (x0 + vx * t), s["y"][0] - (y0 + vy * t)) < 1e-9
 
 
-@pytest.mark.nojit
 def test_a_graze_over_a_bump_is_not_stepped_over():
     # a flat plane with one node raised by 1 m: a tent of four bilinear patches. A block
     # skims over its top 0.1 mm too low (in and out of the ground within 0.2 mm): a search
@@ -93,7 +90,6 @@ def _second_impact(slope, v0, rn, rt):
     return v1, t
 
 
-@pytest.mark.nojit
 @pytest.mark.parametrize("rn,rt", [(1.0, 1.0), (0.6, 0.8)])
 def test_rebound_on_a_plane_follows_eq3(rn, rt):
     slope = 0.3
@@ -131,7 +127,6 @@ def test_energy_never_increases_from_impact_to_impact():
     assert np.all(np.diff(energies) <= 1e-6 * np.abs(energies[:-1]))
 
 
-@pytest.mark.nojit
 @pytest.mark.parametrize("rolling", [True, False])
 def test_block_at_rest_on_a_flat_plane_stays_put(rolling):
     terr = plane(rows=50, cols=50)
@@ -145,7 +140,6 @@ def test_block_at_rest_on_a_flat_plane_stays_put(rolling):
     assert np.all(s["impacts"] == 0)
 
 
-@pytest.mark.nojit
 @pytest.mark.parametrize("direction", ["down", "up"])
 def test_sliding_distance_on_an_incline(direction):
     theta = math.radians(12.0)
@@ -199,6 +193,7 @@ def _same(a, b):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 
+@pytest.mark.jit_only  # threads: numba's, so nothing to compare without the JIT
 @pytest.mark.parametrize("fragmentation", [False, True])
 def test_same_seed_same_result_for_any_threads_and_chunks(fragmentation):
     terr, rel, params = slope_run(n=30, fragmentation=fragmentation, energy_threshold_kj=50.0,
@@ -214,7 +209,6 @@ def test_same_seed_same_result_for_any_threads_and_chunks(fragmentation):
     assert not np.array_equal(other.stops["x"][:5], ref.stops["x"][:5])
 
 
-@pytest.mark.nojit
 def test_rasters_count_every_crossed_cell_once_per_block():
     terr = plane(rows=60, cols=60)
     # a block thrown diagonally with rn = rt = 0 lands after crossing a known set of cells
@@ -255,7 +249,6 @@ def test_energy_and_height_summaries_are_consistent():
                                atol=1e-5)
 
 
-@pytest.mark.nojit
 def test_leaving_the_dem_and_nodata_end_with_left_dem():
     terr = plane(rows=40, cols=40, slope_y=1.0, z0=0.0)  # steep: everything runs south
     rel = Releases([20.0, 10.0], [35.0, 35.0], 1.0, 1.0)
@@ -273,7 +266,6 @@ def test_leaving_the_dem_and_nodata_end_with_left_dem():
     assert np.all(res.stops["y"] > holed.y_max - 23.0)
 
 
-@pytest.mark.nojit
 @pytest.mark.parametrize("rolling", [True, False])
 def test_a_hole_inside_the_dem_ends_with_nodata(rolling):
     """Nodata not connected to the raster's border is a hole: pieces that reach it end with
@@ -342,7 +334,6 @@ def test_safety_limits_end_with_limit():
     assert res.stops["status"][0] == 2
 
 
-@pytest.mark.nojit
 def test_size_law_is_monotone_bounded_and_exact_at_1m3():
     from rockgis.rockfall.kernel.propagate import size_law
     from rockgis.rockfall.simulate import _param_vector
@@ -359,7 +350,6 @@ def test_size_law_is_monotone_bounded_and_exact_at_1m3():
         assert r[-1] > r0 or r0 >= config.RESTITUTION_CEILING
 
 
-@pytest.mark.nojit
 def test_validation_names_the_culprit():
     from rockgis.rockfall import Params
     terr = plane(rows=20, cols=20)
@@ -449,7 +439,6 @@ def _slide(terr, d0, v0, slope, **kw):
                     vz=-v0 * math.sin(a), **kw)
 
 
-@pytest.mark.nojit
 def test_sliding_over_convex_breaks_is_never_caught():
     # rt = 1, no perturbation: before, the take-off test looked ahead and the flight started
     # on the patch behind the break: impacts of no length on the spot, for ever (status limit)
@@ -464,7 +453,6 @@ def test_sliding_over_convex_breaks_is_never_caught():
         assert res.summary["zero_length_flights"] == 0
 
 
-@pytest.mark.nojit
 def test_take_off_at_the_break_and_landing_on_the_parabola():
     # frictionless: the speed at the break is known; the block takes off exactly there and
     # lands where the parabola meets the plane below
@@ -495,7 +483,6 @@ def test_take_off_at_the_break_and_landing_on_the_parabola():
     assert between.size and np.all(between[:, 2] > terr.height(between[:, 0], between[:, 1]))
 
 
-@pytest.mark.nojit
 def test_a_concave_break_is_one_impact_with_the_normal_speed_of_the_geometry():
     # frictionless slide down 0.7 onto 0.2; rn = 0, rt = 1: the impact takes exactly the
     # normal speed v sin(delta) away, once; the rest of the slide keeps the energy
@@ -512,7 +499,6 @@ def test_a_concave_break_is_one_impact_with_the_normal_speed_of_the_geometry():
     assert vn == pytest.approx(v_b * math.sin(delta), rel=1e-6)
 
 
-@pytest.mark.nojit
 @pytest.mark.parametrize("mu,v0", [(0.3, 3.0), (0.9, 16.0)])
 def test_oblique_sliding_across_many_cells_follows_the_energy_balance(mu, v0):
     # a plane whose fall line crosses the grid at 30 deg: the block slides down it, straight
@@ -539,7 +525,6 @@ def test_oblique_sliding_across_many_cells_follows_the_energy_balance(mu, v0):
         assert s["final_speed"][0] ** 2 == pytest.approx(expect, rel=1e-6)
 
 
-@pytest.mark.nojit
 def test_a_limit_in_the_contact_phase_reports_speed_and_position_of_one_instant():
     # sliding up an incline, stopped by max_time_s: the reported speed is the one at the
     # reported position (closed form), not the one at the start of the last step
@@ -577,7 +562,6 @@ def test_energy_never_increases_over_any_event_with_rolling():
         assert np.all(np.diff(energies) <= 1e-9 * np.abs(energies[:-1]))
 
 
-@pytest.mark.nojit
 def test_the_ceiling_holds_after_the_perturbation():
     from rockgis.rockfall.kernel.propagate import restitution, size_factor
     from rockgis.rockfall.simulate import _param_vector
@@ -619,7 +603,6 @@ def test_nothing_comes_to_rest_on_a_face_steeper_than_friction(rolling):
     assert np.all(terr.y_max - s["y"][stopped] > 60.5)
 
 
-@pytest.mark.nojit
 def test_the_momentum_of_the_fragments_is_bounded_by_the_cone():
     # Eq. 8 gives every fragment the same speed v; the directions spread in the cone, so
     # the fragments' momentum is M v times the mass-weighted mean direction: within
@@ -646,7 +629,6 @@ def test_the_momentum_of_the_fragments_is_bounded_by_the_cone():
             assert np.linalg.norm(p - along * ax) <= math.sin(half) + 1e-12
 
 
-@pytest.mark.nojit
 def test_a_block_follows_a_crease_along_its_line():
     # a V-shaped gully: two planes meet along a patch boundary that falls to the south with
     # slope s; a block sliding down the gully line stays on it and keeps the line's energy

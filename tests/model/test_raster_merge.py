@@ -139,7 +139,6 @@ def assert_same(got, want):
         np.testing.assert_array_equal(got[name], value, err_msg=name)
 
 
-@pytest.mark.nojit
 def test_a_few_blocks_merge_as_defined():
     rng = np.random.default_rng(3)
     blocks = random_blocks(rng, 7, 5, 12, max_len=15)
@@ -190,6 +189,7 @@ def test_float32_bins_are_the_float64_bins():
         assert got == want
 
 
+@pytest.mark.jit_only  # a whole slope run: half a minute in plain Python
 def test_a_local_runs_percentiles_equal_those_of_its_histogram_tables():
     # a local run takes its percentiles straight from the merge's windows and builds the
     # histogram tables only when SimulationResult.sums is asked for: both give the same bits
