@@ -702,6 +702,51 @@ def tangent_velocity(wx, wy, wz, gx, gy):
 
 
 @njit(cache=True)
+def on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch):
+    """Height and gradient (dh/dx, dh/dy) at (x, y) on patch (ig, jg) of the whole grid, of
+    coefficients z00, ca, cb, cc (see patch_at)."""
+    fu = (x - x_min) / cw - 0.5 - jg
+    fv = (y_max - y) / ch - 0.5 - ig
+    return (z00 + ca * fu + cb * fv + cc * fu * fv, (ca + cc * fv) / cw,
+            -(cb + cc * fu) / ch)
+
+
+@njit(cache=True)
+def entry_half_cell(x, y, vx, vy, gx, gy, x_min, y_max, cw, ch):
+    """The half cell a piece entering the contact phase at (x, y) starts in: the one its
+    velocity points into (at rest: the one downhill, gradient (gx, gy))."""
+    if vx != 0.0 or vy != 0.0:
+        return half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
+    return half_cell_at(x, y, -gx, -gy, x_min, y_max, cw, ch)
+
+
+@njit(cache=True)
+def takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem, nodata, geo, prm):
+    """The first test of the contact phase for a piece that enters it to launch a rebound's
+    flight: does it leave the ground at once, from the half cell it is in (the velocity
+    leaves the patch ahead, and not along the half cell's boundary)? Returns (yes, kw, kq,
+    h, gx, gy): the half cell, and height and gradient there, as contact_phase finds them."""
+    x_min = geo[0]
+    y_max = geo[1]
+    cw = geo[2]
+    ch = geo[3]
+    kw, kq = entry_half_cell(x, y, vx, vy, gx, gy, x_min, y_max, cw, ch)
+    jg = (kw - 1) >> 1
+    ig = (kq - 1) >> 1
+    usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - int(geo[4]), jg - int(geo[5]))
+    if not usable:
+        return False, kw, kq, 0.0, gx, gy
+    h, gx1, gy1 = on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
+    nx, ny, nz = unit_normal(gx1, gy1)
+    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+    vn = vx * nx + vy * ny + vz * nz
+    go = (speed > prm[P_SPEED_FLOOR] and vn > prm[P_TAKEOFF_ANGLE] * speed
+          and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
+                           prm[P_BOUNDARY_TOL]) == 0)
+    return go, kw, kq, h, gx1, gy1
+
+
+@njit(cache=True)
 def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
                   zero_side, contact_steps, launch, loops, mass, piece, ground, prm, cells, verts,
                   cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts, since_vertex):
@@ -760,11 +805,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     given = False
     lift = False
     from_contact = False
-    # the half cell it starts in: the one its velocity (at rest: the slope) points into
-    if vx != 0.0 or vy != 0.0:
-        kw, kq = half_cell_at(x, y, vx, vy, x_min, y_max, cw, ch)
-    else:
-        kw, kq = half_cell_at(x, y, -gx, -gy, x_min, y_max, cw, ch)
+    kw, kq = entry_half_cell(x, y, vx, vy, gx, gy, x_min, y_max, cw, ch)
     loaded = False  # the current patch (whole grid) and its coefficients
     pig = -1
     pjg = -1
@@ -797,11 +838,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             pjg = jg
             loaded = True
             fresh = True
-        fu = (x - x_min) / cw - 0.5 - jg
-        fv = (y_max - y) / ch - 0.5 - ig
-        h = z00 + ca * fu + cb * fv + cc * fu * fv
-        gx = (ca + cc * fv) / cw
-        gy = -(cb + cc * fu) / ch
+        h, gx, gy = on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
         z = h
         nx, ny, nz = unit_normal(gx, gy)
         speed = math.sqrt(vx * vx + vy * vy + vz * vz)
@@ -1443,9 +1480,24 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
             else:
                 # a flight, from the patch the rebound moves into (the one ahead where the
                 # impact lies on a patch boundary): the contact phase's test of the ground
-                # ahead launches it (see there), so that it never ends where it starts
-                mode = CONTACT
-                launch = True
+                # ahead launches it (see there), so that it never ends where it starts. The
+                # usual case, a take-off from the half cell it is in, is taken here, without
+                # the contact phase (the same test, the same result, less work per rebound)
+                go, kw1, kq1, h1, gx1, gy1 = takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem,
+                                                               nodata, geo, prm)
+                if go:
+                    kw = kw1
+                    kq = kq1
+                    z = h1
+                    gx = gx1
+                    gy = gy1
+                    loops += 1  # the pass the contact phase would have made
+                    mode = FLY
+                    given = True
+                    from_contact = False
+                else:
+                    mode = CONTACT
+                    launch = True
 
         if record_vertices:
             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
