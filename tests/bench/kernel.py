@@ -43,20 +43,20 @@ def load_model():
     return rf
 
 
-#: Both sides of the yardstick are timed this many times and the fastest run is reported
-#: (on a shared machine single runs of either vary by up to 50 %).
-REPEATS = 3
+#: Both sides of the yardstick are timed this many times, in turns (loop, kernel, kernel
+#: with rolling, again), and the fastest run of each is reported: on a shared machine single
+#: runs vary by up to 50 %, and in turns a slow spell of the machine hits both sides.
+REPEATS = 5
 
 
 def minimal_loop(path, blocks, threads):
-    best = None
-    for _ in range(REPEATS):
-        out = subprocess.run([sys.executable, str(path), "--blocks", str(blocks), "--threads",
-                              str(threads)], capture_output=True, text=True, check=True)
-        run = json.loads(out.stdout.strip().splitlines()[-1])
-        if best is None or run["wall_s"] < best["wall_s"]:
-            best = run
-    return best
+    out = subprocess.run([sys.executable, str(path), "--blocks", str(blocks), "--threads",
+                          str(threads)], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def fastest(runs):
+    return min(runs, key=lambda run: run["wall_s"])
 
 
 def yardstick_slope(path):
@@ -66,7 +66,7 @@ def yardstick_slope(path):
     return mod.slope()
 
 
-def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
+def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False, repeats=1):
     # the minimal loop puts heights at nodes (j, i) = (x, y), y growing downhill; here
     # heights sit at cell centres, row 0 to the north: centre (i, j) at (j, -i)
     terr = rf.Terrain(dem, -0.5, 0.5, 1.0, 1.0)
@@ -79,7 +79,7 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
     rf.simulate(terr, rf.Releases(x0[:4], -y0[:4], 20.0, 1.0), params, table=table,
                 threads=threads)  # compile / load the cache
     wall = np.inf
-    for _ in range(REPEATS):  # the best of a few runs: the least disturbed by the machine
+    for _ in range(repeats):  # the best of a few runs: the least disturbed by the machine
         t = time.perf_counter()
         run = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
         if time.perf_counter() - t < wall:
@@ -167,10 +167,13 @@ def main():
     print(f"RockGIS kernel benchmark ({a.blocks} blocks, {a.threads} threads)")
     if loop.exists():
         dem = yardstick_slope(loop)
-        ref = minimal_loop(loop, a.blocks, a.threads)
-        ours = kernel_on_slope(rf, dem, a.blocks, a.threads)
-        full = kernel_on_slope(rf, dem, a.blocks, a.threads, rolling=True)
-        print(f"(each the fastest of {REPEATS} runs)")
+        refs, ourss, fulls = [], [], []
+        for _ in range(REPEATS):
+            refs.append(minimal_loop(loop, a.blocks, a.threads))
+            ourss.append(kernel_on_slope(rf, dem, a.blocks, a.threads))
+            fulls.append(kernel_on_slope(rf, dem, a.blocks, a.threads, rolling=True))
+        ref, ours, full = fastest(refs), fastest(ourss), fastest(fulls)
+        print(f"(each the fastest of {REPEATS} runs, taken in turns)")
         print("minimal loop (5 ms Euler, yardstick):", json.dumps(ref))
         print("RockGIS kernel, same physics:         ", json.dumps(ours))
         print("RockGIS kernel, rolling on:           ", json.dumps(full))
