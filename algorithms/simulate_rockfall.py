@@ -42,6 +42,7 @@ from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, QT
                                      SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
 from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
+from ..rockgis_plugin.phase_times import PhaseTimes
 from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
                                                 generic_check_values, read_inputs)
 from .base import RockGISAlgorithm
@@ -316,6 +317,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 raise QgsProcessingException("ENGINE dask: {}".format(err)) from err
 
         t_start = time.perf_counter()
+        times = PhaseTimes()
         # ---- read and check everything before any work -----------------------------------
         percentages = parse_percentages(
             self.parameterAsString(parameters, self.DENSITY_PERCENTAGES, context),
@@ -338,7 +340,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                            + ([self.TRAJECTORIES] if trajectories_wanted else []),
                            rasters=self.RASTER_LAYOUTS)
 
+        times.lap("reading and checking inputs")
         terrain = inputs.terrain(feedback)
+        times.lap("terrain and kernel load")
 
         if inputs.used_fields:
             feedback.pushInfo("SOURCES: fields used: {}.".format(", ".join(inputs.used_fields)))
@@ -350,10 +354,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
         # ---- simulate ------------------------------------------------------------------
         runs = self._simulate(terrain, inputs, trajectories_wanted, feedback)
+        times.lap("simulation")
 
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, inputs.grid, inputs.dem_crs, runs,
-                           percentages, trajectories_wanted, t_start)
+                           percentages, trajectories_wanted, t_start, times)
 
     # ------------------------------------------------------------------------------------
     def _check_size(self, inputs, feedback):
@@ -520,7 +525,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         return sink, dest_id
 
     def _write(self, parameters, context, feedback, grid, dem_crs, runs, percentages,
-               trajectories_wanted, t_start):
+               trajectories_wanted, t_start, times):
         """Trace the density polygons, then write every output. Cancelled (or failed) while
         writing: what was written is removed, so the outputs exist whole or not at all."""
         # density polygons of the stopped blocks of all runs (before anything is written)
@@ -535,10 +540,12 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                                                 DENSITY_SHARE))
         if feedback.isCanceled():
             raise self.cancelled()
+        times.lap("density polygons")
         written = []
         try:
             results = self._write_outputs(parameters, context, feedback, grid, dem_crs, runs,
-                                          polygons, xs.size, trajectories_wanted, written)
+                                          polygons, xs.size, trajectories_wanted, written,
+                                          times)
         except BaseException:
             remove_outputs(written, context)
             raise
@@ -546,10 +553,22 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             remove_outputs(written, context)
             raise self.cancelled("Cancelled by the user while writing: the outputs written so "
                                  "far were removed; nothing was written.")
-        return self._numbers(feedback, runs, results, t_start)
+        results = self._numbers(feedback, runs, results, t_start)
+        # where the time went; the simulation split into trajectories, raster merge and the
+        # rest (set-up, assembly of the results)
+        kernel = sum(res.summary.get("kernel_time_s", 0.0) for *_x, res in runs)
+        merge = sum(res.summary.get("raster_time_s", 0.0) for *_x, res in runs)
+        if "simulation" in times.phases:
+            detail = {"simulation": {"trajectories": kernel, "raster merge": merge,
+                                     "set-up and assembly": max(
+                                         0.0, times.phases["simulation"] - kernel - merge)}}
+        else:
+            detail = {}
+        feedback.pushInfo(times.text(detail))
+        return results
 
     def _write_outputs(self, parameters, context, feedback, grid, dem_crs, runs, polygons,
-                       n_stopped, trajectories_wanted, written):
+                       n_stopped, trajectories_wanted, written, times):
         """Write the outputs, appending each destination to ``written`` as it is created;
         None when the user cancels (checked every WRITE_BATCH stop points and between
         outputs)."""
@@ -574,14 +593,20 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                 GEOMETRY_POINT_Z, dem_crs)
         written.append(dest)
         for run, _seed, _rel, res in runs:
-            for k, feature in enumerate(sio.stop_features(res.stops, run, fields), start=1):
-                sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
-                if k % WRITE_BATCH == 0 and step(WRITE_BATCH):
-                    del sink
-                    return None
-            step(int(res.stops["x"].size) % WRITE_BATCH)
+            batch = []
+            for feature in sio.stop_features(res.stops, run, fields):
+                batch.append(feature)
+                if len(batch) == WRITE_BATCH:
+                    sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+                    batch = []
+                    if step(WRITE_BATCH):
+                        del sink
+                        return None
+            sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+            step(len(batch))
         del sink
         results[self.STOP_POINTS] = dest
+        times.lap("writing STOP_POINTS")
         if step():
             return None
 
@@ -589,6 +614,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         acc = RunRasters(grid.array.shape)
         for _run, _seed, rel, res in runs:
             acc.add(res, len(rel))
+        times.lap("raster summaries")
         rasters = (
             (self.PASSAGE_FREQUENCY, [acc.passage], [self.LEGEND_LABELS[self.PASSAGE_FREQUENCY]],
              gdal.GDT_Int32, -1, "passage_frequency.qml"),
@@ -607,6 +633,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             written.append(path)
             write_raster(path, bands, names, grid, nodata=nodata, dtype=dtype)
             results[key] = path
+            times.lap("writing " + key)
             if step(1):
                 return None
 
@@ -618,6 +645,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                       polygons, dem_crs, DENSITY_POLYGON_FIELDS, feedback,
                                       what="stopped blocks", written=written)
         results[self.DENSITY_POLYGONS] = dest
+        times.lap("writing DENSITY_POLYGONS")
         if step(1):
             return None
 
@@ -636,6 +664,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     return None
             del sink
             results[self.TRAJECTORIES] = dest
+            times.lap("writing TRAJECTORIES")
             if step():
                 return None
 
@@ -649,6 +678,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             if key in results:
                 self._style(context, results[key], qml,
                             band_label=self.LEGEND_LABELS.get(key))
+        times.lap("styles")
         return results
 
     def _numbers(self, feedback, runs, results, t_start):

@@ -459,17 +459,19 @@ def stop_fields():
 def stop_features(stops, run, fields):
     """QgsFeatures (PointZ at the stop) of one run's stops dict (rockfall result.stops)."""
     status_names = list(STATUS_NAMES)
-    cols = [stops["block_id"], stops["root_id"], stops["parent_id"], stops["generation"],
-            stops["source_id"]]
-    floats = [stops["volume_m3"], stops["mass_kg"], stops["runout_m"], stops["max_energy_kj"]]
-    x, y, z = stops["x"], stops["y"], stops["z"]
-    for k in range(x.size):
+    run = int(run)
+    # columns as Python lists (tolist: Python ints and floats), read row by row
+    int_keys = ("block_id", "root_id", "parent_id", "generation", "source_id")
+    float_keys = ("volume_m3", "mass_kg", "runout_m", "max_energy_kj")
+    ints = zip(*(stops[k].tolist() for k in int_keys))
+    floats = zip(*(stops[k].tolist() for k in float_keys))
+    for x, y, z, id_cols, float_cols, impacts, status in zip(
+            stops["x"].tolist(), stops["y"].tolist(), stops["z"].tolist(), ints, floats,
+            stops["impacts"].tolist(), stops["status"].tolist()):
         feature = QgsFeature(fields)
-        feature.setGeometry(QgsGeometry(QgsPoint(float(x[k]), float(y[k]), float(z[k]))))
-        feature.setAttributes([int(c[k]) for c in cols] + [int(run)]
-                              + [float(c[k]) for c in floats]
-                              + [int(stops["impacts"][k]),
-                                 status_names[int(stops["status"][k])]])
+        feature.setGeometry(QgsGeometry(QgsPoint(x, y, z)))
+        feature.setAttributes([*id_cols, run, *float_cols, int(impacts),
+                               status_names[int(status)]])
         yield feature
 
 

@@ -121,6 +121,30 @@ def test_no_fragmentation_registry(run_alg, site, tmp_path, feedback):
     # the coverage grid misses the southern DEM rows: warned with its share
     assert any("DEFAULT_CLASS" in w and "%" in w for w in feedback.warnings)
     assert any("Run 1/1" in i and "c.o.g." in i for i in feedback.infos)
+    check_phase_times(feedback)
+
+
+def check_phase_times(feedback):
+    """The log's "Time by phase" line: every phase in the order it happens, each output
+    written, the simulation split, and the phases adding up to no more than the total."""
+    import re
+
+    from rockgis.rockgis_plugin.phase_times import PREFIX
+    lines = [i for i in feedback.infos if i.startswith(PREFIX)]
+    assert len(lines) == 1, feedback.infos
+    line = lines[0]
+    names = ["reading and checking inputs", "terrain and kernel load", "simulation",
+             "density polygons", "writing STOP_POINTS", "raster summaries",
+             "writing PASSAGE_FREQUENCY", "writing KINETIC_ENERGY", "writing PASSING_HEIGHT",
+             "writing REACH_PROBABILITY", "writing DENSITY_POLYGONS", "styles"]
+    where = [line.index(name + " ") for name in names]
+    assert where == sorted(where)
+    assert "trajectories" in line and "raster merge" in line
+    body = "; " + line[len(PREFIX):].split("; total")[0].strip()
+    phases = [float(sec) for _name, sec in re.findall(r"; ([a-zA-Z_ ]+?) (\d+\.\d+) s", body)]
+    total = float(re.search(r"total (\d+\.\d+) s", line).group(1))
+    assert len(phases) >= len(names) - 1 and all(v >= 0.0 for v in phases)
+    assert sum(phases) <= total + 0.01 * len(phases)
 
 
 def test_fragmentation_mass_balance(run_alg, site, tmp_path):

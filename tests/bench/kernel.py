@@ -21,9 +21,12 @@ import importlib.util
 import json
 import os
 import pathlib
+import re
 import resource
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -152,6 +155,42 @@ def event(threads):
                 "stopped_share": round(float((sw["status"] == 0).mean()), 3)}}
 
 
+def event_through_qgis_process(repeats=2):
+    """The same 10,000 m3 event where users run it: rockgis:simulaterockfall through
+    qgis_process, with the demo's inputs and outputs (resources/demo/run_demo.py), the
+    fastest of `repeats` runs after one that may load or compile the kernel. Returns the
+    wall time, the algorithm's own time ("Done in") and its "Time by phase" line."""
+    spec = importlib.util.spec_from_file_location("run_demo",
+                                                  ROOT / "resources" / "demo" / "run_demo.py")
+    demo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(demo)
+    demo.register_package()
+    from rockgis_dev.qgis_process_runner import QgisProcess
+    work = tempfile.mkdtemp(prefix="rockgis_bench_")
+    try:
+        qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=str(ROOT),
+                         plugins_dir=demo.plugin_path(work))
+        qp.enable()
+        best = None
+        for k in range(repeats + 1):
+            out = {name: os.path.join(work, "{}{}{}".format(name, k, ext)) for name, ext in (
+                ("stop_points", ".gpkg"), ("density_polygons", ".gpkg"),
+                ("passage_frequency", ".tif"), ("kinetic_energy", ".tif"),
+                ("passing_height", ".tif"), ("reach_probability", ".tif"))}
+            out["ibsd_limit"] = None
+            _results, log, wall = demo.simulate(qp, out)
+            done = [float(m.group(1)) for m in (re.search(r"Done in (\d+\.\d+) s", line)
+                                                for line in log) if m]
+            phases = [line for line in log if line.startswith("Time by phase:")]
+            run = {"wall_s": round(wall, 2), "algorithm_s": done[0] if done else None,
+                   "phases": phases[0] if phases else "(no phase line in the log)"}
+            if k > 0 and (best is None or run["wall_s"] < best["wall_s"]):
+                best = run
+        return best
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--blocks", type=int, default=20000)
@@ -196,6 +235,14 @@ def main():
     print("10,000 m3 event, paper Table 1, fragmentation on:", json.dumps(ev))
     print(f"event kernel time {ev['kernel_wall_s']} s on {a.threads} threads "
           f"(target < 5 s; the paper: 30-40 min)")
+    qp = event_through_qgis_process()
+    startup = (qp["wall_s"] - qp["algorithm_s"]) if qp["algorithm_s"] is not None else None
+    extra = qp["wall_s"] - ev["kernel_wall_s"]
+    print(f"the same event through qgis_process (the demo's inputs and six outputs, fastest "
+          f"of 2 runs): {qp['wall_s']} s end to end, {qp['algorithm_s']} s in the algorithm, "
+          f"so {startup:.1f} s of start-up, plugin load and exit; {extra:.1f} s more than "
+          f"simulate() in Python")
+    print(qp["phases"])
     nf = ev["no_fragmentation"]
     print(f"example site, {ev['ibsd_blocks']} blocks without fragmentation: "
           f"{nf['impacts_per_block']} impacts per block, {nf['zero_length_flights']} flights "
