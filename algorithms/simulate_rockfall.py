@@ -558,13 +558,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # rest (set-up, assembly of the results)
         kernel = sum(res.summary.get("kernel_time_s", 0.0) for *_x, res in runs)
         merge = sum(res.summary.get("raster_time_s", 0.0) for *_x, res in runs)
-        if "simulation" in times.phases:
-            detail = {"simulation": {"trajectories": kernel, "raster merge": merge,
-                                     "set-up and assembly": max(
-                                         0.0, times.phases["simulation"] - kernel - merge)}}
-        else:
-            detail = {}
-        feedback.pushInfo(times.text(detail))
+        rest = max(0.0, times.phases["simulation"] - kernel - merge)
+        feedback.pushInfo(times.text({"simulation": {
+            "trajectories": kernel, "raster merge": merge, "set-up and assembly": rest}}))
         return results
 
     def _write_outputs(self, parameters, context, feedback, grid, dem_crs, runs, polygons,

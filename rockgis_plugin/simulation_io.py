@@ -470,8 +470,7 @@ def stop_features(stops, run, fields):
             stops["impacts"].tolist(), stops["status"].tolist()):
         feature = QgsFeature(fields)
         feature.setGeometry(QgsGeometry(QgsPoint(x, y, z)))
-        feature.setAttributes([*id_cols, run, *float_cols, int(impacts),
-                               status_names[int(status)]])
+        feature.setAttributes([*id_cols, run, *float_cols, impacts, status_names[status]])
         yield feature
 
 

@@ -541,9 +541,14 @@ def test_registered_via_plugin_class(registry):
     assert mod.MAIN_ALGORITHM_ID == "rockgis:simulaterockfall"
 
 
-def _model_tier_run(tmp_path, source):
-    """tests/support/without_qgis.py on one test file with ``source`` in tmp_path."""
-    (tmp_path / "test_probe.py").write_text(textwrap.dedent(source))
+def _model_tier_run(tmp_path, source=None):
+    """tests/support/without_qgis.py on tmp_path, with one test file of ``source`` there
+    (None: no test file)."""
+    probe = tmp_path / "test_probe.py"
+    if source is None:
+        probe.unlink(missing_ok=True)
+    else:
+        probe.write_text(textwrap.dedent(source))
     return subprocess.run(
         [sys.executable, str(REPO_ROOT / "tests" / "support" / "without_qgis.py"), "-q",
          "-p", "no:cacheprovider", str(tmp_path)],
@@ -565,11 +570,7 @@ def test_the_model_tier_runner_blocks_qgis_and_gdal(tmp_path):
                 import {}
         """.format(module))
         assert bad.returncode == 1 and "is blocked" in bad.stdout, bad.stdout + bad.stderr
-    (tmp_path / "test_probe.py").unlink()
-    empty = subprocess.run(
-        [sys.executable, str(REPO_ROOT / "tests" / "support" / "without_qgis.py"), "-q",
-         "-p", "no:cacheprovider", str(tmp_path)],
-        cwd=str(tmp_path), capture_output=True, text=True, timeout=300)
+    empty = _model_tier_run(tmp_path)
     assert empty.returncode == 1 and "no tests collected" in empty.stderr
 
 

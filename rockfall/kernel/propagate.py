@@ -702,6 +702,21 @@ def tangent_velocity(wx, wy, wz, gx, gy):
 
 
 @njit(cache=True)
+def window(geo):
+    """The geometry vector of a DEM window (Terrain.kernel_geometry): the whole grid's
+    origin (x_min, y_max), the cell size (cw, ch), and the window's first row and column
+    in the whole grid (r0, c0; see kernel.terrain.surface)."""
+    return geo[0], geo[1], geo[2], geo[3], int(geo[4]), int(geo[5])
+
+
+@njit(cache=True)
+def within_friction(nz, mu):
+    """True where a surface of unit normal z-component nz is no steeper than the friction
+    angle of coefficient mu (tan(slope) <= mu): a slow piece may rest there."""
+    return 1.0 - nz * nz <= mu * mu * nz * nz
+
+
+@njit(cache=True)
 def on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch):
     """Height and gradient (dh/dx, dh/dy) at (x, y) on patch (ig, jg) of the whole grid, of
     coefficients z00, ca, cb, cc (see patch_at)."""
@@ -726,14 +741,11 @@ def takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem, nodata, geo, prm):
     flight: does it leave the ground at once, from the half cell it is in (the velocity
     leaves the patch ahead, and not along the half cell's boundary)? Returns (yes, kw, kq,
     h, gx, gy): the half cell, and height and gradient there, as contact_phase finds them."""
-    x_min = geo[0]
-    y_max = geo[1]
-    cw = geo[2]
-    ch = geo[3]
+    x_min, y_max, cw, ch, r0, c0 = window(geo)
     kw, kq = entry_half_cell(x, y, vx, vy, gx, gy, x_min, y_max, cw, ch)
     jg = (kw - 1) >> 1
     ig = (kq - 1) >> 1
-    usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - int(geo[4]), jg - int(geo[5]))
+    usable, hole, z00, ca, cb, cc = patch_at(dem, nodata, ig - r0, jg - c0)
     if not usable:
         return False, kw, kq, 0.0, gx, gy
     h, gx1, gy1 = on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
@@ -774,12 +786,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     dem, nodata, cls, rn_t, rt_t, mu_t, geo = ground
     _c_off, _c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
     _v_off, _v_cap, vx_out, vy_out, vz_out, v_piece = verts
-    x_min = geo[0]
-    y_max = geo[1]
-    cw = geo[2]
-    ch = geo[3]
-    r0 = int(geo[4])
-    c0 = int(geo[5])
+    x_min, y_max, cw, ch, r0, c0 = window(geo)
     rows, cols = dem.shape
     g = prm[P_G]
     half_g = 0.5 * g
@@ -1187,7 +1194,7 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
 
     A piece goes through phases until it is done: a flight (fly: the exact parabola to the
     first contact), the contact phase (sliding and rolling, walked half cell by half cell,
-    see contact_patch and the loop below), and at every impact the rebound (rebound, Eq. 3)
+    see contact_phase), and at every impact the rebound (rebound, Eq. 3)
     and the breakage test (breakage, Eqs. 1-8), which may replace it by fragments on the
     stack. Its stop is written by write_stop.
     """
@@ -1196,12 +1203,7 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     p_off, p_cap = stops[0], stops[1]
     c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
     v_off, v_cap, vx_out, vy_out, vz_out, v_piece = verts
-    x_min = geo[0]  # origin of the whole grid (see kernel.terrain.surface)
-    y_max = geo[1]
-    cw = geo[2]
-    ch = geo[3]
-    r0 = int(geo[4])  # the window's first row and column in the whole grid
-    c0 = int(geo[5])
+    x_min, y_max, cw, ch, r0, c0 = window(geo)
     rows, cols = dem.shape
     g = prm[P_G]
     density = prm[P_DENSITY]
@@ -1314,7 +1316,7 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                     # at rest only where the slope is within the friction angle (D4)
                     cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
                     mu = mu_t[cls[cidx // cols, cidx % cols]]
-                    if 1.0 - nz * nz <= mu * mu * nz * nz:
+                    if within_friction(nz, mu):
                         mode = DONE
                     else:
                         mode = CONTACT
@@ -1463,7 +1465,7 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
                 # at rest only where the slope is within the friction angle of the ground
                 # (in both modes); elsewhere the slow piece slides on
                 mu = mu_t[k_cls]
-                if 1.0 - nz * nz <= mu * mu * nz * nz:
+                if within_friction(nz, mu):
                     mode = DONE
                     status = STOPPED
                     break

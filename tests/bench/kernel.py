@@ -69,7 +69,9 @@ def yardstick_slope(path):
     return mod.slope()
 
 
-def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False, repeats=1):
+def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
+    """One timed run of the kernel on the yardstick's slope (main() takes the fastest of
+    REPEATS, in turns with the loop)."""
     # the minimal loop puts heights at nodes (j, i) = (x, y), y growing downhill; here
     # heights sit at cell centres, row 0 to the north: centre (i, j) at (j, -i)
     terr = rf.Terrain(dem, -0.5, 0.5, 1.0, 1.0)
@@ -81,13 +83,9 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False, repeats=1):
     params = rf.Params(fragmentation=False, rolling=rolling, size_effect=0.0)
     rf.simulate(terr, rf.Releases(x0[:4], -y0[:4], 20.0, 1.0), params, table=table,
                 threads=threads)  # compile / load the cache
-    wall = np.inf
-    for _ in range(repeats):  # the best of a few runs: the least disturbed by the machine
-        t = time.perf_counter()
-        run = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
-        if time.perf_counter() - t < wall:
-            wall = time.perf_counter() - t
-            res = run
+    t = time.perf_counter()
+    res = rf.simulate(terr, rel, params, table=table, seed=seed, threads=threads)
+    wall = time.perf_counter() - t
     s = res.stops
     return {"blocks": blocks, "threads": threads, "rolling": rolling, "wall_s": round(wall, 4),
             "trajectories_per_s": round(blocks / wall, 1),
