@@ -710,6 +710,16 @@ def window(geo):
 
 
 @njit(cache=True)
+def safety_limits(prm):
+    """(max_time, max_path, max_contact_steps, max_passes): a piece's safety limits (status
+    `limit`), the last the guard on its loop's passes (config.LOOP_PASSES_PER_CONTACT_STEP
+    per allowed contact step)."""
+    max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
+    return (prm[P_MAX_TIME], prm[P_MAX_PATH], max_contact_steps,
+            int(prm[P_LOOP_PASSES]) * max_contact_steps)
+
+
+@njit(cache=True)
 def within_friction(nz, mu):
     """True where a surface of unit normal z-component nz is no steeper than the friction
     angle of coefficient mu (tan(slope) <= mu): a slow piece may rest there."""
@@ -791,11 +801,9 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     g = prm[P_G]
     half_g = 0.5 * g
     vstop = prm[P_VSTOP]
-    max_time = prm[P_MAX_TIME]
-    max_path = prm[P_MAX_PATH]
+    max_time, max_path, max_contact_steps, max_passes = safety_limits(prm)
     contact_step = prm[P_CONTACT_STEP]
     contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
-    max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
     takeoff_eps = prm[P_TAKEOFF_ANGLE]
@@ -805,7 +813,6 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     bnd_tol = prm[P_BOUNDARY_TOL]
     turn_back = prm[P_TURN_BACK]
     tiny = prm[P_TINY]
-    max_passes = int(prm[P_LOOP_PASSES]) * max_contact_steps
 
     mode = CONTACT
     impact = False
@@ -1214,17 +1221,14 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     e_threshold = prm[P_ETHRESHOLD_J]
     p_br = prm[P_PBR]
     max_impacts = int(prm[P_MAX_IMPACTS])
-    max_time = prm[P_MAX_TIME]
-    max_path = prm[P_MAX_PATH]
+    max_time, max_path, _max_contact_steps, max_passes = safety_limits(prm)
     tol = prm[P_TOL]
     roll_vn = prm[P_ROLL_VN]
     contact_impact_vn = prm[P_CONTACT_IMPACT_VN]
-    max_contact_steps = int(prm[P_MAX_CONTACT_STEPS])
     record_vertices = prm[P_RECORD_VERTICES] > 0.5
     vertex_spacing = prm[P_VERTEX_SPACING]
     takeoff_eps = prm[P_TAKEOFF_ANGLE]
     zero_flights_max = int(prm[P_ZERO_FLIGHTS_MAX])
-    max_passes = int(prm[P_LOOP_PASSES]) * max_contact_steps
 
     n_zero = 0
     n_final = 0
