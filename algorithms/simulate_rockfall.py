@@ -42,7 +42,7 @@ from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, QT
                                      SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
 from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
-from ..rockgis_plugin.phase_times import PhaseTimes
+from ..rockgis_plugin.phase_times import PhaseTimes, clock_line, mark
 from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
                                                 generic_check_values, read_inputs)
 from .base import RockGISAlgorithm
@@ -292,6 +292,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             self.addOutput(QgsProcessingOutputNumber(key, self.translated(title)))
 
     def checkParameterValues(self, parameters, context):
+        mark("parameter check")
         ok, message = super().checkParameterValues(generic_check_values(parameters), context)
         if not ok:
             return ok, message
@@ -305,6 +306,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
     # ------------------------------------------------------------------------------------
     def processAlgorithm(self, parameters, context, feedback):
+        mark("algorithm start")
+        try:
+            return self._process(parameters, context, feedback)
+        finally:
+            mark("algorithm end")
+            line = clock_line()  # only when asked for (phase_times.CLOCK_ENV: make bench)
+            if line:
+                feedback.pushInfo(line)
+
+    def _process(self, parameters, context, feedback):
         check_dependencies()
         self._engine = (self.parameterAsEnum(parameters, self.ENGINE, context),
                         (self.parameterAsString(parameters, self.DASK_SCHEDULER, context)
@@ -341,7 +352,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                            rasters=self.RASTER_LAYOUTS)
 
         times.lap("reading and checking inputs")
-        terrain = inputs.terrain(feedback)
+        load_times = {}
+        terrain = inputs.terrain(feedback, load_times)
         times.lap("terrain and kernel load")
 
         if inputs.used_fields:
@@ -358,7 +370,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, inputs.grid, inputs.dem_crs, runs,
-                           percentages, trajectories_wanted, t_start, times)
+                           percentages, trajectories_wanted, t_start, times, load_times)
 
     # ------------------------------------------------------------------------------------
     def _check_size(self, inputs, feedback):
@@ -525,7 +537,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         return sink, dest_id
 
     def _write(self, parameters, context, feedback, grid, dem_crs, runs, percentages,
-               trajectories_wanted, t_start, times):
+               trajectories_wanted, t_start, times, load_times=None):
         """Trace the density polygons, then write every output. Cancelled (or failed) while
         writing: what was written is removed, so the outputs exist whole or not at all."""
         # density polygons of the stopped blocks of all runs (before anything is written)
@@ -559,8 +571,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         kernel = sum(res.summary.get("kernel_time_s", 0.0) for *_x, res in runs)
         merge = sum(res.summary.get("raster_time_s", 0.0) for *_x, res in runs)
         rest = max(0.0, times.phases["simulation"] - kernel - merge)
-        feedback.pushInfo(times.text({"simulation": {
-            "trajectories": kernel, "raster merge": merge, "set-up and assembly": rest}}))
+        feedback.pushInfo(times.text({
+            "terrain and kernel load": load_times or {},
+            "simulation": {"trajectories": kernel, "raster merge": merge,
+                           "set-up and assembly": rest}}))
         return results
 
     def _write_outputs(self, parameters, context, feedback, grid, dem_crs, runs, polygons,
@@ -584,23 +598,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             return feedback.isCanceled()
 
         # stop points
-        fields = sio.stop_fields()
-        sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
-                                GEOMETRY_POINT_Z, dem_crs)
-        written.append(dest)
-        for run, _seed, _rel, res in runs:
-            batch = []
-            for feature in sio.stop_features(res.stops, run, fields):
-                batch.append(feature)
-                if len(batch) == WRITE_BATCH:
-                    sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
-                    batch = []
-                    if step(WRITE_BATCH):
-                        del sink
-                        return None
-            sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
-            step(len(batch))
-        del sink
+        dest = self._write_stop_points(parameters, context, dem_crs, runs, written, step)
+        if dest is None:
+            return None
         results[self.STOP_POINTS] = dest
         times.lap("writing STOP_POINTS")
         if step():
@@ -676,6 +676,60 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                             band_label=self.LEGEND_LABELS.get(key))
         times.lap("styles")
         return results
+
+    def _write_stop_points(self, parameters, context, dem_crs, runs, written, step):
+        """Write STOP_POINTS; its destination, or None when the user cancels. ``step(n)``
+        reports n more features written and returns True when the user has cancelled.
+
+        The layer is created by the feature sink. A GeoPackage file given by its path (what
+        qgis_process and most dialog runs write) then gets its rows in bulk, in one SQL
+        transaction (rockgis_plugin.gpkg_writer: the same features, fields, ids, spatial
+        index and extent as the sink writes, several times faster); temporary outputs,
+        memory layers, provider URIs and other formats get the features through the sink,
+        WRITE_BATCH at a time."""
+        from ..rockgis_plugin import gpkg_writer
+        from ..rockgis_plugin import simulation_io as sio
+        from ..rockgis_plugin.outputs import given_destination
+
+        fields = sio.stop_fields()
+        sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
+                                GEOMETRY_POINT_Z, dem_crs)
+        written.append(dest)
+        path = None
+        if given_destination(parameters, self.STOP_POINTS, context) is not None:
+            path = gpkg_writer.geopackage_path(dest)
+        if path is not None:
+            del sink  # the empty layer, as the sink makes it
+            try:
+                layer = gpkg_writer.open_points(path, fields.names())
+            except gpkg_writer.NotBulkWritable:
+                layer = None
+            if layer is not None:
+                for run, _seed, _rel, res in runs:
+                    s = res.stops
+                    layer.append(s["x"], s["y"], s["z"], sio.stop_columns(s, run))
+                    if step(s["x"].size):
+                        layer.rollback()
+                        return None
+                layer.commit()
+                return dest
+            # not a layer the bulk writer knows (never seen): through the sink after all
+            sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
+                                    GEOMETRY_POINT_Z, dem_crs)
+        for run, _seed, _rel, res in runs:
+            batch = []
+            for feature in sio.stop_features(res.stops, run, fields):
+                batch.append(feature)
+                if len(batch) == WRITE_BATCH:
+                    sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+                    batch = []
+                    if step(WRITE_BATCH):
+                        del sink
+                        return None
+            sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+            step(len(batch))
+        del sink
+        return dest
 
     def _numbers(self, feedback, runs, results, t_start):
         # numbers and the summary

@@ -76,7 +76,7 @@ def check_destination(destination, key, creates_folders=False):
     os.remove(probe)
 
 
-def _given_destination(parameters, key, context):
+def given_destination(parameters, key, context):
     """The destination as the user gave it, without resolving it.
 
     parameterAsOutputLayer must not be called for the check: for a temporary output it
@@ -103,7 +103,7 @@ def check_destinations(alg, parameters, context, keys, file_keys=(), rasters=Non
     will be written there; keys not in it are taken as one band of 32-bit reals."""
     rasters = rasters or {}
     for key in keys:
-        destination = _given_destination(parameters, key, context)
+        destination = given_destination(parameters, key, context)
         if destination is None:
             continue
         definition = alg.parameterDefinition(key)
@@ -115,7 +115,7 @@ def check_destinations(alg, parameters, context, keys, file_keys=(), rasters=Non
             n_bands, dtype, nodata = rasters.get(key, (1, gdal.GDT_Float32, None))
             check_raster_format(path, key, n_bands, dtype, nodata)
     for key in file_keys:
-        destination = _given_destination(parameters, key, context)
+        destination = given_destination(parameters, key, context)
         if destination is not None:
             check_destination(destination, key, True)
 

@@ -1,5 +1,6 @@
 """Where an algorithm's time goes: the wall time of its named phases, in the order they
 happen, reported in one line of the log (and read back by ``make bench``)."""
+import os
 import time
 
 #: The log line's first words (tests/bench/kernel.py finds the line by them).
@@ -33,3 +34,42 @@ class PhaseTimes:
                 name, seconds, " ({})".format(", ".join(
                     "{} {:.2f} s".format(k, v) for k, v in extra.items())) if extra else ""))
         return "{} {}; total {:.2f} s.".format(PREFIX, "; ".join(parts), self.total())
+
+
+#: The environment variable that asks for the process clock line (``make bench`` sets it).
+CLOCK_ENV = "ROCKGIS_PROCESS_CLOCK"
+
+#: The first words of the process clock line.
+CLOCK_PREFIX = "Process clock:"
+
+#: Moments of this process (name -> seconds since the epoch, time.time()), in the order they
+#: happened: when the plugin began loading, when its provider was registered, when an
+#: algorithm began and ended. A parent that started the process (qgis_process) and saw it end
+#: places them between its own clock readings: start-up, plugin load, exit.
+MARKS = {}
+
+
+def mark(name):
+    """Note the moment ``name`` (the latest one of a name given twice)."""
+    MARKS.pop(name, None)
+    MARKS[name] = time.time()
+
+
+def clock_line():
+    """The process clock line (``Process clock: name=seconds; ...``, seconds since the epoch)
+    when CLOCK_ENV is set, else None."""
+    if not os.environ.get(CLOCK_ENV):
+        return None
+    return "{} {}.".format(CLOCK_PREFIX, "; ".join(
+        "{}={:.6f}".format(name, when) for name, when in MARKS.items()))
+
+
+def parse_clock_line(line):
+    """{name: seconds since the epoch} of a process clock line (clock_line)."""
+    body = line[len(CLOCK_PREFIX):].strip().rstrip(".")
+    marks = {}
+    for part in body.split(";"):
+        name, _sep, when = part.strip().rpartition("=")
+        if name:
+            marks[name] = float(when)
+    return marks

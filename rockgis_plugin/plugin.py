@@ -7,6 +7,7 @@ from qgis.PyQt.QtWidgets import QAction
 
 from ..processing_provider.provider import ICON_PATH, PROVIDER_ID, RockGISProvider
 from .compat import missing_dependencies, dependency_message
+from .phase_times import mark
 
 #: The algorithm the menu entry and the toolbar button open.
 MAIN_ALGORITHM_ID = "{}:simulaterockfall".format(PROVIDER_ID)
@@ -36,6 +37,7 @@ class RockGISPlugin:
         if self.provider is None:
             self.provider = RockGISProvider()
             QgsApplication.processingRegistry().addProvider(self.provider)
+            mark("provider registered")
 
     def initGui(self):
         self.initProcessing()

@@ -265,9 +265,10 @@ class SimulationInputs:
         except ValueError as err:
             raise QgsProcessingException("{}: {}".format(SOURCES, err)) from err
 
-    def terrain(self, feedback):
-        """The rockfall.Terrain, with the kernels loaded (simulation_io.prepare_terrain)."""
-        return sio.prepare_terrain(self.grid, self.points, feedback)
+    def terrain(self, feedback, times=None):
+        """The rockfall.Terrain, with the kernels loaded (simulation_io.prepare_terrain;
+        ``times``: a dict that gets the seconds of its parts)."""
+        return sio.prepare_terrain(self.grid, self.points, feedback, times)
 
 
 def read_inputs(alg, parameters, context, feedback):

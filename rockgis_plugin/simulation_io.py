@@ -33,11 +33,9 @@ from qgis.core import (
 )
 
 from ..rockfall import STATUS_NAMES
-from ..rockfall.warmup import COMPILE_TIME, kernel_cache_is_cold, load_kernels
 from .compat import REQUEST_NO_GEOMETRY, is_text_field, make_field
 from .attributes import attribute_number
 from .crs_scale import require_metric_crs
-from .kernel_warmup import wait_for_warmup
 from .raster_io import read_raster
 
 #: Optional fields of the release points: name -> (kind, description for messages).
@@ -211,11 +209,24 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
     return arrays, sorted(present.values())
 
 
-def prepare_terrain(grid, points, feedback):
+def prepare_terrain(grid, points, feedback, times=None):
     """The rockfall.Terrain of a DEM RasterGrid, with the kernels loaded (saying when the
-    first run compiles them) and the release points checked to lie on it."""
-    from ..rockfall.terrain import Terrain
+    first run compiles them) and the release points checked to lie on it.
 
+    ``times``: a dict that gets the seconds of its parts (numba import, kernel load,
+    terrain), for the algorithm's "Time by phase" line."""
+    import time
+
+    t_start = time.perf_counter()
+    # numba and the kernel cache are imported here, where a simulation is about to run, not
+    # when the plugin loads (rockfall.warmup reads numba's version from its metadata)
+    import numba  # noqa: F401  (timed apart from the kernels' own load)
+
+    from ..rockfall.terrain import Terrain
+    from ..rockfall.warmup import COMPILE_TIME, kernel_cache_is_cold, load_kernels
+    from .kernel_warmup import wait_for_warmup
+
+    t_numba = time.perf_counter()
     # QGIS desktop may be compiling the kernels in the background (kernel_warmup.py): wait
     # for it rather than compile them a second time in parallel
     wait_for_warmup(feedback)
@@ -224,12 +235,16 @@ def prepare_terrain(grid, points, feedback):
     if cold:
         feedback.pushInfo("Compiling the simulation kernel, once (first run on this computer; "
                           "{}).".format(COMPILE_TIME))
+    t_kernel = time.perf_counter()
     try:
         terrain = Terrain.from_geotransform(grid.array, grid.geotransform, grid.nodata_mask)
     except ValueError as err:
         raise QgsProcessingException("DEM: {}".format(err)) from err
     check_inside(terrain, points["x"], points["y"], points["fid"])
     report_holes(terrain, feedback)
+    if times is not None:
+        times.update({"numba import": t_numba - t_start, "kernel load": t_kernel - t_numba,
+                      "terrain": time.perf_counter() - t_kernel})
     return terrain
 
 
@@ -456,21 +471,25 @@ def stop_fields():
     return fields
 
 
+def stop_columns(stops, run):
+    """The attributes of one run's stops dict (rockfall result.stops), one Python list per
+    field of STOP_POINT_FIELDS, in that order (tolist: Python ints and floats)."""
+    status_names = list(STATUS_NAMES)
+    columns = {key: stops[key].tolist() for key in (
+        "block_id", "root_id", "parent_id", "generation", "source_id", "volume_m3", "mass_kg",
+        "runout_m", "max_energy_kj", "impacts")}
+    columns["run"] = [int(run)] * len(stops["x"])
+    columns["status"] = [status_names[s] for s in stops["status"].tolist()]
+    return [columns[name] for name, _kind in STOP_POINT_FIELDS]
+
+
 def stop_features(stops, run, fields):
     """QgsFeatures (PointZ at the stop) of one run's stops dict (rockfall result.stops)."""
-    status_names = list(STATUS_NAMES)
-    run = int(run)
-    # columns as Python lists (tolist: Python ints and floats), read row by row
-    int_keys = ("block_id", "root_id", "parent_id", "generation", "source_id")
-    float_keys = ("volume_m3", "mass_kg", "runout_m", "max_energy_kj")
-    ints = zip(*(stops[k].tolist() for k in int_keys))
-    floats = zip(*(stops[k].tolist() for k in float_keys))
-    for x, y, z, id_cols, float_cols, impacts, status in zip(
-            stops["x"].tolist(), stops["y"].tolist(), stops["z"].tolist(), ints, floats,
-            stops["impacts"].tolist(), stops["status"].tolist()):
+    for x, y, z, attributes in zip(stops["x"].tolist(), stops["y"].tolist(),
+                                   stops["z"].tolist(), zip(*stop_columns(stops, run))):
         feature = QgsFeature(fields)
         feature.setGeometry(QgsGeometry(QgsPoint(x, y, z)))
-        feature.setAttributes([*id_cols, run, *float_cols, impacts, status_names[status]])
+        feature.setAttributes(list(attributes))
         yield feature
 
 

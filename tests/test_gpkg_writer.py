@@ -1,0 +1,139 @@
+"""STOP_POINTS written in bulk into a GeoPackage (rockgis_plugin.gpkg_writer) against the
+feature sink: the same file, row for row, index entry for index entry (issue 22)."""
+
+import os
+import sqlite3
+
+import numpy as np
+import pytest
+from osgeo import ogr
+from qgis.core import QgsProcessing
+
+from rockgis_dev import simulate_data as data
+
+#: Breaks blocks (as test_simulate_algorithm.FRAGMENTING) and repeats the run: pieces of
+#: several generations and two runs in one layer.
+PARAMS = dict(FRAGMENTATION=True, ENERGY_THRESHOLD=1.0, SURVIVAL_PROBABILITY=0.0,
+              BLOCK_VOLUME=3.0, N_BLOCKS=5, MAX_FRAGMENTS=30, SEED=3, REPETITIONS=2)
+
+
+def run(run_alg, folder, **extra):
+    os.makedirs(folder, exist_ok=True)
+    params = dict(DEM=data.write_dem(folder), SOURCES=data.write_points(folder))
+    params.update(PARAMS)
+    params.update(data.outputs(folder, "out"))
+    params.update(extra)
+    return run_alg("simulaterockfall", params)
+
+
+def tables(path):
+    """Everything of a GeoPackage that a reader sees: schema (with the layer's name made
+    neutral), rows of every table (the feature table with its geometry blobs, the spatial
+    index, the metadata tables but their time stamps)."""
+    con = sqlite3.connect(path)
+    try:
+        layer = con.execute("SELECT table_name FROM gpkg_contents").fetchone()[0]
+
+        def neutral(text):
+            return None if text is None else text.replace(layer, "LAYER")
+
+        schema = sorted((kind, neutral(name), neutral(sql)) for kind, name, sql in con.execute(
+            "SELECT type, name, sql FROM sqlite_master"))
+        rows = {}
+        for _kind, name, _sql in schema:
+            if _kind != "table" or name.startswith("rtree_LAYER_geom_"):
+                continue   # the R*Tree's own node tables: compared through its rows
+            real = name.replace("LAYER", layer)
+            cols = [c[1] for c in con.execute('PRAGMA table_info("{}")'.format(real))]
+            keep = [c for c in cols if c != "last_change"]
+            rows[name] = sorted(
+                (tuple(neutral(v) if isinstance(v, str) else v for v in row) for row in
+                 con.execute('SELECT {} FROM "{}"'.format(
+                     ", ".join('"{}"'.format(c) for c in keep), real))),
+                key=repr)
+        check = con.execute("SELECT rtreecheck('rtree_{}_geom')".format(layer)).fetchone()[0]
+        return schema, rows, check
+    finally:
+        con.close()
+
+
+def test_bulk_geopackage_equals_the_sink(run_alg, tmp_path, monkeypatch):
+    from rockgis.rockgis_plugin import gpkg_writer
+
+    bulk = run(run_alg, str(tmp_path / "bulk"))
+    monkeypatch.setattr(gpkg_writer, "geopackage_path", lambda destination: None)
+    sink = run(run_alg, str(tmp_path / "sink"))
+    assert bulk["FINAL_BLOCKS"] == sink["FINAL_BLOCKS"] > 2 * 15
+    schema_b, rows_b, check_b = tables(bulk["STOP_POINTS"].split("|")[0])
+    schema_s, rows_s, check_s = tables(sink["STOP_POINTS"].split("|")[0])
+    assert schema_b == schema_s
+    assert rows_b.keys() == rows_s.keys()
+    for name in rows_s:
+        assert rows_b[name] == rows_s[name], name
+    assert check_b == check_s == "ok"
+    # and as OGR reads it: the same features (ids, geometry, attributes), extent and count
+    names_b, feats_b = data.read_features(bulk["STOP_POINTS"])
+    names_s, feats_s = data.read_features(sink["STOP_POINTS"])
+    assert names_b == names_s and feats_b == feats_s
+    extents = []
+    for res in (bulk, sink):
+        ds = ogr.Open(res["STOP_POINTS"].split("|")[0])
+        extents.append(ds.GetLayer(0).GetExtent(force=0))  # gpkg_contents, as QGIS reads it
+        ds = None
+    assert extents[0] == extents[1]
+    runs = {attrs["run"] for _fid, _wkt, attrs in feats_b}
+    assert runs == {1, 2}
+
+
+def test_temporary_and_other_destinations_take_the_sink(run_alg, tmp_path, monkeypatch):
+    from rockgis.rockgis_plugin import gpkg_writer
+
+    opened = []
+    real = gpkg_writer.open_points
+    monkeypatch.setattr(gpkg_writer, "open_points",
+                        lambda *a: opened.append(a[0]) or real(*a))
+    run(run_alg, str(tmp_path / "a"), STOP_POINTS=QgsProcessing.TEMPORARY_OUTPUT)
+    run(run_alg, str(tmp_path / "b"), STOP_POINTS=str(tmp_path / "b" / "stops.shp"))
+    assert opened == []
+    res = run(run_alg, str(tmp_path / "c"))
+    assert opened == [res["STOP_POINTS"].split("|")[0]]
+
+
+def test_point_blobs_are_what_gdal_writes(tmp_path):
+    from rockgis.rockgis_plugin.gpkg_writer import point_z_blobs
+
+    path = str(tmp_path / "p.gpkg")
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    srs = ogr.osr.SpatialReference()
+    srs.ImportFromEPSG(25831)
+    layer = ds.CreateLayer("p", srs, ogr.wkbPoint25D)
+    xyz = [(374973.3125690753, 4690093.895575605, 1234.5), (-1.0, 0.0, -0.0)]
+    for x, y, z in xyz:
+        feature = ogr.Feature(layer.GetLayerDefn())
+        feature.SetGeometry(ogr.CreateGeometryFromWkt("POINT Z ({!r} {!r} {!r})".format(x, y, z)))
+        layer.CreateFeature(feature)
+    ds = None
+    con = sqlite3.connect(path)
+    blobs = [row[0] for row in con.execute("SELECT geom FROM p ORDER BY fid")]
+    con.close()
+    x, y, z = (np.array(v) for v in zip(*xyz))
+    assert point_z_blobs(x, y, z, 25831) == blobs
+
+
+@pytest.mark.parametrize("bad", ["two layers", "not empty", "other columns"])
+def test_unexpected_layers_are_refused(tmp_path, bad):
+    from rockgis.rockgis_plugin.gpkg_writer import NotBulkWritable, open_points
+
+    path = str(tmp_path / "p.gpkg")
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    layer = ds.CreateLayer("p", None, ogr.wkbPoint25D)
+    layer.CreateField(ogr.FieldDefn("a", ogr.OFTReal))
+    if bad == "two layers":
+        ds.CreateLayer("q", None, ogr.wkbPoint25D)
+    if bad == "not empty":
+        feature = ogr.Feature(layer.GetLayerDefn())
+        feature.SetGeometry(ogr.CreateGeometryFromWkt("POINT Z (1 2 3)"))
+        layer.CreateFeature(feature)
+    ds = None
+    with pytest.raises(NotBulkWritable):
+        open_points(path, ["b"] if bad == "other columns" else ["a"])
