@@ -72,7 +72,10 @@ package:
 	git archive --format=zip --prefix=rockgis/ -o $(DIST)/rockgis-$(VERSION).zip HEAD
 	@echo "package: $(DIST)/rockgis-$(VERSION).zip"
 
-# Kernel speed against ../shared/bench/minimal_loop.py on the same slope, and the paper's
-# 10,000 m3 event with fragmentation: printed figures, never a pass/fail.
+# Kernel speed against ../shared/bench/minimal_loop.py on the same slope, the paper's
+# 10,000 m3 event with fragmentation (in Python and through qgis_process, with where the
+# qgis_process wall time goes), and a held-out-like event on a 1,600 x 1,600 grid both ways
+# (rolling on and off, 1 and 2 threads, peak memory): printed figures, never a pass/fail.
+# `make bench BENCH_ARGS=--quick` takes a few minutes.
 bench: deps
-	$(PYTHON) tests/bench/kernel.py
+	$(PYTHON) tests/bench/kernel.py $(BENCH_ARGS)

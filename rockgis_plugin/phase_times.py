@@ -73,3 +73,28 @@ def parse_clock_line(line):
         if name:
             marks[name] = float(when)
     return marks
+
+
+def parse_text(line):
+    """(phases, details, total) of a "Time by phase" line (PhaseTimes.text): phase name ->
+    seconds in order, phase name -> {part: seconds} of the bracketed parts, and the total."""
+    body = line[len(PREFIX):].strip().rstrip(".")
+    phases, details, total = {}, {}, None
+    for part in body.split("; "):
+        name, seconds, extra = _phase(part)
+        if name == "total":
+            total = seconds
+            continue
+        phases[name] = seconds
+        if extra:
+            details[name] = dict(_phase(p)[:2] for p in extra.split(", "))
+    return phases, details, total
+
+
+def _phase(text):
+    """(name, seconds, bracketed text or None) of ``name 1.23 s (...)``."""
+    extra = None
+    if text.endswith(")") and " (" in text:
+        text, extra = text[:-1].split(" (", 1)
+    name, seconds, _unit = text.rsplit(" ", 2)
+    return name, float(seconds), extra

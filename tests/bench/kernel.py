@@ -153,22 +153,84 @@ def event(threads):
                 "stopped_share": round(float((sw["status"] == 0).mean()), 3)}}
 
 
+def kernel_cache_load():
+    """In a fresh process (the child of ``--cache-load-only``): numba's import, then the
+    kernels' load from numba's cache at their first call (rockfall.warmup.compile_kernels, a
+    tiny run: its first call less its second). In a qgis_process run that load falls inside
+    "simulation", at the first call of each kernel."""
+    t0 = time.perf_counter()
+    import numba  # noqa: F401
+    t1 = time.perf_counter()
+    load_model()
+    from rockgis.rockfall import warmup
+    warmup.load_kernels()
+    t2 = time.perf_counter()
+    warmup.compile_kernels()
+    t3 = time.perf_counter()
+    warmup.compile_kernels()
+    t4 = time.perf_counter()
+    return {"numba_import_s": round(t1 - t0, 3), "kernel_import_s": round(t2 - t1, 3),
+            "first_call_load_s": round((t3 - t2) - (t4 - t3), 3)}
+
+
+def qgis_process_profile(info, started, ended):
+    """Where the wall time of one qgis_process run of rockgis:simulaterockfall went, from its
+    log (``info``: the "Time by phase" and "Process clock" lines, the latter logged when
+    ROCKGIS_PROCESS_CLOCK is set) and the parent's clock (time.time()) when it started the
+    process and saw it end. A dict: wall_s, algorithm_s, phases (the algorithm's, by name),
+    profile (name -> seconds, in the order they happen, adding up to the wall time) and
+    profile_text (one line)."""
+    load_model()
+    from rockgis.rockgis_plugin import phase_times as pt  # no QGIS: os and time only
+
+    done = [float(m.group(1)) for m in (re.search(r"Done in (\d+\.\d+) s", line)
+                                        for line in info) if m]
+    phase_lines = [line for line in info if line.startswith(pt.PREFIX)]
+    clock_lines = [line for line in info if line.startswith(pt.CLOCK_PREFIX)]
+    phases, details = (pt.parse_text(phase_lines[0])[:2] if phase_lines else ({}, {}))
+    marks = pt.parse_clock_line(clock_lines[0]) if clock_lines else {}
+    profile = {}
+    if {"plugin load", "provider registered", "algorithm start", "algorithm end"} <= set(marks):
+        check = marks.get("parameter check", marks["algorithm start"])
+        profile["start-up (QGIS, Python, Processing)"] = marks["plugin load"] - started
+        profile["plugin load"] = marks["provider registered"] - marks["plugin load"]
+        profile["other providers, parameters"] = check - marks["provider registered"]
+        profile["parameter check"] = marks["algorithm start"] - check
+        for name, seconds in phases.items():
+            parts = details.get(name) if name == "terrain and kernel load" else None
+            if parts:
+                profile.update(parts)   # numba import, kernel load, terrain
+            else:
+                profile[name] = seconds
+        inside = marks["algorithm end"] - marks["algorithm start"]
+        profile["rest of the algorithm (summary)"] = max(0.0, inside - sum(phases.values()))
+        profile["exit"] = ended - marks["algorithm end"]
+    text = "; ".join("{} {:.2f} s".format(k, v) for k, v in profile.items())
+    return {"wall_s": round(ended - started, 2), "algorithm_s": done[0] if done else None,
+            "phases": phases, "profile": profile,
+            "profile_text": text or "(no process clock in the log)",
+            "phase_line": phase_lines[0] if phase_lines else "(no phase line in the log)"}
+
+
 def event_through_qgis_process(repeats=2):
     """The same 10,000 m3 event where users run it: rockgis:simulaterockfall through
     qgis_process, with the demo's inputs and outputs (resources/demo/run_demo.py), the
-    fastest of `repeats` runs after one that may load or compile the kernel. Returns the
-    wall time, the algorithm's own time ("Done in") and its "Time by phase" line."""
+    fastest of `repeats` runs after one that may load or compile the kernel. Returns
+    qgis_process_profile of that run: wall time, the algorithm's own time ("Done in"), its
+    phases and where the whole wall time went."""
     spec = importlib.util.spec_from_file_location("run_demo",
                                                   ROOT / "resources" / "demo" / "run_demo.py")
     demo = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(demo)
     demo.register_package()
     from rockgis_dev.qgis_process_runner import QgisProcess
+    from rockgis.rockgis_plugin.phase_times import CLOCK_ENV
     work = tempfile.mkdtemp(prefix="rockgis_bench_")
     try:
         qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=str(ROOT),
                          plugins_dir=demo.plugin_path(work))
         qp.enable()
+        qp.env[CLOCK_ENV] = "1"
         best = None
         for k in range(repeats + 1):
             out = {name: os.path.join(work, "{}{}{}".format(name, k, ext)) for name, ext in (
@@ -176,12 +238,9 @@ def event_through_qgis_process(repeats=2):
                 ("passage_frequency", ".tif"), ("kinetic_energy", ".tif"),
                 ("passing_height", ".tif"), ("reach_probability", ".tif"))}
             out["ibsd_limit"] = None
-            _results, log, wall = demo.simulate(qp, out)
-            done = [float(m.group(1)) for m in (re.search(r"Done in (\d+\.\d+) s", line)
-                                                for line in log) if m]
-            phases = [line for line in log if line.startswith("Time by phase:")]
-            run = {"wall_s": round(wall, 2), "algorithm_s": done[0] if done else None,
-                   "phases": phases[0] if phases else "(no phase line in the log)"}
+            started = time.time()
+            _results, log, _wall = demo.simulate(qp, out)
+            run = qgis_process_profile(log, started, time.time())
             if k > 0 and (best is None or run["wall_s"] < best["wall_s"]):
                 best = run
         return best
@@ -194,11 +253,25 @@ def main():
     p.add_argument("--blocks", type=int, default=20000)
     p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     p.add_argument("--shared", default=str(ROOT.parent / "shared"))
+    p.add_argument("--quick", action="store_true",
+                   help="a few minutes: 5,000 yardstick blocks, 2 runs of each side, one "
+                        "qgis_process run of the event, the held-out-like event once per side"
+                        " with rolling on only and no memory scaling")
+    p.add_argument("--held-out-size", type=int, default=1600,
+                   help="cells per side of the held-out-like event's grid (1 m cells)")
     p.add_argument("--event-only", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--cache-load-only", action="store_true", help=argparse.SUPPRESS)
     a = p.parse_args()
     if a.event_only:
         print(json.dumps(event(a.threads)))
         return
+    if a.cache_load_only:
+        print(json.dumps(kernel_cache_load()))
+        return
+    global REPEATS
+    if a.quick:
+        REPEATS = 2
+        a.blocks = min(a.blocks, 5000)
     rf = load_model()
     loop = pathlib.Path(a.shared) / "bench" / "minimal_loop.py"
     print(f"RockGIS kernel benchmark ({a.blocks} blocks, {a.threads} threads)")
@@ -233,19 +306,33 @@ def main():
     print("10,000 m3 event, paper Table 1, fragmentation on:", json.dumps(ev))
     print(f"event kernel time {ev['kernel_wall_s']} s on {a.threads} threads "
           f"(target < 5 s; the paper: 30-40 min)")
-    qp = event_through_qgis_process()
+    qp_repeats = 1 if a.quick else 3
+    qp = event_through_qgis_process(qp_repeats)
     startup = (qp["wall_s"] - qp["algorithm_s"]) if qp["algorithm_s"] is not None else None
     extra = qp["wall_s"] - ev["kernel_wall_s"]
     print(f"the same event through qgis_process (the demo's inputs and six outputs, fastest "
-          f"of 2 runs): {qp['wall_s']} s end to end, {qp['algorithm_s']} s in the algorithm, "
-          f"so {startup:.1f} s of start-up, plugin load and exit; {extra:.1f} s more than "
-          f"simulate() in Python")
-    print(qp["phases"])
+          f"of {qp_repeats} run(s)): {qp['wall_s']} s end to end, {qp['algorithm_s']} s in "
+          f"the algorithm, so {startup:.1f} s of start-up, plugin load and exit; "
+          f"{extra:.1f} s more than simulate() in Python")
+    print(qp["phase_line"])
+    print("qgis_process profile of that run (s): " + qp["profile_text"])
+    load = json.loads(subprocess.run(
+        [sys.executable, __file__, "--cache-load-only"], capture_output=True, text=True,
+        check=True).stdout.strip().splitlines()[-1])
+    print(f"kernel load from numba's cache, measured apart in a fresh Python: numba import "
+          f"{load['numba_import_s']} s, kernel modules {load['kernel_import_s']} s, the "
+          f"kernels' first calls {load['first_call_load_s']} s (inside \"simulation\" in "
+          f"qgis_process, not in the simulate() time above, which is timed after a warm-up)")
     nf = ev["no_fragmentation"]
     print(f"example site, {ev['ibsd_blocks']} blocks without fragmentation: "
           f"{nf['impacts_per_block']} impacts per block, {nf['zero_length_flights']} flights "
           f"of no length (must be 0), c.o.g. runout {nf['cog_runout_m']} m; with "
           f"fragmentation: {ev['zero_length_flights']} flights of no length")
+    import held_out  # tests/bench/held_out.py, beside this script
+    if a.quick:
+        held_out.compare(a.held_out_size, 1, ((True, 2), (True, 1)), memory=False)
+    else:
+        held_out.compare(a.held_out_size, 3)
 
 
 if __name__ == "__main__":
