@@ -69,7 +69,7 @@ best set scored on the fold left out, so that the held-out scores say how well t
 model predicts runs it has not seen, next to how well it fits those it has.
 
 Parallelism: the sets run one after another by default, and each simulate() call already uses
-every core through numba's threads (one released block per thread). A thread pool over sets
+every core through numba's threads (pieces spread over the threads). A thread pool over sets
 would have the sets fight over the same cores and gain nothing. The ``runner`` argument of
 :func:`calibrate` is the hook for a distributed engine: ``runner(evaluate, sets)`` must return
 an iterable of ``evaluate(set)`` results in the order of ``sets`` (``evaluate`` is a

@@ -129,8 +129,11 @@ HIGH_PERCENTILE = 95.0
 #: blocks that need more are re-run with exactly what they need.
 PIECES_PER_BLOCK_FIRST = 16
 CELLS_PER_BLOCK_FIRST = 4096
-#: Cell records one chunk may reserve (16 bytes each): 1 GiB of address space at most.
+#: Cell records one chunk may reserve (16 bytes each): 1 GiB of address space, taken at once
+#: (untouched address space costs no memory); a chunk that needs more grows it.
 CHUNK_RECORD_BUDGET = 64_000_000
+#: Pieces (tasks) a chunk's buffers of stop records and fragments first have room for.
+CHUNK_TASKS_FIRST = 65_536
 VERTICES_PER_BLOCK_FIRST = 4096
 #: Trajectory lines are only recorded for runs up to this many released blocks.
 MAX_TRAJECTORY_BLOCKS = 1000
@@ -151,10 +154,11 @@ FIRST_CHUNK_MAX = 32
 #: keys, release heights, room estimates and their temporaries, pieces per block: about
 #: 120), two pools' counts (2 x 48) and slice offsets and capacities (2 x 48), rounded up.
 BYTES_PER_BLOCK = 416
-#: Bytes per final piece while its run lasts: its stop record in the chunk pool (15 x 8),
-#: the per-chunk copies and their concatenation (2 x 120), the result's sorted stops (20 x 8)
-#: and the sort's index.
-BYTES_PER_PIECE = 540
+#: Bytes per final piece while its run lasts: its stop record in the chunk's arena (15 x 8),
+#: its task row and its row among its parent's fragments (2 x 17 x 8), its counts, slice
+#: offsets and capacities (13 x 8), the per-chunk copies and their concatenation (2 x 120),
+#: the result's sorted stops (20 x 8) and the sort's index, rounded up.
+BYTES_PER_PIECE = 920
 #: Bytes per final piece of a finished run (its result's stops, kept until the writing).
 BYTES_PER_PIECE_KEPT = 160
 #: Bytes per DEM cell once: the run's summaries (56) and the merge of the runs' rasters (64).

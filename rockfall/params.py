@@ -226,8 +226,9 @@ PARAMETERS = (
               help=QT_TRANSLATE_NOOP("RockGISParameters",
                                      "Safety limit of the final pieces one released block may "
                                      "break into; breakages beyond it are skipped and counted "
-                                     "(warning). Lowered automatically if the run would not fit in"
-                                     " memory."),
+                                     "(warning). A fragment may end as 1 piece plus its share, by "
+                                     "volume, of what its parent had left. Lowered automatically "
+                                     "if the run would not fit in memory."),
               minimum=1, advanced=True),
     Parameter("SIZE_EFFECT", "size_effect", "", float(config.SIZE_EFFECT), "float",
               title=QT_TRANSLATE_NOOP("RockGISParameters", "Restitution size effect (fraction)"),

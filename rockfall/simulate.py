@@ -1,13 +1,15 @@
 """The public, validating entry point: ``simulate(terrain, releases, params, ...)``.
 
-Work is organised in chunks of released blocks. A chunk runs in parallel (one released block
-per iteration, its fragments on its own stack), then its cell records are added to the
-rasters in block order, serially. Memory is bounded by the chunk, not by the thread count:
-each thread holds only its current block's small stack; the chunk's flat buffers hold at most
-``chunk x CELLS_PER_BLOCK_FIRST`` cell records (16 bytes each, about 32 MB at the default
-chunk) plus the few blocks that needed more, and the rasters exist once.
+Work is organised in chunks of released blocks, and a chunk in waves of pieces: first its
+blocks, then the fragments they broke into, then theirs, until no piece breaks. A wave runs
+its pieces in parallel (one piece per iteration), so the fragments of one block spread over
+all threads. Then the chunk's cell records are added to the rasters, block by block. Memory
+is bounded by the chunk, not by the thread count: the chunk's flat buffers hold its pieces'
+stop records, cell records (16 bytes each; a piece first gets room for 2 (rows + cols),
+more if it needs it) and vertices, and the rasters exist once.
 Results do not depend on threads, chunk size or order: every random draw has an address
-(seed, block, piece, impact, purpose), and every raster summary merges exactly.
+(seed, block, piece, impact, purpose), pieces are numbered within their block in an order
+fixed by the block alone, and every raster summary merges exactly.
 """
 import contextlib
 import time as _time
@@ -218,7 +220,7 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
                          f"({len(releases)} given)")
     import numba
 
-    from .kernel.propagate import run_roots
+    from .kernel.propagate import run_pieces
     from .kernel.rasters import merge_parallel
 
     old_threads = numba.get_num_threads()
@@ -226,62 +228,105 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
         return _run(terrain, releases, params, table, cls, ground, int(seed), progress,
-                    chunk_size, trajectories, warning, root_ids, run_roots, merge_parallel)
+                    chunk_size, trajectories, warning, root_ids, run_pieces, merge_parallel)
     finally:
         numba.set_num_threads(old_threads)
 
 
-class _Buffers:
-    """Flat output buffers for one attempt over a set of blocks, each block its slice.
+class _Arena:
+    """Flat output arrays (one per dtype) handed out in consecutive slices, used again from
+    chunk to chunk (reset) and grown (never shrunk) when a chunk needs more room.
 
-    The arrays come from a _Pool and are used again by the next chunk: their pages are
-    then already mapped, so a chunk does not pay the first-touch page faults again (on this
-    kind of buffer they cost as much as the simulation itself)."""
+    A task writes the head of its slice; the rest is never touched and costs no memory, but
+    only with ordinary pages: numpy asks for transparent huge pages on large arrays, and then
+    the first touch of every slice zeroes and keeps 2 MB. So no huge pages for these arrays.
+    Kept from chunk to chunk, their pages are already mapped: a chunk does not pay the
+    first-touch page faults again (on this kind of buffer they cost as much as the
+    simulation itself). The first reservation takes at least `first` items of address space
+    (untouched, it costs no memory), so that growing stays rare; growing copies only the
+    slices still of use (`live`), so that the untouched rest of the slices is not touched."""
 
-    def __init__(self, n_roots, p_cap, c_cap, v_cap, pool):
-        self.p_cap = np.asarray(p_cap, dtype=np.int64)
-        self.c_cap = np.asarray(c_cap, dtype=np.int64)
-        self.v_cap = np.asarray(v_cap, dtype=np.int64)
-        self.p_off = np.concatenate(([0], np.cumsum(self.p_cap)[:-1])).astype(np.int64)
-        self.c_off = np.concatenate(([0], np.cumsum(self.c_cap)[:-1])).astype(np.int64)
-        self.v_off = np.concatenate(([0], np.cumsum(self.v_cap)[:-1])).astype(np.int64)
-        self.o, self.rec, self.vert, self.counts = pool.take(
-            n_roots, int(self.p_cap.sum()), int(self.c_cap.sum()), int(self.v_cap.sum()))
+    def __init__(self, types, cols=1, first=0):
+        self.types = types
+        self.cols = cols  # values per item (an item: a row of `cols` values, see rows)
+        self.first = int(first) * cols
+        self.arrays = [np.empty(0, t) for t in types]
+        self.used = 0
+
+    def reset(self):
+        self.used = 0
+
+    def rows(self):
+        """The first array as rows of `cols` values."""
+        flat = self.arrays[0]
+        return flat[:flat.size - flat.size % self.cols].reshape(-1, self.cols)
+
+    def reserve(self, caps, live=None):
+        """Offsets (in items) of new slices of `caps` items, after those in use.
+
+        live: the slices in use, as (offsets, lengths) pairs of arrays (items; cols 1 only):
+        if the arrays must grow, only these are copied, one after the other, and their
+        offsets arrays are rewritten in place. Without it, all in use is copied."""
+        caps = np.asarray(caps, np.int64) * self.cols
+        total = int(caps.sum())
+        if self.used + total > self.arrays[0].size:
+            if live is not None:
+                keep = sum(int(np.sum(length)) for _off, length in live)
+                grown = self._new(max(2 * (keep + total), self.first))
+                pos = 0
+                for off, length in live:
+                    idx = _slices(off, length)
+                    for new, old in zip(grown, self.arrays):
+                        new[pos:pos + idx.size] = old[idx]
+                    off[:] = pos + np.concatenate(([0], np.cumsum(length)[:-1]))
+                    pos += idx.size
+                self.used = pos
+            else:
+                grown = self._new(max(2 * (self.used + total), self.first))
+                for new, old in zip(grown, self.arrays):
+                    new[:self.used] = old[:self.used]
+            self.arrays = grown
+        off = self.used + np.concatenate(([0], np.cumsum(caps)[:-1])).astype(np.int64)
+        self.used += total
+        return off // self.cols
+
+    def _new(self, size):
+        with _no_hugepages():
+            return [np.empty(size, t) for t in self.types]
 
 
-class _Pool:
-    """Output arrays kept from chunk to chunk, grown (never shrunk) when a chunk needs more
-    room. Each block writes the head of its own slice, most of the rest is never touched
-    and costs no memory, but only with ordinary pages: numpy asks for transparent huge
-    pages on large arrays, and then the first touch of every slice zeroes and keeps 2 MB.
-    So no huge pages for these arrays."""
+#: dtypes of the stop record fields (STOP_FIELDS order), of the trajectory vertices
+_P_TYPES = (np.float64,) * 4 + (np.int64,) * 3 + (np.float64,) * 2 + (np.int64,) * 2 \
+    + (np.float64,) * 4
+_V_TYPES = (np.float64, np.float64, np.float64, np.int64)
 
-    _P_TYPES = (np.float64,) * 4 + (np.int64,) * 3 + (np.float64,) * 2 + (np.int64,) * 2 \
-        + (np.float64,) * 4
-    _V_TYPES = (np.float64, np.float64, np.float64, np.int64)
 
-    def __init__(self, n_cells):
-        self.arrays = {"p": [], "c": [], "v": []}
-        self.counts = None
-        # cell indices of the records: 4 bytes where the grid allows (less memory traffic
-        # in the kernel and the merge), 8 on grids of 2^31 cells or more
-        self.c_types = (np.int32 if n_cells < 2 ** 31 else np.int64, np.int32, np.float32,
-                        np.float32)
+class _Wave:
+    """The tasks of one wave (pieces of the chunk's blocks that run in parallel: the blocks,
+    then their fragments, then theirs, ...) and their slices of the chunk's arenas."""
 
-    def _get(self, kind, types, size):
-        have = self.arrays[kind]
-        if not have or have[0].size < size:
-            # room for a little growth, so that slowly growing chunks do not reallocate
-            size = max(size, int(1.25 * have[0].size) if have else size)
-            with _no_hugepages():
-                self.arrays[kind] = have = [np.empty(size, t) for t in types]
-        return have
+    def __init__(self, tasks, room, arenas, spawn, before):
+        from .kernel.propagate import C_CELLS, C_VERTS, N_COUNTS
+        p_arena, c_arena, v_arena = arenas
+        m = tasks.shape[0]
+        self.tasks = tasks
+        self.c_cap, self.v_cap, self.s_cap = room
+        self.p_off = p_arena.reserve(np.ones(m, np.int64))
+        self.c_off = c_arena.reserve(self.c_cap, live(before, "c_off", C_CELLS))
+        self.v_off = v_arena.reserve(self.v_cap, live(before, "v_off", C_VERTS))
+        spawn.reset()
+        self.s_off = spawn.reserve(self.s_cap)
+        self.counts = np.zeros((m, N_COUNTS), np.int64)
 
-    def take(self, n_roots, n_p, n_c, n_v):
-        if self.counts is None or self.counts.shape[0] != n_roots:
-            self.counts = np.zeros((n_roots, 7), dtype=np.int64)
-        return (self._get("p", self._P_TYPES, n_p), self._get("c", self.c_types, n_c),
-                self._get("v", self._V_TYPES, n_v), self.counts)
+
+def live(waves, offsets, column, over=None):
+    """The slices of cell records (offsets "c_off", column C_CELLS) or vertices ("v_off",
+    C_VERTS) that the waves' pieces wrote, as _Arena.reserve takes them; over: the tasks of
+    the last wave that run again (their slices are of no use)."""
+    pairs = [(getattr(w, offsets), w.counts[:, column].copy()) for w in waves]
+    if over is not None:
+        pairs[-1][1][over] = 0
+    return pairs
 
 
 @contextlib.contextmanager
@@ -299,14 +344,14 @@ def _no_hugepages():
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
-         trajectories, warning, root_ids, run_roots, merge_parallel):
+         trajectories, warning, root_ids, run_pieces, merge_parallel):
+    from .kernel import propagate as kp
     from .kernel.rasters import RasterAccumulator
 
     t_start = _time.perf_counter()
     n = len(releases)
     prm = _param_vector(params, terrain, table)
     if trajectories:
-        from .kernel import propagate as kp
         prm[kp.P_RECORD_VERTICES] = 1.0
     geo = terrain.kernel_geometry()
     root_key = (np.arange(n, dtype=np.int64) if root_ids is None
@@ -327,17 +372,15 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     stop_parts = {name: [] for name in STOP_FIELDS}
     stop_root = []
     pieces_per_root = np.zeros(n, np.int64)
-    breakages = 0
-    capped = 0
-    zero_flights = 0
+    totals = np.zeros(kp.N_COUNTS, np.int64)  # counts summed over all tasks
     vert_parts = []
 
-    kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF),
-                   (root_key, releases.x, releases.y, rz, releases.vx, releases.vy,
-                    releases.vz, releases.volume),
+    roots = (root_key, releases.x, releases.y, rz, releases.vx, releases.vy, releases.vz,
+             releases.volume)
+    kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF), roots,
                    (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, rg_t, geo), prm)
-    piece_est, cell_est, vert_est = _room_estimate(releases.volume, params, terrain,
-                                                   trajectories)
+    piece_est, cell_est, _vert_est = _room_estimate(releases.volume, params, terrain,
+                                                    trajectories)
     adaptive = chunk_size is None
     # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
     # least, FIRST_CHUNK_MAX at most), so that progress moves when every block shatters
@@ -347,62 +390,64 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     chunk = first_chunk if adaptive else max(1, int(chunk_size))
     done = 0
     compiled_probe = False
-    n_cells = terrain.shape[0] * terrain.shape[1]
-    pool = _Pool(n_cells)  # the first attempt's arrays, used again chunk after chunk
-    pool_over = _Pool(n_cells)  # those of the re-runs (needed while the first attempt's are)
+    # the chunk's outputs, task by task (used again chunk after chunk): stop records, cell
+    # records, vertices; and the fragments of the current wave
+    arenas = (_Arena(_P_TYPES, first=config.CHUNK_TASKS_FIRST),
+              _Arena(_cell_types(terrain.shape[0] * terrain.shape[1]),
+                     first=config.CHUNK_RECORD_BUDGET),
+              _Arena(_V_TYPES, first=config.CHUNK_TASKS_FIRST * config.VERTICES_PER_BLOCK_FIRST
+                     if trajectories else 0))
+    spawn = _Arena((np.float64,), kp.S_COLS, first=config.CHUNK_TASKS_FIRST)
+    hint = _CellHint(terrain)
     t_kernel = 0.0  # seconds in the trajectory kernel and in the raster merge (reported)
     t_raster = 0.0
     while done < n:
         t_chunk = _time.perf_counter()
-        # first attempt: room from the estimate, as many blocks as the chunk and the record
-        # budget allow (np.empty reserves address space; untouched pages cost no memory)
+        # as many blocks as the chunk and the record budget allow (np.empty reserves address
+        # space; untouched pages cost no memory)
         end = min(n, done + chunk)
         csum = np.cumsum(cell_est[done:end])
-        end = done + max(1, int(np.searchsorted(csum, config.CHUNK_RECORD_BUDGET, "right")))
-        todo = np.arange(done, min(end, n), dtype=np.int64)
-        m = todo.size
-        buf = _Buffers(n, _caps(todo, n, piece_est), _caps(todo, n, cell_est),
-                       _caps(todo, n, vert_est), pool)
+        end = min(n, done + max(1, int(np.searchsorted(csum, config.CHUNK_RECORD_BUDGET,
+                                                       "right"))))
+        m = end - done
+        for arena in arenas:
+            arena.reset()
         t0 = _time.perf_counter()
-        _call(run_roots, todo, kernel_args, buf)
-        cnt = buf.counts[todo]
-        over = todo[(cnt[:, 0] > buf.p_cap[todo]) | (cnt[:, 1] > buf.c_cap[todo])
-                    | (cnt[:, 2] > buf.v_cap[todo])]
-        bufs = [(np.setdiff1d(todo, over, assume_unique=True), buf)]
-        if over.size:
-            # the few blocks that needed more room: again, with exactly what they need
-            big = _Buffers(n, _caps(over, n, buf.counts[:, 0]),
-                           _caps(over, n, buf.counts[:, 1]),
-                           _caps(over, n, buf.counts[:, 2]), pool_over)
-            _call(run_roots, over, kernel_args, big)
-            bufs.append((over, big))
+        waves, next_piece = _run_chunk(done, end, prm, params, hint, trajectories, run_pieces,
+                                       kernel_args, arenas, spawn)
         t_kernel += _time.perf_counter() - t0
-        # Merge into the rasters. The order does not matter (integer counts and fixed-point
-        # sums, maxima, histograms), so each buffer's blocks go in one call.
-        for ids, b in bufs:
-            if ids.size == 0:
-                continue
-            pieces_per_root[ids] = b.counts[ids, 3]
-            breakages += int(b.counts[ids, 4].sum())
-            capped += int(b.counts[ids, 5].sum())
-            zero_flights += int(b.counts[ids, 6].sum())
-            t0 = _time.perf_counter()
-            rasters.add(ids, b.c_off, b.counts, *b.rec, merge=merge_parallel)
-            t_raster += _time.perf_counter() - t0
-            # final pieces of these blocks (put in block, piece order at the end)
-            idx = _slices(b.p_off[ids], b.counts[ids, 0])
-            for name, arr in zip(STOP_FIELDS, b.o):
-                stop_parts[name].append(arr[idx])
-            stop_root.append(np.repeat(ids, b.counts[ids, 0]))
-            if trajectories:
-                for r in ids:
-                    s0 = int(b.v_off[r])
-                    nv = int(b.counts[r, 2])
-                    vert_parts.append((r, b.vert[0][s0:s0 + nv].copy(),
-                                       b.vert[1][s0:s0 + nv].copy(),
-                                       b.vert[2][s0:s0 + nv].copy(),
-                                       b.vert[3][s0:s0 + nv].copy()))
-        done += m
+        pieces_per_root[done:end] = next_piece
+        # every task of the chunk, in (block, piece) order: a block's slices follow one
+        # another, so that the merge counts each block once per cell in `reach`
+        t_root = np.concatenate([w.tasks[:, kp.S_ROOT] for w in waves]).astype(np.int64)
+        t_piece = np.concatenate([w.tasks[:, kp.S_PIECE] for w in waves]).astype(np.int64)
+        counts = np.concatenate([w.counts for w in waves])
+        c_off = np.concatenate([w.c_off for w in waves])
+        totals += counts.sum(axis=0)
+        order = np.lexsort((t_piece, t_root))
+        block_start = np.ones(order.size, np.bool_)
+        block_start[1:] = t_root[order[1:]] != t_root[order[:-1]]
+        # Merge into the rasters. The order of blocks does not matter (integer counts and
+        # fixed-point sums, maxima, histograms).
+        t0 = _time.perf_counter()
+        rasters.add(order, c_off, counts, *arenas[1].arrays, merge=merge_parallel,
+                    block_start=block_start)
+        t_raster += _time.perf_counter() - t0
+        # final pieces (put in block, piece order at the end)
+        final = counts[:, kp.C_FINAL] == 1
+        rows = np.concatenate([w.p_off for w in waves])[final]
+        for name, arr in zip(STOP_FIELDS, arenas[0].arrays):
+            stop_parts[name].append(arr[rows])
+        stop_root.append(t_root[final])
+        if trajectories:
+            v_off = np.concatenate([w.v_off for w in waves])
+            for t in order:
+                nv = int(counts[t, kp.C_VERTS])
+                if nv:
+                    sl = slice(int(v_off[t]), int(v_off[t]) + nv)
+                    part = tuple(a[sl].copy() for a in arenas[2].arrays)
+                    vert_parts.append((int(t_root[t]),) + part)
+        done = end
         elapsed = _time.perf_counter() - t_chunk
         if adaptive and compiled_probe:
             # aim at about CHUNK_SECONDS per chunk, so progress and cancel stay responsive
@@ -423,15 +468,134 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     summaries = rasters.summaries(config.HIGH_PERCENTILE, hists=False)
     t_raster += _time.perf_counter() - t0
     result = assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
-                      pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
+                      pieces_per_root, summaries, int(totals[kp.C_BROKEN]),
+                      int(totals[kp.C_CAPPED]), warning, seed, t_start,
                       lines=_split_vertices(vert_parts) if trajectories else None)
     result._sums_builder = lambda: _sums_with_histograms(rasters, terrain.shape)
     # where the time went: trajectories (kernel), raster merge and summaries (raster)
     result.summary["kernel_time_s"] = t_kernel
     # flights that ended where they started (a contact at no time): 0 by design
-    result.summary["zero_length_flights"] = zero_flights
+    result.summary["zero_length_flights"] = int(totals[kp.C_ZERO])
     result.summary["raster_time_s"] = t_raster
     return result
+
+
+def _run_chunk(start, end, prm, params, hint, trajectories, run_pieces, kernel_args, arenas,
+               spawn):
+    """The released blocks [start, end) and all their fragments, in waves: first the blocks,
+    then the fragments they broke into, then theirs, until no piece breaks. Every wave runs
+    its pieces in parallel, so the fragments of one block spread over all threads.
+    Fragments are numbered block by block in the order of their birth: wave by wave, then by
+    the piece they came from, then in the order breakage made them; the numbers key their
+    random streams, so the result depends on neither threads nor chunks.
+
+    Returns the waves (_Wave: tasks, slices and counts) and the pieces of every block
+    (broken ones included)."""
+    from .kernel import propagate as kp
+    m = end - start
+    tasks = np.zeros((m, kp.S_COLS))
+    # the released blocks' states (kernel_args[1]: root_key, x, y, z, vx, vy, vz, volume)
+    for col, values in zip((kp.S_X, kp.S_Y, kp.S_Z, kp.S_VX, kp.S_VY, kp.S_VZ, kp.S_VOL),
+                           kernel_args[1][1:]):
+        tasks[:, col] = values[start:end]
+    speed2 = tasks[:, kp.S_VX] ** 2 + tasks[:, kp.S_VY] ** 2 + tasks[:, kp.S_VZ] ** 2
+    tasks[:, kp.S_BIRTH_E] = 0.5 * tasks[:, kp.S_VOL] * params.rock_density * speed2
+    tasks[:, kp.S_PARENT] = -1.0
+    tasks[:, kp.S_ROOT] = np.arange(start, end)
+    tasks[:, kp.S_BUDGET] = prm[kp.P_MAX_PIECES]
+    next_piece = np.ones(m, np.int64)  # the next piece number of every block
+    waves = []
+    while tasks.shape[0]:
+        wave = _Wave(tasks, _piece_room(tasks, params, hint, trajectories), arenas, spawn,
+                     waves)
+        _call(run_pieces, _dealt(tasks.shape[0]), kernel_args, wave, arenas, spawn)
+        cnt = wave.counts
+        over = np.flatnonzero((cnt[:, kp.C_CELLS] > wave.c_cap)
+                              | (cnt[:, kp.C_VERTS] > wave.v_cap)
+                              | (cnt[:, kp.C_SPAWN] > wave.s_cap))
+        if over.size:
+            # the few pieces that needed more room: again, with exactly what they need
+            for cap, name, arena, col in ((wave.c_cap, "c_off", arenas[1], kp.C_CELLS),
+                                          (wave.v_cap, "v_off", arenas[2], kp.C_VERTS),
+                                          (wave.s_cap, "s_off", spawn, kp.C_SPAWN)):
+                cap[over] = cnt[over, col]
+                slices = (live(waves + [wave], name, col, over) if arena is not spawn
+                          else None)
+                getattr(wave, name)[over] = arena.reserve(cap[over], slices)
+            _call(run_pieces, over, kernel_args, wave, arenas, spawn)
+        hint.update(cnt[:, kp.C_CELLS])
+        waves.append(wave)
+        # the fragments: the next wave's tasks, numbered within their block
+        made = cnt[:, kp.C_SPAWN] * cnt[:, kp.C_BROKEN]
+        tasks = spawn.rows()[_slices(wave.s_off, made)]
+        if tasks.shape[0]:
+            block = tasks[:, kp.S_ROOT].astype(np.int64) - start
+            first = np.ones(block.size, np.bool_)
+            first[1:] = block[1:] != block[:-1]
+            start_of = np.maximum.accumulate(np.where(first, np.arange(block.size), 0))
+            tasks[:, kp.S_PIECE] = next_piece[block] + np.arange(block.size) - start_of
+            next_piece += np.bincount(block, minlength=m)
+    return waves, next_piece
+
+
+def _dealt(m):
+    """The tasks 0..m-1 in an order that deals neighbours out to different threads.
+
+    numba's parallel loop gives each thread one contiguous share of the iterations, and
+    neighbouring tasks cost alike (fragments of one block, born at one point): in task order,
+    one thread could get the fragments of the blocks that run far, the other those that stop
+    at once. Shuffled (always the same way), every share gets a like mix. The order changes
+    no result (every task writes only its own slices)."""
+    return np.random.default_rng(m).permutation(m).astype(np.int64)
+
+
+class _CellHint:
+    """First-attempt room for a piece's cell records, learnt from the pieces run so far.
+
+    A piece crosses at most about rows + cols cells on a straight path; twice that covers a
+    winding one, and is the room of the first pieces. Most pieces pass far fewer cells (a
+    fragment born low on the slope, a block that stops soon), and room reserved for tens of
+    thousands of fragments adds up: once SAMPLES pieces have run, a piece gets 1.5 times the
+    99th percentile of the cell records of the last SAMPLES pieces (at least MIN). The few
+    that need more are run again with what they need: the room changes the speed, never a
+    result."""
+
+    SAMPLES = 256
+    MIN = 64
+
+    def __init__(self, terrain):
+        self.most = max(config.CELLS_PER_BLOCK_FIRST, 2 * (terrain.rows + terrain.cols))
+        self.seen = np.empty(0, np.int64)
+        self.cells = self.most
+
+    def update(self, used):
+        self.seen = np.concatenate((self.seen, used))[-self.SAMPLES:]
+        if self.seen.size >= self.SAMPLES:
+            q = float(np.quantile(self.seen, 0.99))
+            self.cells = int(min(self.most, max(self.MIN, 1.5 * q)))
+
+
+def _piece_room(tasks, params, hint, trajectories):
+    """First-attempt room per piece: cell records (see _CellHint), vertices and fragment
+    rows.
+
+    A piece that breaks makes about V / E[V_i] fragments, E[V_i] ~ vmin (1 + ln(V / vmin))
+    for b = 1 and vmin = c^(1/b) (Eq. 6): three times that (within its budget). Pieces that
+    need more are run again with exactly what they needed, so the estimate affects speed
+    only."""
+    from .kernel import propagate as kp
+    m = tasks.shape[0]
+    cells = np.full(m, hint.cells, np.int64)
+    verts = np.full(m, config.VERTICES_PER_BLOCK_FIRST if trajectories else 0, np.int64)
+    if params.fragmentation:
+        vmin = params.power_law_c ** (1.0 / params.power_law_b)
+        ratio = np.maximum(tasks[:, kp.S_VOL] / vmin, 1.0)
+        est = np.ceil(1.0 + 3.0 * ratio / (1.0 + np.log(ratio)))
+        frags = np.minimum(np.maximum(est, config.PIECES_PER_BLOCK_FIRST),
+                           tasks[:, kp.S_BUDGET]).astype(np.int64)
+    else:
+        frags = np.zeros(m, np.int64)
+    return cells, verts, frags
 
 
 def _sums_with_histograms(rasters, shape):
@@ -465,13 +629,6 @@ def _room_estimate(volume, params, terrain, trajectories):
     return pieces.astype(np.int64), cells.astype(np.int64), verts.astype(np.int64)
 
 
-def _caps(ids, n, need):
-    """Room per released block: need[ids] for the blocks of this attempt, 0 for the others."""
-    cap = np.zeros(n, np.int64)
-    cap[ids] = need[ids]
-    return cap
-
-
 def _slices(starts, lengths):
     """Indices of the concatenated slices [start, start + length)."""
     lengths = np.asarray(lengths, np.int64)
@@ -488,9 +645,20 @@ def numba_threads():
     return numba.get_num_threads()
 
 
-def _call(run_roots, todo, kernel_args, b):
-    run_roots(todo, *kernel_args, (b.p_off, b.p_cap) + tuple(b.o),
-              (b.c_off, b.c_cap) + tuple(b.rec), (b.v_off, b.v_cap) + tuple(b.vert), b.counts)
+def _call(run_pieces, todo, kernel_args, wave, arenas, spawn):
+    p_arena, c_arena, v_arena = arenas
+    run_pieces(todo, kernel_args[0], wave.tasks, *kernel_args[1:],
+               (wave.p_off,) + tuple(p_arena.arrays),
+               (wave.c_off, wave.c_cap) + tuple(c_arena.arrays),
+               (wave.v_off, wave.v_cap) + tuple(v_arena.arrays),
+               (wave.s_off, wave.s_cap, spawn.rows()), wave.counts)
+
+
+def _cell_types(n_cells):
+    """dtypes of the cell records (cell, piece, energy, height): cell indices in 4 bytes where
+    the grid allows (less memory traffic in the kernel and the merge), 8 on grids of 2^31
+    cells or more."""
+    return (np.int32 if n_cells < 2 ** 31 else np.int64, np.int32, np.float32, np.float32)
 
 
 def _split_vertices(vert_parts):

@@ -38,7 +38,7 @@ from ..rockfall.warmup import COMPILE_TIME, DONE_LINE
 
 #: (kernel module, function) whose cache index files tell a warm cache: the trajectory kernel
 #: and the raster merge, the two that take nearly all of the compile time.
-MAIN_KERNELS = (("propagate", "run_roots"), ("rasters", "merge_parallel"))
+MAIN_KERNELS = (("propagate", "run_pieces"), ("rasters", "merge_parallel"))
 
 #: A simulation waits at most this long for the warm-up, then compiles in its own task (numba
 #: 0.61 took 6.5 minutes for it beside other work on 2 cores: rockfall.warmup.COMPILE_TIME).

@@ -84,7 +84,7 @@ def test_warmup_fills_the_cache_and_reports_success(cold):
     # in the test's cache folder, where numba itself then found it (below)
     folder = pathlib.Path(cold["cache_folder"])
     assert folder.parent.parent == pathlib.Path(cold["_numba_cache"])
-    assert any(p.name.startswith("propagate.run_roots-") for p in folder.glob("*.nbi"))
+    assert any(p.name.startswith("propagate.run_pieces-") for p in folder.glob("*.nbi"))
 
 
 def test_gui_event_loop_runs_while_the_kernel_compiles(cold):
@@ -193,7 +193,7 @@ def test_python_interpreter_outside_qgis():
 def test_cache_folder_is_numbas():
     from rockgis.rockfall.kernel import propagate
 
-    assert kernel_warmup.kernel_cache_folder() == propagate.run_roots._cache._cache_path
+    assert kernel_warmup.kernel_cache_folder() == propagate.run_pieces._cache._cache_path
 
 
 def test_cache_is_warm_agrees_with_the_kernel():
@@ -232,7 +232,7 @@ def test_cache_is_warm_needs_every_index_newer_than_its_source(tmp_path, monkeyp
     assert kernel_warmup.cache_is_warm("fakepkg", str(folder)) is False
     # an index missing: cold
     folder2, cache2 = _fake_plugin(tmp_path / "b", index_age_s=-5)
-    next(cache2.glob("propagate.run_roots-*.nbi")).unlink()
+    next(cache2.glob("propagate.run_pieces-*.nbi")).unlink()
     assert kernel_warmup.cache_is_warm("fakepkg", str(folder2)) is False
 
 

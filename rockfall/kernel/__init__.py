@@ -29,13 +29,13 @@ def cache_is_cold():
     (the next run compiles). numba keeps one cache folder per source path; its index is
     looked up there."""
     from . import propagate
-    cache = getattr(propagate.run_roots, "_cache", None)
+    cache = getattr(propagate.run_pieces, "_cache", None)
     folder = getattr(cache, "_cache_path", None) or cache_dir()
     try:
         names = os.listdir(folder)
     except OSError:
         return True
-    return not any(f.startswith("propagate.run_roots") and f.endswith(".nbi") for f in names)
+    return not any(f.startswith("propagate.run_pieces") and f.endswith(".nbi") for f in names)
 
 
 def _import_kernels():

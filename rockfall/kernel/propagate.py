@@ -1,26 +1,15 @@
-"""Propagation of released blocks and their fragments (lumped mass), one released block per
+"""Propagation of pieces (lumped mass): released blocks and their fragments, one piece per
 parallel iteration.
 
-One released block is one task: its pieces (the block, then every fragment it breaks into)
-live on a small stack and are propagated one after the other, depth first, so the work of a
-block never leaves its thread. Outputs go into the block's own slices of flat buffers
-(final pieces, raster cell records, path vertices). A block that needs more room than its
-slice still finishes its simulation and reports how much it needed; the caller re-runs it
-with exactly that room (the simulation is deterministic, so the re-run is identical).
-
-Physics (Matas et al. 2017; docs/model.md, "Equations of the paper" and "Numerics"):
-- flight: the exact parabola under gravity (no drag); the contact is the first root of the
-  clearance z(t) - z_dem(x(t), y(t)), a quadratic on every half cell of the ground track
-  (closed form, see fly);
-- rebound, Eq. 3: V_n+ = -Rn V_n-, V_t+ = Rt V_t- in the frame of the bilinear patch's normal;
-- fragmentation after the rebound: Eq. 4 (criterion), Eq. 2 (energy loss C_b E_k^bi),
-  Eqs. 6-7 (volumes), Eq. 8 (same speed for all fragments), directions in a cone;
-- contact phase (beyond the paper): Coulomb sliding/rolling friction along the surface with
-  energy-consistent speed, take-off where the ground drops away faster than a free fall;
-- terrain roughness and block-to-block variability (beyond the paper, off by default): the
-  impact normal tilted by an obstacle's slope, obstacles met along the contact phase that take
-  speed or catch the block, and every piece's friction scaled by its own factor
-  (docs/model.md, "Terrain roughness").
+One piece is one task, from its release (or birth) to its stop or its breakage. A piece that
+breaks writes its fragments into its own slice of a buffer of new tasks; the caller
+(rockfall.simulate) numbers them and runs them as the next wave of tasks, so the fragments of
+one breaking block spread over all threads. Every output goes into the task's own slices of
+flat buffers (its stop record, raster cell records, path vertices, fragments). A task that
+needs more room than its slice still finishes and reports how much it needed; the caller
+re-runs it with exactly that room (the simulation is deterministic, so the re-run is
+identical). Results depend only on the seed, the block and the piece (see kernel.rng), never
+on the threads or the order of the tasks.
 """
 import math
 
@@ -83,10 +72,17 @@ LEFT_DEM = 1
 LIMIT = 2
 NODATA = 3
 
-# pending-piece stack columns
+# columns of a task (a piece to propagate: its state at release or birth). S_ROOT: the index
+# of its released block in the roots; S_BUDGET: the final pieces it may end as at most (its
+# share of MAX_FRAGMENTS); S_PIECE is -1 in a fragment written by breakage (the caller
+# numbers the fragments of a block in the order of their birth, wave by wave)
 S_X, S_Y, S_Z, S_VX, S_VY, S_VZ, S_VOL, S_TIME, S_PATH, S_IMPACTS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
-S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN = 10, 11, 12, 13, 14
-S_COLS = 15
+S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN, S_ROOT, S_BUDGET = 10, 11, 12, 13, 14, 15, 16
+S_COLS = 17
+
+# columns of a task's counts (see run_pieces)
+C_FINAL, C_CELLS, C_VERTS, C_SPAWN, C_BROKEN, C_CAPPED, C_ZERO = 0, 1, 2, 3, 4, 5, 6
+N_COUNTS = 7
 
 # mode of a piece
 FLY = 0
@@ -583,13 +579,6 @@ def cone_direction(axx, axy, axz, cos_half, nx, ny, nz, u_polar, u_azimuth):
         dy -= 2.0 * dn * ny
         dz -= 2.0 * dn * nz
     return dx, dy, dz
-
-
-@njit(cache=True)
-def _grow(stack):
-    new = np.empty((stack.shape[0] * 2, S_COLS))
-    new[:stack.shape[0]] = stack
-    return new
 
 
 @njit(cache=True)
@@ -1103,12 +1092,12 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
 #: breakage's outcomes
 BREAK_NONE = 0    # the first fragment would be the whole block: no breakage (Eq. 6)
 BREAK_CAPPED = 1  # refused by the cap on fragments (max_fragments): the block goes on whole
-BREAK_DONE = 2    # the fragments are on the stack
+BREAK_DONE = 2    # the fragments are written (or counted, when their slice is too small)
 
 
 @njit(cache=True)
-def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, time, path,
-             vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm):
+def breakage(spawn, s_start, s_cap, budget, base, impacts, piece, root, gen, x, y, z, time,
+             path, vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm):
     """The breakage of a piece whose impact met Eq. 4, after its rebound (velocity vx, vy,
     vz of magnitude speed, unit normal nx, ny, nz, kinetic energy e_before (J) before it).
 
@@ -1116,20 +1105,24 @@ def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, 
     last one taking the remainder; Eq. 2: the breakage takes C_b E_k^bi of the energy left
     after the rebound (Eq. 1); Eq. 8: the rest is shared in proportion to mass, so every
     fragment leaves with the same speed, in a direction drawn in a cone around the velocity.
-    The fragments are pushed on the stack (grown when full) as pieces n_pieces, n_pieces + 1,
-    ... Returns (outcome, stack, top, n_pieces): BREAK_NONE, BREAK_CAPPED or BREAK_DONE.
+
+    budget: the final pieces this piece may end as (MAX_FRAGMENTS for a released block); a
+    breakage into more fragments than that is refused. Each fragment gets 1 plus its share,
+    by volume, of what is left of the budget (rounded down), so that a block never ends as
+    more than MAX_FRAGMENTS pieces, whatever the order its fragments run in.
+    The fragments are new tasks (S_* columns, S_PIECE -1) in rows s_start, s_start + 1, ...
+    of spawn, if s_cap rows suffice; else only counted. Returns (outcome, fragments):
+    BREAK_NONE, BREAK_CAPPED (0 fragments) or BREAK_DONE.
     """
     density = prm[P_DENSITY]
     c_b = prm[P_CB]
     pl_c = prm[P_C]
     pl_b = prm[P_B]
-    max_pieces = int(prm[P_MAX_PIECES])
     # First count (draws have addresses, so the second pass below repeats them exactly).
     first = (pl_c / uniform_open0(base, impacts, FRAGMENT_VOLUME, 0)) ** (1.0 / pl_b)
     if first >= vol:
-        return BREAK_NONE, stack, top, n_pieces
-    final_now = n_final + top + 1  # final pieces if this one stays whole
-    room = max_pieces - final_now + 1  # fragments this breakage may make
+        return BREAK_NONE, 0
+    room = budget  # fragments this breakage may make
     total = 0.0
     n_frag = 0
     while total < vol and n_frag <= room:
@@ -1137,7 +1130,9 @@ def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, 
         total += v_i
         n_frag += 1
     if total < vol or n_frag > room:
-        return BREAK_CAPPED, stack, top, n_pieces
+        return BREAK_CAPPED, 0
+    if n_frag > s_cap:
+        return BREAK_DONE, n_frag  # the caller runs this piece again with room for them
     # Eq. 2: E_b = C_b E_k^bi, taken after the rebound loss (Eq. 1)
     e_after = 0.5 * mass * speed * speed
     e_left = e_after - c_b * e_before
@@ -1154,6 +1149,7 @@ def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, 
         axy = ny
         axz = nz
     cos_half = math.cos(prm[P_HALF_CONE])
+    spare = budget - n_frag  # the budget left to share among the fragments
     remaining = vol
     for k in range(n_frag):
         if k < n_frag - 1:
@@ -1164,26 +1160,25 @@ def breakage(stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, 
         dx, dy, dz = cone_direction(axx, axy, axz, cos_half, nx, ny, nz,
                                     uniform(base, impacts, CONE_POLAR, k),
                                     uniform(base, impacts, CONE_AZIMUTH, k))
-        if top >= stack.shape[0]:
-            stack = _grow(stack)
-        stack[top, S_X] = x
-        stack[top, S_Y] = y
-        stack[top, S_Z] = z
-        stack[top, S_VX] = v_frag * dx
-        stack[top, S_VY] = v_frag * dy
-        stack[top, S_VZ] = v_frag * dz
-        stack[top, S_VOL] = v_i
-        stack[top, S_TIME] = time
-        stack[top, S_PATH] = path
-        stack[top, S_IMPACTS] = impacts
-        stack[top, S_PIECE] = n_pieces
-        stack[top, S_PARENT] = piece
-        stack[top, S_GEN] = gen + 1
-        stack[top, S_BIRTH_E] = 0.5 * v_i * density * v_frag * v_frag
-        stack[top, S_FROZEN] = 1.0 if v_frag <= 0.0 else 0.0
-        top += 1
-        n_pieces += 1
-    return BREAK_DONE, stack, top, n_pieces
+        row = s_start + k
+        spawn[row, S_X] = x
+        spawn[row, S_Y] = y
+        spawn[row, S_Z] = z
+        spawn[row, S_VX] = v_frag * dx
+        spawn[row, S_VY] = v_frag * dy
+        spawn[row, S_VZ] = v_frag * dz
+        spawn[row, S_VOL] = v_i
+        spawn[row, S_TIME] = time
+        spawn[row, S_PATH] = path
+        spawn[row, S_IMPACTS] = impacts
+        spawn[row, S_PIECE] = -1.0
+        spawn[row, S_PARENT] = piece
+        spawn[row, S_GEN] = gen + 1
+        spawn[row, S_BIRTH_E] = 0.5 * v_i * density * v_frag * v_frag
+        spawn[row, S_FROZEN] = 1.0 if v_frag <= 0.0 else 0.0
+        spawn[row, S_ROOT] = root
+        spawn[row, S_BUDGET] = 1 + math.floor(spare * min(1.0, v_i / vol))
+    return BREAK_DONE, n_frag
 
 
 @njit(cache=True)
@@ -1297,7 +1292,7 @@ def write_stop(stops, k, x, y, z, vol, piece, parent, gen, runout, e_max_j, impa
                bx, by, birth_e_j, speed):
     """The stop record of a final piece in row k of the stop buffers (energies in J here,
     kJ in the record: the one place the kernel converts them)."""
-    (_off, _cap, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout, o_emax, o_imp,
+    (_off, o_x, o_y, o_z, o_vol, o_piece, o_parent, o_gen, o_runout, o_emax, o_imp,
      o_status, o_bx, o_by, o_be, o_speed) = stops
     o_x[k] = x
     o_y[k] = y
@@ -1317,26 +1312,29 @@ def write_stop(stops, k, x, y, z, vol, piece, parent, gen, runout, e_max_j, impa
 
 
 @njit(cache=True)
-def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
-    """Propagate released block r and all its fragments.
+def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spawn, counts):
+    """Propagate the piece of task t (tasks[t]: its state, S_* columns) until it stops or
+    breaks.
 
     roots: the released blocks (root_key, x, y, z, vx, vy, vz, volume); ground: the terrain
     and its classes (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo); prm: the parameter vector
-    (P_* indices); stops, cells, verts: the output buffers (see run_roots).
-    counts[r, :] = final pieces, cell records, vertices, all pieces (including broken ones),
-    breakages, breakages refused by the piece cap, flights of no length (0 by design).
+    (P_* indices); stops, cells, verts, spawn: the output buffers (see run_pieces).
+    counts[t, :] (C_* columns) = final piece (1) or not (0), cell records, vertices,
+    fragments made, broken (1), breakages refused by the piece cap, flights of no length (0
+    by design).
 
     A piece goes through phases until it is done: a flight (fly: the exact parabola to the
     first contact), the contact phase (sliding and rolling, walked half cell by half cell,
     see contact_phase), and at every impact the rebound (rebound, Eq. 3)
-    and the breakage test (breakage, Eqs. 1-8), which may replace it by fragments on the
-    stack. Its stop is written by write_stop.
+    and the breakage test (breakage, Eqs. 1-8), which may end it in fragments (new tasks).
+    A final piece's stop is written by write_stop.
     """
-    root_key, rx, ry, rz, rvx, rvy, rvz, rvol = roots
+    root_key, rx, ry, _rz, _rvx, _rvy, _rvz, _rvol = roots
     dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo = ground
-    p_off, p_cap = stops[0], stops[1]
+    p_off = stops[0]
     c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
     v_off, v_cap, vx_out, vy_out, vz_out, v_piece = verts
+    s_off, s_cap = spawn[0], spawn[1]
     x_min, y_max, cw, ch, r0, c0 = window(geo)
     rows, cols = dem.shape
     g = prm[P_G]
@@ -1361,331 +1359,309 @@ def simulate_root(r, seed, roots, ground, prm, stops, cells, verts, counts):
     friction_variation = prm[P_FRICTION_VARIATION]
 
     n_zero = 0
-    n_final = 0
     n_cells = 0
     n_verts = 0
-    n_pieces = 1
-    n_break = 0
+    n_spawn = 0
     n_capped = 0
     last_cell = -1
-    pstart = p_off[r]
-    pcap = p_cap[r]
-    cstart = c_off[r]
-    ccap = c_cap[r]
-    vstart = v_off[r]
-    vcap = v_cap[r]
+    cstart = c_off[t]
+    ccap = c_cap[t]
+    vstart = v_off[t]
+    vcap = v_cap[t]
+
+    r = int(tasks[t, S_ROOT])
     x_rel = rx[r]
     y_rel = ry[r]
+    x = tasks[t, S_X]
+    y = tasks[t, S_Y]
+    z = tasks[t, S_Z]
+    vx = tasks[t, S_VX]
+    vy = tasks[t, S_VY]
+    vz = tasks[t, S_VZ]
+    vol = tasks[t, S_VOL]
+    time = tasks[t, S_TIME]
+    path = tasks[t, S_PATH]
+    impacts = int(tasks[t, S_IMPACTS])
+    piece = int(tasks[t, S_PIECE])
+    parent = int(tasks[t, S_PARENT])
+    gen = int(tasks[t, S_GEN])
+    birth_e = tasks[t, S_BIRTH_E]
+    budget = int(tasks[t, S_BUDGET])
+    frozen = tasks[t, S_FROZEN] > 0.5
+    bx = x
+    by = y
+    mass = vol * density
+    size_fac = size_factor(vol, prm)
+    base = piece_key(seed, root_key[r], piece)
+    # block-to-block variability: the piece's own friction factor (1 when off)
+    mu_fac = (1.0 + friction_variation * (2.0 * uniform(base, 0, VARIABILITY, 0) - 1.0)
+              if friction_variation > 0.0 else 1.0)
+    radius = (0.75 * vol / math.pi) ** (1.0 / 3.0) if rough else 0.0
+    e_max = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
+    status = STOPPED
+    last_cell = -1
+    since_vertex = 0.0
 
-    stack = np.empty((8, S_COLS))
-    top = 0
-    stack[0, S_X] = rx[r]
-    stack[0, S_Y] = ry[r]
-    stack[0, S_Z] = rz[r]
-    stack[0, S_VX] = rvx[r]
-    stack[0, S_VY] = rvy[r]
-    stack[0, S_VZ] = rvz[r]
-    stack[0, S_VOL] = rvol[r]
-    stack[0, S_TIME] = 0.0
-    stack[0, S_PATH] = 0.0
-    stack[0, S_IMPACTS] = 0.0
-    stack[0, S_PIECE] = 0.0
-    stack[0, S_PARENT] = -1.0
-    stack[0, S_GEN] = 0.0
-    stack[0, S_BIRTH_E] = 0.5 * rvol[r] * density * (rvx[r] ** 2 + rvy[r] ** 2 + rvz[r] ** 2)
-    stack[0, S_FROZEN] = 0.0
-    top = 1
-
-    while top > 0:
-        top -= 1
-        x = stack[top, S_X]
-        y = stack[top, S_Y]
-        z = stack[top, S_Z]
-        vx = stack[top, S_VX]
-        vy = stack[top, S_VY]
-        vz = stack[top, S_VZ]
-        vol = stack[top, S_VOL]
-        time = stack[top, S_TIME]
-        path = stack[top, S_PATH]
-        impacts = int(stack[top, S_IMPACTS])
-        piece = int(stack[top, S_PIECE])
-        parent = int(stack[top, S_PARENT])
-        gen = int(stack[top, S_GEN])
-        birth_e = stack[top, S_BIRTH_E]
-        bx = x
-        by = y
-        mass = vol * density
-        size_fac = size_factor(vol, prm)
-        base = piece_key(seed, root_key[r], piece)
-        # block-to-block variability: the piece's own friction factor (1 when off)
-        mu_fac = (1.0 + friction_variation * (2.0 * uniform(base, 0, VARIABILITY, 0) - 1.0)
-                  if friction_variation > 0.0 else 1.0)
-        radius = (0.75 * vol / math.pi) ** (1.0 / 3.0) if rough else 0.0
-        e_max = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
+    h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+    t_fin = 0.0
+    pending = False  # an impact at the start (a piece thrown into the ground)
+    if ok <= 0:
+        # released (or born) off the usable terrain: nothing to propagate
+        mode = DONE
+        status = NODATA if ok == -2 else LEFT_DEM
+    elif frozen:
+        # a fragment set left with no energy after breakage stops at the impact point
+        mode = DONE
         status = STOPPED
-        last_cell = -1
-        since_vertex = 0.0
-
-        frozen = stack[top, S_FROZEN] > 0.5
-        h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
-        t_fin = 0.0
-        pending = False  # an impact at the start (a piece thrown into the ground)
-        if ok <= 0:
-            # released (or born) off the usable terrain: nothing to propagate
-            mode = DONE
-            status = NODATA if ok == -2 else LEFT_DEM
-        elif frozen:
-            # a fragment set left with no energy after breakage stops at the impact point
-            mode = DONE
-            status = STOPPED
-        else:
-            if z < h:
-                z = h
-            if record_vertices:
-                n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
-                                        vstart, vcap, n_verts)
-            mode = FLY
-            if z - h <= tol:
-                z = h
-                nx, ny, nz = unit_normal(gx, gy)
-                vn = vx * nx + vy * ny + vz * nz
-                speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                if speed < vstop:
-                    # at rest only where the slope is within the friction angle (D4)
-                    cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
-                    mu = mu_t[cls[cidx // cols, cidx % cols]] * mu_fac
-                    if within_friction(nz, mu):
-                        mode = DONE
-                    else:
-                        mode = CONTACT
-                elif rolling and vn < roll_vn:
-                    mode = CONTACT
-                elif vn < -takeoff_eps * speed:
-                    pending = True  # thrown into the ground: an impact on the spot
-                elif vn <= takeoff_eps * speed:
-                    mode = CONTACT  # along the ground: sliding, not a flight of no length
-            n_cells, last_cell = record_segment(
-                x, y, x, y, J_TO_KJ * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
-                cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
-
-        broken = False
-        contact_steps = 0
-        given = False  # the next flight is a take-off: it starts in half cell (kw, kq)
-        lift = False
-        from_contact = False  # the current flight is a take-off from the contact phase
-        kw = 0
-        kq = 0
-        launch = False  # the contact phase is entered to launch a rebound's flight
-        crease = 0  # the next contact step follows a crease along w (1) or q (2)
-        zero_run = 0  # contact steps in a row that left their half cell at once
-        zero_side = 0  # the side the last of them left by
-        loops = 0
-        rolled = 0.0  # distance rolled or slid (m): where the obstacles are (roughness)
-        while mode != DONE:
-            # every pass is a flight, a contact step, an impact or a change of half cell; the
-            # ones that do not advance time come in short runs (each bounded below), so this
-            # bound is never reached by design: it guarantees that the loop ends
-            loops += 1
-            if loops > max_passes:
-                status = LIMIT
-                mode = DONE
-                break
-            impact = False
-            if pending:
-                pending = False
-                impact = True
-            elif mode == FLY:
-                # ---- flight: the exact parabola to the first contact (see fly) ----------
-                t_fin, hit, hole, n_cells, last_cell, since_vertex, n_verts = fly(
-                    x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
-                    c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
-                    last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
-                    vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift)
-                given = False
-                lift = False
-                if hit and t_fin <= 0.0:
-                    n_zero += 1  # a flight of no length (bench figure: must stay 0)
-                    if n_zero > zero_flights_max:
-                        # never reached by design; a guard that the loop always ends
-                        status = LIMIT
-                        mode = DONE
-                        break
-                path += parabola_length(math.sqrt(vx * vx + vy * vy), vz, t_fin, g)
-                x = x + vx * t_fin
-                y = y + vy * t_fin
-                z = z + vz * t_fin - 0.5 * g * t_fin * t_fin
-                vz = vz - g * t_fin
-                time += t_fin
-                # the speed along a parabola is largest at one of its ends
-                e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
-                if e_end > e_max:
-                    e_max = e_end
-                h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
-                if hit and ok > 0:
-                    z = h  # onto the surface: the root is exact to rounding
-                    if record_vertices:
-                        n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
-                                                v_piece, vstart, vcap, n_verts)
-                        since_vertex = 0.0
-                    if time > max_time or path > max_path:
-                        status = LIMIT
-                        mode = DONE
-                        break
-                    landed = from_contact
-                    from_contact = False
-                    if landed:
-                        nrm = math.sqrt(gx * gx + gy * gy + 1.0)
-                        vn = (vz - vx * gx - vy * gy) / nrm
-                        if vn >= -contact_impact_vn:
-                            # back on the ground after a take-off, as gently as a gentle
-                            # concave break: the contact phase goes on (without the normal
-                            # speed, see there)
-                            mode = CONTACT
-                            continue
-                    impact = True
-                else:
-                    # left the usable terrain (domain edge or nodata) at the last position on it
-                    if ok > 0 and z < h:
-                        z = h
-                    status = NODATA if (hole if not hit else ok == -2) else LEFT_DEM
-                    mode = DONE
-                    break
-            else:
-                # ---- contact phase: sliding / rolling, to its next event ------------------
-                texture = (mu_fac, radius, base)
-                (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy,
-                 time, path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops,
-                 n_cells, last_cell, n_verts, since_vertex, rolled) = contact_phase(
-                    x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
-                    zero_side, contact_steps, launch, loops, mass, piece, ground, texture, rolled,
-                    prm, cells, verts, cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts,
-                    since_vertex)
-                launch = False
-                if mode == DONE:
-                    break
-                if not impact:
-                    continue  # a take-off: the flight is next
-
-            # ---- impact: rebound (Eq. 3), then fragmentation (Eqs. 1-8) -------------------
-            impacts += 1
-            if impacts > max_impacts:
-                status = LIMIT
-                mode = DONE
-                break
-            nx, ny, nz = unit_normal(gx, gy)
-            e_before = 0.5 * mass * (vx * vx + vy * vy + vz * vz)  # E_k^bi (J)
-            if e_before > e_max:
-                e_max = e_before
-            cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
-            k_cls = cls[cidx // cols, cidx % cols]
-            # perturbed at every impact (paper 4.2), then held under the ceiling (D3)
-            u_n = uniform(base, impacts, REBOUND_N, 0) if variation > 0.0 else 0.5
-            u_t = uniform(base, impacts, REBOUND_T, 0) if variation > 0.0 else 0.5
-            rn = restitution(rn_t[k_cls], size_fac, variation, u_n, prm)
-            rt = restitution(rt_t[k_cls], size_fac, variation, u_t, prm)
-            tilted = False
-            if rough:
-                # terrain roughness: the rebound about the normal of the obstacle met
-                vx, vy, vz, vn_out, tilted = rough_rebound(vx, vy, vz, nx, ny, nz, rn, rt,
-                                                           rg_t, k_cls, radius, base,
-                                                           impacts, max_tilt)
-            if not tilted:
-                vx, vy, vz, vn_out = rebound(vx, vy, vz, nx, ny, nz, rn, rt)
-            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-
-            if (fragmentation and e_before > e_threshold
-                    and p_br < uniform(base, impacts, BREAK_CRITERION, 0)):
-                # Eq. 4 met: the piece breaks into fragments unless Eq. 6 makes it whole or
-                # the cap on fragments refuses (see breakage)
-                outcome, stack, top, n_pieces = breakage(
-                    stack, top, n_pieces, n_final, base, impacts, piece, gen, x, y, z, time,
-                    path, vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm)
-                if outcome == BREAK_CAPPED:
-                    n_capped += 1  # the cap refuses this breakage: the block goes on whole
-                elif outcome == BREAK_DONE:
-                    n_break += 1
-                    broken = True
-                    mode = DONE
-                    break
-            # ---- after the rebound: fly on, slide, or stop --------------------------------
-            if speed < vstop:
-                # at rest only where the slope is within the friction angle of the ground
-                # (in both modes); elsewhere the slow piece slides on
-                mu = mu_t[k_cls] * mu_fac
-                if within_friction(nz, mu):
-                    mode = DONE
-                    status = STOPPED
-                    break
-                contact_now = True
-            else:
-                # a rebound that does not leave the ground (no normal speed) slides on
-                # rather than fly for no time; with rolling, so does one too low to fly
-                contact_now = vn_out <= takeoff_eps * speed or (rolling and vn_out < roll_vn)
-            if contact_now:
-                vx -= vn_out * nx
-                vy -= vn_out * ny
-                vz -= vn_out * nz
-                mode = CONTACT
-            else:
-                # a flight, from the patch the rebound moves into (the one ahead where the
-                # impact lies on a patch boundary): the contact phase's test of the ground
-                # ahead launches it (see there), so that it never ends where it starts. The
-                # usual case, a take-off from the half cell it is in, is taken here, without
-                # the contact phase (the same test, the same result, less work per rebound)
-                go, kw1, kq1, h1, gx1, gy1 = takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem,
-                                                               nodata, geo, prm)
-                if go:
-                    kw = kw1
-                    kq = kq1
-                    z = h1
-                    gx = gx1
-                    gy = gy1
-                    loops += 1  # the pass the contact phase would have made
-                    mode = FLY
-                    given = True
-                    from_contact = False
-                else:
-                    mode = CONTACT
-                    launch = True
-
+    else:
+        if z < h:
+            z = h
         if record_vertices:
             n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
                                     vstart, vcap, n_verts)
-            # a separator so that pieces' vertex runs never join
-            n_verts = record_vertex(np.nan, np.nan, np.nan, piece, vx_out, vy_out, vz_out,
-                                    v_piece, vstart, vcap, n_verts)
-        if broken:
-            continue
-        # ---- a final piece: write its stop record ----------------------------------------
-        if n_final < pcap:
-            write_stop(stops, pstart + n_final, x, y, z, vol, piece, parent, gen,
-                       math.sqrt((x - x_rel) ** 2 + (y - y_rel) ** 2), e_max, impacts, status,
-                       bx, by, birth_e,
-                       math.sqrt(vx * vx + vy * vy + vz * vz) if status != STOPPED else 0.0)
-        n_final += 1
+        mode = FLY
+        if z - h <= tol:
+            z = h
+            nx, ny, nz = unit_normal(gx, gy)
+            vn = vx * nx + vy * ny + vz * nz
+            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            if speed < vstop:
+                # at rest only where the slope is within the friction angle (D4)
+                cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
+                mu = mu_t[cls[cidx // cols, cidx % cols]] * mu_fac
+                if within_friction(nz, mu):
+                    mode = DONE
+                else:
+                    mode = CONTACT
+            elif rolling and vn < roll_vn:
+                mode = CONTACT
+            elif vn < -takeoff_eps * speed:
+                pending = True  # thrown into the ground: an impact on the spot
+            elif vn <= takeoff_eps * speed:
+                mode = CONTACT  # along the ground: sliding, not a flight of no length
+        n_cells, last_cell = record_segment(
+            x, y, x, y, J_TO_KJ * e_max, z - h, piece, x_min, y_max, cw, ch, r0, c0, rows,
+            cols, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell)
 
-    counts[r, 0] = n_final
-    counts[r, 1] = n_cells
-    counts[r, 2] = n_verts
-    counts[r, 3] = n_pieces
-    counts[r, 4] = n_break
-    counts[r, 5] = n_capped
-    counts[r, 6] = n_zero
+    broken = False
+    contact_steps = 0
+    given = False  # the next flight is a take-off: it starts in half cell (kw, kq)
+    lift = False
+    from_contact = False  # the current flight is a take-off from the contact phase
+    kw = 0
+    kq = 0
+    launch = False  # the contact phase is entered to launch a rebound's flight
+    crease = 0  # the next contact step follows a crease along w (1) or q (2)
+    zero_run = 0  # contact steps in a row that left their half cell at once
+    zero_side = 0  # the side the last of them left by
+    loops = 0
+    rolled = 0.0  # distance rolled or slid (m): where the obstacles are (roughness)
+    while mode != DONE:
+        # every pass is a flight, a contact step, an impact or a change of half cell; the
+        # ones that do not advance time come in short runs (each bounded below), so this
+        # bound is never reached by design: it guarantees that the loop ends
+        loops += 1
+        if loops > max_passes:
+            status = LIMIT
+            mode = DONE
+            break
+        impact = False
+        if pending:
+            pending = False
+            impact = True
+        elif mode == FLY:
+            # ---- flight: the exact parabola to the first contact (see fly) ----------
+            t_fin, hit, hole, n_cells, last_cell, since_vertex, n_verts = fly(
+                x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
+                c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
+                last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
+                vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift)
+            given = False
+            lift = False
+            if hit and t_fin <= 0.0:
+                n_zero += 1  # a flight of no length (bench figure: must stay 0)
+                if n_zero > zero_flights_max:
+                    # never reached by design; a guard that the loop always ends
+                    status = LIMIT
+                    mode = DONE
+                    break
+            path += parabola_length(math.sqrt(vx * vx + vy * vy), vz, t_fin, g)
+            x = x + vx * t_fin
+            y = y + vy * t_fin
+            z = z + vz * t_fin - 0.5 * g * t_fin * t_fin
+            vz = vz - g * t_fin
+            time += t_fin
+            # the speed along a parabola is largest at one of its ends
+            e_end = 0.5 * mass * (vx * vx + vy * vy + vz * vz)
+            if e_end > e_max:
+                e_max = e_end
+            h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+            if hit and ok > 0:
+                z = h  # onto the surface: the root is exact to rounding
+                if record_vertices:
+                    n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                            v_piece, vstart, vcap, n_verts)
+                    since_vertex = 0.0
+                if time > max_time or path > max_path:
+                    status = LIMIT
+                    mode = DONE
+                    break
+                landed = from_contact
+                from_contact = False
+                if landed:
+                    nrm = math.sqrt(gx * gx + gy * gy + 1.0)
+                    vn = (vz - vx * gx - vy * gy) / nrm
+                    if vn >= -contact_impact_vn:
+                        # back on the ground after a take-off, as gently as a gentle
+                        # concave break: the contact phase goes on (without the normal
+                        # speed, see there)
+                        mode = CONTACT
+                        continue
+                impact = True
+            else:
+                # left the usable terrain (domain edge or nodata) at the last position on it
+                if ok > 0 and z < h:
+                    z = h
+                status = NODATA if (hole if not hit else ok == -2) else LEFT_DEM
+                mode = DONE
+                break
+        else:
+            # ---- contact phase: sliding / rolling, to its next event ------------------
+            texture = (mu_fac, radius, base)
+            (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy,
+             time, path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops,
+             n_cells, last_cell, n_verts, since_vertex, rolled) = contact_phase(
+                x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
+                zero_side, contact_steps, launch, loops, mass, piece, ground, texture, rolled,
+                prm, cells, verts, cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts,
+                since_vertex)
+            launch = False
+            if mode == DONE:
+                break
+            if not impact:
+                continue  # a take-off: the flight is next
+
+        # ---- impact: rebound (Eq. 3), then fragmentation (Eqs. 1-8) -------------------
+        impacts += 1
+        if impacts > max_impacts:
+            status = LIMIT
+            mode = DONE
+            break
+        nx, ny, nz = unit_normal(gx, gy)
+        e_before = 0.5 * mass * (vx * vx + vy * vy + vz * vz)  # E_k^bi (J)
+        if e_before > e_max:
+            e_max = e_before
+        cidx = cell_index(x_min, y_max, cw, ch, r0, c0, rows, cols, x, y)
+        k_cls = cls[cidx // cols, cidx % cols]
+        # perturbed at every impact (paper 4.2), then held under the ceiling (D3)
+        u_n = uniform(base, impacts, REBOUND_N, 0) if variation > 0.0 else 0.5
+        u_t = uniform(base, impacts, REBOUND_T, 0) if variation > 0.0 else 0.5
+        rn = restitution(rn_t[k_cls], size_fac, variation, u_n, prm)
+        rt = restitution(rt_t[k_cls], size_fac, variation, u_t, prm)
+        tilted = False
+        if rough:
+            # terrain roughness: the rebound about the normal of the obstacle met
+            vx, vy, vz, vn_out, tilted = rough_rebound(vx, vy, vz, nx, ny, nz, rn, rt,
+                                                       rg_t, k_cls, radius, base,
+                                                       impacts, max_tilt)
+        if not tilted:
+            vx, vy, vz, vn_out = rebound(vx, vy, vz, nx, ny, nz, rn, rt)
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+
+        if (fragmentation and e_before > e_threshold
+                and p_br < uniform(base, impacts, BREAK_CRITERION, 0)):
+            # Eq. 4 met: the piece breaks into fragments unless Eq. 6 makes it whole or
+            # the cap on fragments refuses (see breakage)
+            outcome, n_spawn = breakage(
+                spawn[2], s_off[t], s_cap[t], budget, base, impacts, piece, r, gen, x, y, z,
+                time, path, vol, mass, vx, vy, vz, speed, nx, ny, nz, e_before, prm)
+            if outcome == BREAK_CAPPED:
+                n_capped += 1  # the cap refuses this breakage: the block goes on whole
+            elif outcome == BREAK_DONE:
+                broken = True
+                mode = DONE
+                break
+        # ---- after the rebound: fly on, slide, or stop --------------------------------
+        if speed < vstop:
+            # at rest only where the slope is within the friction angle of the ground
+            # (in both modes); elsewhere the slow piece slides on
+            mu = mu_t[k_cls] * mu_fac
+            if within_friction(nz, mu):
+                mode = DONE
+                status = STOPPED
+                break
+            contact_now = True
+        else:
+            # a rebound that does not leave the ground (no normal speed) slides on
+            # rather than fly for no time; with rolling, so does one too low to fly
+            contact_now = vn_out <= takeoff_eps * speed or (rolling and vn_out < roll_vn)
+        if contact_now:
+            vx -= vn_out * nx
+            vy -= vn_out * ny
+            vz -= vn_out * nz
+            mode = CONTACT
+        else:
+            # a flight, from the patch the rebound moves into (the one ahead where the
+            # impact lies on a patch boundary): the contact phase's test of the ground
+            # ahead launches it (see there), so that it never ends where it starts. The
+            # usual case, a take-off from the half cell it is in, is taken here, without
+            # the contact phase (the same test, the same result, less work per rebound)
+            go, kw1, kq1, h1, gx1, gy1 = takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem,
+                                                           nodata, geo, prm)
+            if go:
+                kw = kw1
+                kq = kq1
+                z = h1
+                gx = gx1
+                gy = gy1
+                loops += 1  # the pass the contact phase would have made
+                mode = FLY
+                given = True
+                from_contact = False
+            else:
+                mode = CONTACT
+                launch = True
+
+    if record_vertices:
+        n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out, v_piece,
+                                vstart, vcap, n_verts)
+        # a separator so that pieces' vertex runs never join
+        n_verts = record_vertex(np.nan, np.nan, np.nan, piece, vx_out, vy_out, vz_out,
+                                v_piece, vstart, vcap, n_verts)
+    if not broken:
+        # ---- a final piece: its stop record --------------------------------------------
+        write_stop(stops, p_off[t], x, y, z, vol, piece, parent, gen,
+                   math.sqrt((x - x_rel) ** 2 + (y - y_rel) ** 2), e_max, impacts, status,
+                   bx, by, birth_e,
+                   math.sqrt(vx * vx + vy * vy + vz * vz) if status != STOPPED else 0.0)
+    counts[t, C_FINAL] = 0 if broken else 1
+    counts[t, C_CELLS] = n_cells
+    counts[t, C_VERTS] = n_verts
+    counts[t, C_SPAWN] = n_spawn
+    counts[t, C_BROKEN] = 1 if broken else 0
+    counts[t, C_CAPPED] = n_capped
+    counts[t, C_ZERO] = n_zero
 
 
 @njit(parallel=True, nogil=True, cache=True)
-def run_roots(todo, seed, roots, ground, prm, stops, cells, verts, counts):
-    """Propagate the released blocks listed in `todo` (indices into the root arrays), in
-    parallel; every block writes only into its own slices and row of `counts`.
+def run_pieces(todo, seed, tasks, roots, ground, prm, stops, cells, verts, spawn, counts):
+    """Propagate the pieces of the tasks listed in `todo` (rows of `tasks`), in parallel;
+    every task writes only into its own slices and row of `counts` (C_* columns).
 
-    roots = (root_key, x, y, z, vx, vy, vz, volume) of all released blocks;
+    tasks: one row per piece (S_* columns: its state at release or birth, its released
+    block, its budget of final pieces);
+    roots = (root_key, x, y, z, vx, vy, vz, volume) of all released blocks (root_key keys
+    the random streams; x, y: where runouts are measured from);
     ground = (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo): the DEM window, its nodata
     codes, the class index of every cell, the per-class coefficients (rg_t: the obstacle
     heights rg70, rg20, rg10 of each class, one row a class), the window's geometry;
-    stops = (p_off, p_cap, x, y, z, volume, piece, parent, generation, runout, max energy,
-    impacts, status, birth x, birth y, birth energy, final speed): each block's slice
-    [p_off, p_off + p_cap) of the final pieces;
+    stops = (p_off, x, y, z, volume, piece, parent, generation, runout, max energy,
+    impacts, status, birth x, birth y, birth energy, final speed): row p_off[t] for the stop
+    of task t if its piece does not break;
     cells = (c_off, c_cap, cell, piece, energy, height): its slice of raster cell records;
-    verts = (v_off, v_cap, x, y, z, piece): its slice of trajectory vertices."""
+    verts = (v_off, v_cap, x, y, z, piece): its slice of trajectory vertices;
+    spawn = (s_off, s_cap, rows): its slice of rows (S_* columns) for the fragments it breaks
+    into."""
     for k in prange(todo.size):
-        simulate_root(todo[k], seed, roots, ground, prm, stops, cells, verts, counts)
+        simulate_piece(todo[k], seed, tasks, roots, ground, prm, stops, cells, verts, spawn,
+                       counts)

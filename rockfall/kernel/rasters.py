@@ -185,16 +185,18 @@ def hist_bin32(bits, vmin_exp, n_bins):
 
 
 @njit(cache=True)
-def _scan_block(start, end, stamp0, rec_cell, rec_piece, cell_row, seg, n_seg, band_start,
-                new_cells, n_new, owner, n_owners, band_cells):
-    """Cut the records [start, end) of one released block into this owner's segments:
+def _scan_block(start, end, stamp0, block_stamp, rec_cell, rec_piece, cell_row, seg, n_seg,
+                band_start, new_cells, n_new, owner, n_owners, band_cells):
+    """Cut the records [start, end) of one slice (the records of pieces of one released
+    block) into this owner's segments:
     consecutive records of one run (a piece's consecutive records) in one band. Appends
     them to seg (start, end, run stamp, block stamp, band), counts them per band in
     band_start[band + 1], and appends the owner's cells without a record yet to new_cells
     (marking them pending). Returns (n_seg, n_new).
 
-    A run's stamp is stamp0 + the index of its first record in the block, stamp0 the
-    block's stamp: stamps are unique and grow in merge order (see merge_records).
+    A run's stamp is stamp0 + the index of its first record in the slice, stamp0 the
+    slice's stamp; block_stamp: the stamp of the block's first slice. Stamps are unique and
+    grow in merge order (see merge_records).
     """
     k = start
     while k < end:
@@ -224,7 +226,7 @@ def _scan_block(start, end, stamp0, rec_cell, rec_piece, cell_row, seg, n_seg, b
                 seg[n_seg, 0] = first
                 seg[n_seg, 1] = k
                 seg[n_seg, 2] = stamp
-                seg[n_seg, 3] = stamp0
+                seg[n_seg, 3] = block_stamp
                 seg[n_seg, 4] = band
                 band_start[band + 1] += 1
                 n_seg += 1
@@ -370,12 +372,14 @@ def _merge_segments(first, order, seg, rec_cell, rec_e, rec_h, cell_row, recs, n
 
 
 @njit(cache=True)
-def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_row, recs,
-                  over, state, n_e, e_quantum, h_quantum, e_min, h_min, owner=0, n_owners=1,
-                  band=1, cols=1):
-    """Add the records of the blocks in `todo` to the rasters, for the cells this owner
+def merge_records(todo, block_start, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
+                  cell_row, recs, over, state, n_e, e_quantum, h_quantum, e_min, h_min,
+                  owner=0, n_owners=1, band=1, cols=1):
+    """Add the records of the slices in `todo` to the rasters, for the cells this owner
     has: bands of `band` grid rows dealt out in turn to `n_owners` owners, so that owners
-    never write the same cell (see merge_parallel).
+    never write the same cell (see merge_parallel). Slice q is [c_off[todo[q]],
+    c_off[todo[q]] + counts[todo[q], 1]); block_start[q] is true where a slice is the first
+    of a released block (the slices of one block follow one another in todo).
 
     Each run of a piece (its consecutive records) counts once per cell with its largest
     energy and height there; each released block counts once per cell in `reach`.
@@ -387,9 +391,10 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_r
     band_cells = band * cols
     n_bands = (cell_row.size + band_cells - 1) // band_cells
     # stamps: the records of this call numbered on from state[ST_STAMP] in merge order (the
-    # blocks of todo in turn), so that a record's run and block have stamps above those of
-    # every run and block merged before; stamp0: the current block's
+    # slices of todo in turn), so that a record's run and block have stamps above those of
+    # every run and block merged before; stamp0: the current slice's, block_stamp: its block's
     stamp0 = state[ST_STAMP]
+    block_stamp = stamp0
     # 1. the owner's segments, counted per band, and its cells new to the merge
     seg = np.empty((1024, 5), np.int64)
     n_seg = 0
@@ -410,9 +415,11 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_r
             grown_cells = np.empty(max(2 * new_cells.size, n_new + n), np.int64)
             grown_cells[:n_new] = new_cells[:n_new]
             new_cells = grown_cells
-        n_seg, n_new = _scan_block(start, start + n, stamp0, rec_cell, rec_piece, cell_row, seg,
-                                   n_seg, band_start, new_cells, n_new, owner, n_owners,
-                                   band_cells)
+        if block_start[q]:
+            block_stamp = stamp0
+        n_seg, n_new = _scan_block(start, start + n, stamp0, block_stamp, rec_cell, rec_piece,
+                                   cell_row, seg, n_seg, band_start, new_cells, n_new, owner,
+                                   n_owners, band_cells)
         stamp0 += n
     # 2. records for the new cells (none when the call goes on)
     rows = state[ST_ROWS]
@@ -451,8 +458,9 @@ def merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_r
 
 
 @njit(parallel=True, nogil=True, cache=True)
-def merge_parallel(todo, status, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, cell_row,
-                   recs, over, state, n_e, e_quantum, h_quantum, e_min, h_min, band, cols):
+def merge_parallel(todo, block_start, status, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
+                   cell_row, recs, over, state, n_e, e_quantum, h_quantum, e_min, h_min, band,
+                   cols):
     """merge_records in parallel: owner t (one per thread) takes the cells of every t-th
     band of grid rows, with its own tables recs[t], over[t] and state[t]. status[t]:
     merge_records' answer for owner t (owners DONE are skipped, so the caller grows the
@@ -461,9 +469,10 @@ def merge_parallel(todo, status, c_off, counts, rec_cell, rec_piece, rec_e, rec_
     n_owners = state.shape[0]
     for t in prange(n_owners):
         if status[t] != DONE:
-            status[t] = merge_records(todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
-                                      cell_row, recs[t], over[t], state[t], n_e, e_quantum,
-                                      h_quantum, e_min, h_min, t, n_owners, band, cols)
+            status[t] = merge_records(todo, block_start, c_off, counts, rec_cell, rec_piece,
+                                      rec_e, rec_h, cell_row, recs[t], over[t], state[t], n_e,
+                                      e_quantum, h_quantum, e_min, h_min, t, n_owners, band,
+                                      cols)
 
 
 @njit(parallel=True, nogil=True, cache=True)
@@ -643,13 +652,18 @@ class RasterAccumulator:
         self.state = np.zeros((owners, N_STATE), np.int64)
         self.state[:, ST_STAMP] = 1  # a record's stamp 0: no run yet
 
-    def add(self, todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, merge=None):
-        """Merge the cell records of the released blocks `todo` (see merge_records).
-        merge: merge_parallel or a function that calls it (default merge_parallel)."""
+    def add(self, todo, c_off, counts, rec_cell, rec_piece, rec_e, rec_h, merge=None,
+            block_start=None):
+        """Merge the cell records of the slices `todo` (see merge_records). block_start:
+        true where a slice is the first of its released block (default: every slice is a
+        block of its own). merge: merge_parallel or a function that calls it (default
+        merge_parallel)."""
         merge = merge_parallel if merge is None else merge
+        block_start = (np.ones(todo.size, np.bool_) if block_start is None
+                       else np.ascontiguousarray(block_start, dtype=np.bool_))
         status = np.zeros(self.state.shape[0], np.int64)
         while True:
-            merge(todo, status, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
+            merge(todo, block_start, status, c_off, counts, rec_cell, rec_piece, rec_e, rec_h,
                   self.cell_row, self.recs, self.over, self.state, self.n_e, *self.scale,
                   self.band, self.cols)
             if np.all(status == DONE):

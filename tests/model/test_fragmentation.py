@@ -6,7 +6,7 @@ import pytest
 from scipy import stats
 
 from rockgis.rockfall import Params, Releases, config
-from rockgis_dev.kernel_cases import plane, run, slope_run, table
+from rockgis_dev.kernel_cases import assert_same_run, plane, run, slope_run, table
 
 G = config.GRAVITY
 pytestmark = pytest.mark.kernel
@@ -196,3 +196,54 @@ def test_fragment_cap_refuses_breakage_and_is_counted():
     counts = np.bincount(s["root_id"], minlength=len(rel))
     assert counts.max() <= 20
     assert s["volume_m3"].sum() == pytest.approx(100.0, rel=1e-12)
+
+
+def _shattering_slope(**kw):
+    """Blocks on the bumpy slope that break again and again (generations of fragments)."""
+    terr, rel, p = slope_run(n=30, fragmentation=True, energy_threshold_kj=2.0,
+                             survival_probability=0.0, cone_angle_deg=40.0, **kw)
+    return terr, rel, p
+
+
+def test_fragments_are_numbered_wave_by_wave_within_their_block():
+    """Pieces of a block are numbered in the order the block alone fixes: the block 0, then
+    the fragments of each wave (docs/model.md, "Randomness and determinism"): a parent is
+    numbered before its fragments, and generations never decrease with the number."""
+    terr, rel, p = _shattering_slope()
+    res = run(terr, rel, p, seed=4)
+    s = res.stops
+    assert s["generation"].max() >= 3  # several waves
+    frag = s["generation"] > 0
+    assert np.all(s["parent_id"][frag] < s["block_id"][frag])
+    for root in range(len(rel)):
+        mine = s["root_id"] == root
+        order = np.argsort(s["block_id"][mine])
+        assert np.all(np.diff(s["generation"][mine][order]) >= 0)
+    # every number of a block is used once, broken pieces included
+    assert res.pieces_per_root.sum() == res.summary["breakages"] + s["block_id"].size
+
+
+@pytest.mark.parametrize("cap", [1, 3, 25])
+def test_fragment_cap_holds_over_generations(cap):
+    """The cap is shared down the generations (each fragment: 1 plus its share, by volume,
+    of what its parent had left), so no block ends as more than MAX_FRAGMENTS pieces."""
+    terr, rel, p = _shattering_slope(max_fragments=cap)
+    res = run(terr, rel, p, seed=4)
+    s = res.stops
+    counts = np.bincount(s["root_id"], minlength=len(rel))
+    assert counts.max() <= cap
+    assert res.summary["capped_breakages"] > 0
+    assert s["volume_m3"].sum() == pytest.approx(rel.volume.sum(), rel=1e-9)
+    if cap == 1:
+        assert res.summary["breakages"] == 0 and np.all(counts == 1)
+
+
+@pytest.mark.jit_only  # threads: numba's, so nothing to compare without the JIT
+def test_shattering_blocks_spread_over_threads_with_the_same_result():
+    """One block that shatters into many pieces: its fragments run on all threads (waves of
+    tasks), and the run is the same to the bit for 1 and 2 threads and any chunk size."""
+    terr, rel, p = _shattering_slope()
+    one = run(terr, rel, p, seed=9, threads=1)
+    assert one.stops["x"].size > 10 * len(rel)
+    assert_same_run(one, run(terr, rel, p, seed=9, threads=2))
+    assert_same_run(one, run(terr, rel, p, seed=9, threads=2, chunk_size=1))

@@ -813,7 +813,7 @@ measured, not swept), and more runs per block.
 The calibration ran {sets} sets x {reps} runs x ({n_folds} folds + all runs) = {n_sim}
 simulations of 15-18 blocks in {t_cal:.0f} s through `qgis_process`; the first run on a
 machine adds 20-40 s to compile the kernel. The sets run one after another; every simulation
-uses both cores through numba's threads (one released block per thread).
+uses both cores through numba's threads (pieces spread over the threads).
 `rockfall.calibration.calibrate` (and `cross_validate`) take a `runner` argument, the hook for
 a distributed (Dask) engine that evaluates the sets on other machines.
 """
