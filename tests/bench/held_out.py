@@ -18,9 +18,9 @@ seed 1; cases: rolling on and off, 1 and 2 threads.
   memory from os.wait4 of that child.
 
 Each side is the fastest of ``--repeats`` runs, the sides in turns. Memory per cell and per
-piece from two more Python runs: the same event on a grid of half the side, and half the
-blocks on the full grid (the differences of peak memory over the differences of cells and of
-final pieces).
+piece from two more Python runs: the same event on a grid of half the side, and every other
+IBSD block on the full grid (peak memory = base + a cells + b pieces, solved for the three
+runs).
 
     /usr/bin/python3 tests/bench/held_out.py [--size 1600] [--repeats 3] [--quick]
 """
@@ -109,8 +109,9 @@ def write_points(path, xs, ys):
     ds = None
 
 
-def make_site(folder, size=1600, blocks=None):
-    """Write the site into ``folder``; a dict of its files and the release points."""
+def make_site(folder, size=1600, every=1):
+    """Write the site into ``folder``; a dict of its files and the release points.
+    ``every``: keep every so many IBSD blocks (2: half the blocks, large and small alike)."""
     from osgeo import gdal
 
     os.makedirs(folder, exist_ok=True)
@@ -132,8 +133,7 @@ def make_site(folder, size=1600, blocks=None):
     # the example site's IBSD: 3,000 blocks, 10,000 m3 (a one-column file: rockgis reads it)
     vols = np.loadtxt(os.path.join(EXAMPLE, "ibsd.csv"), delimiter=",", skiprows=1,
                       usecols=1)
-    if blocks is not None:
-        vols = vols[:blocks]
+    vols = vols[::every]
     with open(site["IBSD"], "w", encoding="utf-8") as handle:
         handle.write("volume\n" + "".join("{!r}\n".format(float(v)) for v in vols))
     site["released_m3"] = float(vols.sum())
@@ -302,32 +302,34 @@ def compare(size=1600, repeats=3, cases=CASES, memory=True, out=print):
 
 def memory_scaling(work, site, out=print):
     """Bytes per cell and per piece of simulate(), from peak memory of fresh processes: the
-    full event, the same event on a grid of half the side, and half the blocks."""
+    full event, the same event on a grid of half the side, and every other block."""
     size = site["size"]
     small = make_site(os.path.join(work, "small"), size // 2)
-    half = make_site(os.path.join(work, "half"), size, blocks=site["blocks"] // 2)
+    half = make_site(os.path.join(work, "half"), size, every=2)
     full = run_python(site, True, 2)
     on_small = run_python(small, True, 2)
     fewer = run_python(half, True, 2)
-    cells = float(size * size - (size // 2) ** 2)
-    per_cell = (full["peak_rss_mb"] - on_small["peak_rss_mb"]) * 2 ** 20 / cells
-    pieces = full["final_pieces"] - fewer["final_pieces"]
-    per_piece = ((full["peak_rss_mb"] - fewer["peak_rss_mb"]) * 2 ** 20 / pieces
-                 if pieces > 0 else float("nan"))
+    # peak = base + per_cell * cells + per_piece * pieces, through the three runs
+    runs = ((full, size * size), (on_small, (size // 2) ** 2), (fewer, size * size))
+    lhs = np.array([[1.0, cells, run["final_pieces"]] for run, cells in runs])
+    rhs = np.array([run["peak_rss_mb"] * 2 ** 20 for run, _cells in runs])
+    try:
+        base, per_cell, per_piece = np.linalg.solve(lhs, rhs)
+    except np.linalg.LinAlgError:
+        base = per_cell = per_piece = float("nan")
+    base /= 2 ** 20
     fig = {"grid_cells": size * size, "peak_rss_mb": full["peak_rss_mb"],
            "small_grid_cells": (size // 2) ** 2, "small_grid_peak_rss_mb":
            on_small["peak_rss_mb"], "half_blocks_pieces": fewer["final_pieces"],
            "half_blocks_peak_rss_mb": fewer["peak_rss_mb"], "pieces": full["final_pieces"],
            "bytes_per_cell": round(per_cell, 1), "bytes_per_piece": round(per_piece, 1)}
-    base = full["peak_rss_mb"] - (per_cell * size * size + per_piece * full["final_pieces"]) \
-        / 2 ** 20
     out("  peak memory of simulate() (rolling on, 2 threads): {:.0f} MB on {:,} cells with "
-        "{:,} pieces; {:.0f} MB on {:,} cells; {:.0f} MB with {:,} pieces: about {:.0f} bytes "
-        "per cell and {:.0f} bytes per piece over a base of {:.0f} MB (Python, numpy, numba "
-        "and the kernels)".format(full["peak_rss_mb"], size * size, full["final_pieces"],
-                                  on_small["peak_rss_mb"], (size // 2) ** 2,
-                                  fewer["peak_rss_mb"], fewer["final_pieces"], per_cell,
-                                  per_piece, base))
+        "{:,} pieces; {:.0f} MB on {:,} cells ({:,} pieces); {:.0f} MB with {:,} pieces: "
+        "{:.0f} bytes per cell and {:.0f} bytes per piece over a base of {:.0f} MB (Python, "
+        "numpy, numba and the kernels)".format(
+            full["peak_rss_mb"], size * size, full["final_pieces"], on_small["peak_rss_mb"],
+            (size // 2) ** 2, on_small["final_pieces"], fewer["peak_rss_mb"],
+            fewer["final_pieces"], per_cell, per_piece, base))
     return fig
 
 
