@@ -133,7 +133,8 @@ def test_qgis_process_interrupted_exits_non_zero(qgis_process, tmp_path):
 
     from rockgis_dev.qgis_process_runner import QGIS_PROCESS, parameter_args
 
-    params = sim_params(tmp_path, n_blocks=20000)            # 60,000 blocks: many chunks
+    # 180,000 blocks: many chunks, and several seconds of simulation (60,000 took 1.3 s)
+    params = sim_params(tmp_path, n_blocks=60000)
     args = [QGIS_PROCESS, "run", "rockgis:simulaterockfall", "--"] + [
         str(a) for a in parameter_args(params)]
     proc = subprocess.Popen(args, env=qgis_process.env, cwd=qgis_process.workdir,
@@ -143,7 +144,7 @@ def test_qgis_process_interrupted_exits_non_zero(qgis_process, tmp_path):
         for line in proc.stdout:
             seen.append(line)
             if "release point(s)" in line:        # inputs read: the simulation starts now
-                time.sleep(1.0)
+                time.sleep(0.5)
                 proc.send_signal(signal.SIGINT)
                 break
         seen.append(proc.communicate(timeout=300)[0])
