@@ -1,0 +1,68 @@
+"""How a run is organised (rockfall.simulate: chunks, waves of pieces, output arenas) changes
+no result: the room first given to a piece, the arenas' growth and the re-runs of pieces that
+needed more room, the number of threads and the chunks."""
+import importlib
+
+import numpy as np
+import pytest
+
+from rockgis.rockfall import config
+from rockgis_dev.kernel_cases import assert_same_run, run, slope_run
+
+pytestmark = pytest.mark.kernel
+
+simulate_module = importlib.import_module("rockgis.rockfall.simulate")
+
+
+def shattering():
+    return slope_run(n=24, fragmentation=True, energy_threshold_kj=2.0,
+                     survival_probability=0.0, cone_angle_deg=40.0)
+
+
+def test_arena_growth_keeps_only_the_live_slices_and_moves_their_offsets():
+    arena = simulate_module._Arena((np.int32, np.float32))
+    off = arena.reserve([3, 4])                       # two slices, 7 items in use (room 14)
+    for a in arena.arrays:
+        a[off[0]:off[0] + 2] = [1, 2]                 # slice 0 holds 2 items, slice 1 none
+    lengths = np.array([2, 0])
+    new = arena.reserve([10], live=[(off, lengths)])  # 7 + 10 > 14: grows, keeping 2 items
+    assert arena.arrays[0].size >= 2 + 10
+    assert off[0] == 0 and new[0] == 2 and arena.used == 12
+    np.testing.assert_array_equal(arena.arrays[0][:2], [1, 2])
+    np.testing.assert_array_equal(arena.arrays[1][:2], [1.0, 2.0])
+
+
+def test_rows_arena_gives_row_offsets():
+    arena = simulate_module._Arena((np.float64,), cols=3, first=2)
+    first = arena.reserve([2, 1])
+    second = arena.reserve([4])                       # grows, copying the rows in use
+    np.testing.assert_array_equal(first, [0, 2])
+    assert second[0] == 3 and arena.rows().shape[1] == 3 and arena.rows().shape[0] >= 7
+
+
+def test_small_first_room_and_arenas_give_the_same_run(monkeypatch):
+    """Pieces given far too little room are run again with what they need, and arenas that
+    must grow in the middle of a chunk keep what is written: the same run to the bit."""
+    terr, rel, p = shattering()
+    plain = run(terr, rel, p, seed=6, trajectories=True)
+    assert plain.stops["x"].size > 5 * len(rel)
+    monkeypatch.setattr(config, "CHUNK_RECORD_BUDGET", 50)
+    monkeypatch.setattr(config, "CHUNK_TASKS_FIRST", 2)
+    monkeypatch.setattr(config, "CELLS_PER_BLOCK_FIRST", 1)
+    monkeypatch.setattr(config, "PIECES_PER_BLOCK_FIRST", 1)
+    monkeypatch.setattr(config, "VERTICES_PER_BLOCK_FIRST", 1)
+    monkeypatch.setattr(simulate_module._CellHint, "MIN", 1)
+    monkeypatch.setattr(simulate_module._CellHint, "SAMPLES", 4)
+    room = simulate_module._piece_room
+
+    def one_fragment_row(*args):
+        cells, verts, frags = room(*args)
+        return cells, verts, np.minimum(frags, 1)   # every breakage runs again
+
+    monkeypatch.setattr(simulate_module, "_piece_room", one_fragment_row)
+    tight = run(terr, rel, p, seed=6, trajectories=True)
+    assert_same_run(plain, tight)
+    assert len(plain.trajectories) == len(tight.trajectories)
+    for a, b in zip(plain.trajectories, tight.trajectories):
+        assert a[:2] == b[:2]
+        np.testing.assert_array_equal(a[2], b[2])
