@@ -375,12 +375,13 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     totals = np.zeros(kp.N_COUNTS, np.int64)  # counts summed over all tasks
     vert_parts = []
 
-    roots = (root_key, releases.x, releases.y, rz, releases.vx, releases.vy, releases.vz,
-             releases.volume)
-    kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF), roots,
+    # the released blocks' states (task columns S_X ... S_VOL) and what the kernel reads of
+    # them: keys of their random streams, release points (where runouts are measured from)
+    released = (releases.x, releases.y, rz, releases.vx, releases.vy, releases.vz,
+                releases.volume)
+    kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF), (root_key, releases.x, releases.y),
                    (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, rg_t, geo), prm)
-    piece_est, cell_est, _vert_est = _room_estimate(releases.volume, params, terrain,
-                                                    trajectories)
+    piece_est, cell_est = _room_estimate(releases.volume, params, terrain)
     adaptive = chunk_size is None
     # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
     # least, FIRST_CHUNK_MAX at most), so that progress moves when every block shatters
@@ -413,8 +414,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         for arena in arenas:
             arena.reset()
         t0 = _time.perf_counter()
-        waves, next_piece = _run_chunk(done, end, prm, params, hint, trajectories, run_pieces,
-                                       kernel_args, arenas, spawn)
+        waves, next_piece = _run_chunk(done, end, released, prm, params, hint, trajectories,
+                                       run_pieces, kernel_args, arenas, spawn)
         t_kernel += _time.perf_counter() - t0
         pieces_per_root[done:end] = next_piece
         # every task of the chunk, in (block, piece) order: a block's slices follow one
@@ -480,8 +481,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     return result
 
 
-def _run_chunk(start, end, prm, params, hint, trajectories, run_pieces, kernel_args, arenas,
-               spawn):
+def _run_chunk(start, end, released, prm, params, hint, trajectories, run_pieces, kernel_args,
+               arenas, spawn):
     """The released blocks [start, end) and all their fragments, in waves: first the blocks,
     then the fragments they broke into, then theirs, until no piece breaks. Every wave runs
     its pieces in parallel, so the fragments of one block spread over all threads.
@@ -494,9 +495,8 @@ def _run_chunk(start, end, prm, params, hint, trajectories, run_pieces, kernel_a
     from .kernel import propagate as kp
     m = end - start
     tasks = np.zeros((m, kp.S_COLS))
-    # the released blocks' states (kernel_args[1]: root_key, x, y, z, vx, vy, vz, volume)
     for col, values in zip((kp.S_X, kp.S_Y, kp.S_Z, kp.S_VX, kp.S_VY, kp.S_VZ, kp.S_VOL),
-                           kernel_args[1][1:]):
+                           released):
         tasks[:, col] = values[start:end]
     speed2 = tasks[:, kp.S_VX] ** 2 + tasks[:, kp.S_VY] ** 2 + tasks[:, kp.S_VZ] ** 2
     tasks[:, kp.S_BIRTH_E] = 0.5 * tasks[:, kp.S_VOL] * params.rock_density * speed2
@@ -579,19 +579,16 @@ def _piece_room(tasks, params, hint, trajectories):
     """First-attempt room per piece: cell records (see _CellHint), vertices and fragment
     rows.
 
-    A piece that breaks makes about V / E[V_i] fragments, E[V_i] ~ vmin (1 + ln(V / vmin))
-    for b = 1 and vmin = c^(1/b) (Eq. 6): three times that (within its budget). Pieces that
-    need more are run again with exactly what they needed, so the estimate affects speed
-    only."""
+    A piece that breaks gets rows for the pieces it may make (_pieces_estimate, within its
+    budget). Pieces that need more are run again with exactly what they needed, so the
+    estimate affects speed only."""
     from .kernel import propagate as kp
     m = tasks.shape[0]
     cells = np.full(m, hint.cells, np.int64)
     verts = np.full(m, config.VERTICES_PER_BLOCK_FIRST if trajectories else 0, np.int64)
     if params.fragmentation:
-        vmin = params.power_law_c ** (1.0 / params.power_law_b)
-        ratio = np.maximum(tasks[:, kp.S_VOL] / vmin, 1.0)
-        est = np.ceil(1.0 + 3.0 * ratio / (1.0 + np.log(ratio)))
-        frags = np.minimum(np.maximum(est, config.PIECES_PER_BLOCK_FIRST),
+        frags = np.minimum(np.maximum(_pieces_estimate(tasks[:, kp.S_VOL], params),
+                                      config.PIECES_PER_BLOCK_FIRST),
                            tasks[:, kp.S_BUDGET]).astype(np.int64)
     else:
         frags = np.zeros(m, np.int64)
@@ -605,28 +602,30 @@ def _sums_with_histograms(rasters, shape):
         return sums_of(shape, rasters.summaries(config.HIGH_PERCENTILE))
 
 
-def _room_estimate(volume, params, terrain, trajectories):
-    """First-attempt room per released block: final pieces, cell records and vertices.
+def _room_estimate(volume, params, terrain):
+    """Room per released block, for sizing chunks: final pieces and cell records.
 
-    Without fragmentation a block is one piece. With it, a block that shatters makes about
-    V0 / E[V_i] pieces, E[V_i] ~ vmin (1 + ln(V0 / vmin)) for b = 1 and vmin = c^(1/b) (Eq. 6);
-    three times that leaves room for later generations. A piece crosses at most about
-    rows + cols cells on a straight path; twice that covers a winding one. Blocks that need
-    more are re-run with exactly what they needed, so the estimate affects speed only.
+    Without fragmentation a block is one piece; with it, see _pieces_estimate. A piece
+    crosses at most about rows + cols cells on a straight path; twice that covers a winding
+    one. The estimate affects the chunks, and so the speed, never a result.
     """
     if params.fragmentation:
-        vmin = params.power_law_c ** (1.0 / params.power_law_b)
-        ratio = np.maximum(volume / vmin, 1.0)
-        est = 1.0 + 3.0 * ratio / (1.0 + np.log(ratio))
-        pieces = np.clip(np.ceil(est), config.PIECES_PER_BLOCK_FIRST,
+        pieces = np.clip(_pieces_estimate(volume, params), config.PIECES_PER_BLOCK_FIRST,
                          max(config.PIECES_PER_BLOCK_FIRST, params.max_fragments))
     else:
         pieces = np.ones(volume.size)
     per_piece = 2 * (terrain.rows + terrain.cols)
     cells = np.maximum(config.CELLS_PER_BLOCK_FIRST, per_piece * (1.0 + 0.5 * (pieces - 1)))
-    verts = (np.full(volume.size, config.VERTICES_PER_BLOCK_FIRST) * pieces if trajectories
-             else np.zeros(volume.size))
-    return pieces.astype(np.int64), cells.astype(np.int64), verts.astype(np.int64)
+    return pieces.astype(np.int64), cells.astype(np.int64)
+
+
+def _pieces_estimate(volume, params):
+    """Pieces a block (or fragment) of `volume` may make when it shatters: about V / E[V_i],
+    E[V_i] ~ vmin (1 + ln(V / vmin)) for b = 1 and vmin = c^(1/b) (Eq. 6), and three times
+    that for later generations."""
+    vmin = params.power_law_c ** (1.0 / params.power_law_b)
+    ratio = np.maximum(volume / vmin, 1.0)
+    return np.ceil(1.0 + 3.0 * ratio / (1.0 + np.log(ratio)))
 
 
 def _slices(starts, lengths):

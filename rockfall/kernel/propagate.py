@@ -1316,9 +1316,10 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
     """Propagate the piece of task t (tasks[t]: its state, S_* columns) until it stops or
     breaks.
 
-    roots: the released blocks (root_key, x, y, z, vx, vy, vz, volume); ground: the terrain
-    and its classes (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo); prm: the parameter vector
-    (P_* indices); stops, cells, verts, spawn: the output buffers (see run_pieces).
+    roots: the released blocks (root_key, x, y: the keys of their random streams, their
+    release points); ground: the terrain and its classes (dem, nodata, cls, rn_t, rt_t, mu_t,
+    rg_t, geo); prm: the parameter vector (P_* indices); stops, cells, verts, spawn: the
+    output buffers (see run_pieces).
     counts[t, :] (C_* columns) = final piece (1) or not (0), cell records, vertices,
     fragments made, broken (1), breakages refused by the piece cap, flights of no length (0
     by design).
@@ -1329,7 +1330,7 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
     and the breakage test (breakage, Eqs. 1-8), which may end it in fragments (new tasks).
     A final piece's stop is written by write_stop.
     """
-    root_key, rx, ry, _rz, _rvx, _rvy, _rvz, _rvol = roots
+    root_key, rx, ry = roots
     dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo = ground
     p_off = stops[0]
     c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
@@ -1650,8 +1651,8 @@ def run_pieces(todo, seed, tasks, roots, ground, prm, stops, cells, verts, spawn
 
     tasks: one row per piece (S_* columns: its state at release or birth, its released
     block, its budget of final pieces);
-    roots = (root_key, x, y, z, vx, vy, vz, volume) of all released blocks (root_key keys
-    the random streams; x, y: where runouts are measured from);
+    roots = (root_key, x, y) of all released blocks (root_key keys the random streams; x, y:
+    where runouts are measured from);
     ground = (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo): the DEM window, its nodata
     codes, the class index of every cell, the per-class coefficients (rg_t: the obstacle
     heights rg70, rg20, rg10 of each class, one row a class), the window's geometry;
