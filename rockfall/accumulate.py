@@ -82,7 +82,7 @@ def derived_rasters(shape, n_released, s):
 
 def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
              pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
-             lines=None):
+             lines=None, crossings=None):
     """Fill ``result`` (a SimulationResult) from the raw, mergeable pieces of a run.
 
     shape: the grid's (rows, cols). releases: the Releases of the run (all its blocks).
@@ -92,6 +92,7 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     pieces_per_root: pieces (broken ones included) of every released block.
     summaries: dict of SUMMARY_FIELDS (flat arrays over the grid; e_hist / h_hist only the
         rows in use). lines: trajectory polylines as (release index, piece, xyz array).
+    crossings: (raw crossing records, release index of each) (rockfall.barriers), or None.
     Block ids number every piece of the run: the prefix sum of pieces_per_root in block
     order plus the piece index, so a distributed run numbers them as the local run does.
     """
@@ -128,6 +129,11 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     if lines is not None:
         result.trajectories = [(int(r), int(piece_base[r] + p), xyz) for r, p, xyz in lines]
 
+    if crossings is not None:
+        from .barriers import assemble_crossings
+        result.crossings = assemble_crossings(crossings[0], crossings[1], piece_base,
+                                              root_key, releases.source_id,
+                                              params.rock_density)
     status = stops["status"]
     vol = stops["volume_m3"]
     result.summary = {
@@ -138,6 +144,7 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
         "left_dem_volume": float(vol[status == 1].sum()),
         "limit_volume": float(vol[status == 2].sum()),
         "nodata_volume": float(vol[status == 3].sum()),
+        "barrier_volume": float(vol[status == 4].sum()),
         "breakages": int(breakages),
         "capped_breakages": int(capped),
         "max_fragments": int(params.max_fragments),

@@ -135,6 +135,9 @@ CHUNK_RECORD_BUDGET = 64_000_000
 #: Pieces (tasks) a chunk's buffers of stop records and fragments first have room for.
 CHUNK_TASKS_FIRST = 65_536
 VERTICES_PER_BLOCK_FIRST = 4096
+#: first-attempt room for a piece's crossing records when the run has barriers or evaluation
+#: lines (pieces that cross more lines are run again with the room they need)
+CROSSINGS_PER_PIECE_FIRST = 4
 #: Trajectory lines are only recorded for runs up to this many released blocks.
 MAX_TRAJECTORY_BLOCKS = 1000
 #: Chunks (released blocks between progress reports, cancel checks and raster merges) are

@@ -42,6 +42,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .accumulate import STOP_FIELDS, RasterMerge, assemble, derived_rasters
+from .barriers import RECORD_FIELDS
 from .coverage import CoverageTable
 from .params import Params
 from .simulate import Cancelled, SimulationResult, check_inputs, fragment_cap
@@ -292,6 +293,10 @@ def run_task(resolve, task):
                         rel["vz"], rel["source_id"])
     params = Params(**task["params"])
     table = CoverageTable(**task["table"])
+    barriers = None
+    if task.get("barriers"):
+        from .barriers import Barriers
+        barriers = Barriers.from_dict(task["barriers"])
     halo = task["halo_m"]
     reruns = 0
     while True:
@@ -306,7 +311,8 @@ def run_task(resolve, task):
         res = simulate(terrain, releases, params, coverage=cov, table=table,
                        seed=task["seed"], threads=task["threads"],
                        trajectories=task["trajectories"],
-                       default_class=task["default_class"], root_ids=task["root_ids"])
+                       default_class=task["default_class"], root_ids=task["root_ids"],
+                       barriers=barriers)
         cut = edge_roots(res.stops, window, grid)
         whole = window == (0, 0, grid[0], grid[1])
         limit = task["max_halo_m"]
@@ -318,6 +324,17 @@ def run_task(resolve, task):
     base = st["block_id"] - st["piece"]
     raw = {name: st[name] for name in STOP_FIELDS if name in st}
     raw["parent_piece"] = np.where(st["parent_id"] < 0, -1, st["parent_id"] - base)
+    crossings = None
+    if res.crossings:
+        # raw crossing records, pieces numbered within their block (as the stops)
+        xc = res.crossings
+        x_base = xc["block_id"] - xc["piece"]
+        crossings = {name: xc[name] for name in RECORD_FIELDS}
+        crossings.update({"piece": xc["piece"], "generation": xc["generation"],
+                          "volume_m3": xc["volume_m3"],
+                          "parent_piece": np.where(xc["parent_id"] < 0, -1,
+                                                   xc["parent_id"] - x_base),
+                          "root": xc["root_id"]})
     lines = None
     if task["trajectories"]:
         local_base = np.concatenate(([0], np.cumsum(res.pieces_per_root)[:-1]))
@@ -335,7 +352,7 @@ def run_task(resolve, task):
                       "hist_row": res.sums["hist_row"], "e_hist": res.sums["e_hist"],
                       "h_hist": res.sums["h_hist"]},
         "breakages": res.summary["breakages"], "capped": res.summary["capped_breakages"],
-        "lines": lines, "seconds": _time.perf_counter() - t0,
+        "lines": lines, "crossings": crossings, "seconds": _time.perf_counter() - t0,
     }
 
 
@@ -403,7 +420,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                          client=None, scheduler=None, n_workers=None, tasks=None,
                          blocks_per_task=None, max_runout_m=None, max_halo_m=None,
                          threads=1, progress=None, trajectories=False, default_class=None,
-                         tile_size=None, tile_writer=None, check_versions=True):
+                         tile_size=None, tile_writer=None, check_versions=True,
+                         barriers=None):
     """Simulate on a dask.distributed cluster; the same result as ``rockfall.simulate`` for
     the same seed (every stop record and raster value), for any number of workers or tasks.
 
@@ -424,6 +442,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
         tile of tile_size x tile_size cells as soon as no task can touch it any more (needs
         max_runout_m; the window growth is then capped at max_halo_m, default 2 x
         max_runout_m); the result then has no raster attributes.
+    barriers: rockfall.barriers.Barriers or None (as rockfall.simulate).
     summary (beyond the local run's): engine, tasks, workers, window_edge_blocks (released
     blocks cut by their final window; 0 means the result equals the local run), window_reruns.
     """
@@ -441,6 +460,10 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     reader = source if hasattr(source, "read") else ArrayReader.from_terrain(source, coverage)
     grid = reader.grid()
     shape = (int(grid[0]), int(grid[1]))
+    if barriers is not None:
+        # every line on the DEM (rows, cols, x_min, y_max, cell_w, cell_h)
+        barriers.check_on((grid[2], grid[3] - grid[0] * grid[5], grid[2] + grid[1] * grid[4],
+                           grid[3]))
     if default_class is None:
         default_class = int(table.codes[0])
     # the run-wide memory guard, once for all blocks (as the local run applies it)
@@ -467,7 +490,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                 "table": table.to_dict(),
                 "seed": int(seed), "threads": threads, "trajectories": bool(trajectories),
                 "default_class": default_class, "halo_m": max_runout_m,
-                "max_halo_m": max_halo_m}
+                "max_halo_m": max_halo_m,
+                "barriers": barriers.to_dict() if barriers is not None else None}
         futures = []
         windows = []
         for k, ids in enumerate(plan):
@@ -527,6 +551,7 @@ class _Merge:
         self.reruns = 0
         self.cut = np.empty(0, np.int64)
         self.lines = []
+        self.crossings = []
         self.writer = writer
         if tile_size is None:
             self.whole = RasterMerge(shape)
@@ -576,6 +601,8 @@ class _Merge:
         self.cut = np.union1d(self.cut, part["cut_roots"])
         if part["lines"]:
             self.lines.extend(part["lines"])
+        if part.get("crossings") is not None:
+            self.crossings.append(part["crossings"])
 
     def result(self, releases, params, warning, seed, t_start):
         root = np.concatenate([r for r, _s in self.stops])
@@ -587,11 +614,17 @@ class _Merge:
             one = RasterMerge((1, 1))
             summaries = one.summaries()
         shape = self.shape if self.whole is not None else (1, 1)
+        crossings = None
+        if self.crossings:
+            fields = RECORD_FIELDS + ("piece", "parent_piece", "generation", "volume_m3")
+            crossings = ({name: np.concatenate([c[name] for c in self.crossings])
+                          for name in fields},
+                         np.concatenate([c["root"] for c in self.crossings]))
         result = assemble(SimulationResult(), shape, releases, params,
                           np.arange(len(releases), dtype=np.int64), raw, root, self.pieces,
                           summaries, self.breakages, self.capped, warning, seed, t_start,
                           lines=sorted(self.lines, key=lambda t: t[0])
-                          if self.lines else None)
+                          if self.lines else None, crossings=crossings)
         if self.whole is None:
             for name in SimulationResult.RASTERS + ("reach",):
                 setattr(result, name, None)

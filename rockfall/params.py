@@ -174,6 +174,17 @@ PARAMETERS = (
                                      "stops it (docs/model.md). Without roughness it plays no "
                                      "part."),
               minimum=0.0, open_min=True, dialog_minimum=0.01, advanced=True),
+    Parameter("BARRIER_RESIDUAL_SHARE", "barrier_residual_share", "", 0.8, "float",
+              title=QT_TRANSLATE_NOOP("RockGISParameters",
+                                      "Barrier: share of the energy kept after breaking through"),
+              help=QT_TRANSLATE_NOOP("RockGISParameters",
+                                     "With BARRIERS (beyond the paper): a piece that reaches a "
+                                     "barrier below its height with a kinetic energy E above "
+                                     "its capacity C breaks through and goes on in the same "
+                                     "direction with s (E - C), s this share (0-1; 0.8 as the "
+                                     "original RockGIS code means it). Without barriers it "
+                                     "plays no part."),
+              minimum=0.0, maximum=1.0, advanced=True),
     Parameter("FRAGMENTATION", "fragmentation", "", True, "bool",
               title=QT_TRANSLATE_NOOP("RockGISParameters", "Fragmentation"),
               help=QT_TRANSLATE_NOOP("RockGISParameters",
@@ -306,7 +317,8 @@ class Params:
     of its ground (or in a hollow), elsewhere it slides on; rolling: the contact phase (off:
     the paper's pure bouncing, slow pieces still slide to a place to rest); friction_variation:
     relative spread of every piece's friction factor around 1; obstacle_spacing_m (m): the
-    distance rolled between two obstacles met in the contact phase; fragmentation: the
+    distance rolled between two obstacles met in the contact phase; barrier_residual_share:
+    the share of E - C a piece keeps when it breaks through a barrier; fragmentation: the
     breakage model (Eqs. 1-8); energy_threshold_kj: E_threshold of Eq. 4 (kJ);
     survival_probability: P_br of Eq. 4; breakage_energy_loss: C_b of Eq. 2; power_law_c,
     power_law_b: Eqs. 5-6; cone_angle_deg: FULL apex angle of the fragments' cone (deg);
@@ -321,6 +333,7 @@ class Params:
     rolling: bool = default("rolling")
     friction_variation: float = default("friction_variation")
     obstacle_spacing_m: float = default("obstacle_spacing_m")
+    barrier_residual_share: float = default("barrier_residual_share")
     fragmentation: bool = default("fragmentation")
     energy_threshold_kj: float = default("energy_threshold_kj")
     survival_probability: float = default("survival_probability")

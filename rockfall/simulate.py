@@ -23,8 +23,9 @@ from .params import Params
 
 #: Stop status of a final piece, by code: stopped on the DEM, left the DEM over its edge or
 #: its outline (nodata connected to the raster border), stopped by a safety limit, entered a
-#: nodata hole inside the DEM (rockfall.terrain.nodata_codes).
-STATUS_NAMES = ("stopped", "left_dem", "limit", "nodata")
+#: nodata hole inside the DEM (rockfall.terrain.nodata_codes), held by a barrier
+#: (rockfall.barriers).
+STATUS_NAMES = ("stopped", "left_dem", "limit", "nodata", "barrier")
 
 
 class Cancelled(Exception):
@@ -45,6 +46,9 @@ class SimulationResult:
     reach_probability: reach / released blocks.
     energy_max / energy_mean / energy_p95: kJ per cell over the pieces passing it.
     height_max / height_mean / height_p95: passing height above ground (m).
+    crossings: dict of rockfall.barriers.CROSSING_FIELDS arrays, one entry per crossing of a
+        barrier or evaluation line (empty without them), ordered by released block, piece,
+        then time.
     sums: the exact, mergeable per-cell summaries (fixed-point sums, histogram tables) that
         a distributed run adds up; built when first asked for (they are large: 676 bytes
         per passed cell).
@@ -57,6 +61,7 @@ class SimulationResult:
         self.stops = {}
         self.summary = {}
         self.trajectories = []
+        self.crossings = {}
         self._sums = None
         self._sums_builder = None
 
@@ -123,6 +128,7 @@ def _param_vector(params, terrain, table=None):
     prm[k.P_FRICTION_VARIATION] = params.friction_variation
     prm[k.P_MAX_TILT] = np.radians(config.ROUGHNESS_MAX_TILT_DEG)
     prm[k.P_OBSTACLE_SPACING] = params.obstacle_spacing_m
+    prm[k.P_BARRIER_SHARE] = params.barrier_residual_share
     return prm
 
 
@@ -138,8 +144,10 @@ def check_inputs(releases, params, table):
     return params, table
 
 
-def _validate(terrain, releases, params, coverage, table, default_class):
+def _validate(terrain, releases, params, coverage, table, default_class, barriers=None):
     params, table = check_inputs(releases, params, table)
+    if barriers is not None:
+        barriers.check_on(terrain)
     if coverage is None:
         if default_class is None:
             default_class = int(table.codes[0])
@@ -194,7 +202,7 @@ def fragment_cap(params, n_released):
 
 def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
              progress=None, threads=None, chunk_size=None, trajectories=False,
-             default_class=None, root_ids=None):
+             default_class=None, root_ids=None, barriers=None):
     """Simulate the released blocks over the terrain.
 
     terrain: rockfall.Terrain. releases: rockfall.Releases (one entry per block).
@@ -205,15 +213,17 @@ def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
     chunk_size: released blocks per chunk (default: adaptive, about a quarter second each;
     results do not depend on it). trajectories: record path vertices (small runs only).
     root_ids: global ids of the released blocks (for distributed runs; default 0..n-1).
+    barriers: rockfall.barriers.Barriers (barriers and evaluation lines, in the DEM's
+    coordinates), or None; their crossings are in result.crossings.
     """
     return _simulate(terrain, releases, params, coverage, table, seed, progress, threads,
-                     chunk_size, trajectories, default_class, root_ids)
+                     chunk_size, trajectories, default_class, root_ids, barriers)
 
 
 def _simulate(terrain, releases, params, coverage, table, seed, progress, threads,
-              chunk_size, trajectories, default_class, root_ids):
+              chunk_size, trajectories, default_class, root_ids, barriers=None):
     params, table, cls, ground, warning = _validate(terrain, releases, params, coverage,
-                                                    table, default_class)
+                                                    table, default_class, barriers)
     if trajectories and len(releases) > config.MAX_TRAJECTORY_BLOCKS:
         raise ValueError(f"trajectories: recorded only for runs of up to "
                          f"{config.MAX_TRAJECTORY_BLOCKS} released blocks "
@@ -228,7 +238,8 @@ def _simulate(terrain, releases, params, coverage, table, seed, progress, thread
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
         return _run(terrain, releases, params, table, cls, ground, int(seed), progress,
-                    chunk_size, trajectories, warning, root_ids, run_pieces, merge_parallel)
+                    chunk_size, trajectories, warning, root_ids, run_pieces, merge_parallel,
+                    barriers)
     finally:
         numba.set_num_threads(old_threads)
 
@@ -264,21 +275,23 @@ class _Arena:
     def reserve(self, caps, live=None):
         """Offsets (in items) of new slices of `caps` items, after those in use.
 
-        live: the slices in use, as (offsets, lengths) pairs of arrays (items; cols 1 only):
-        if the arrays must grow, only these are copied, one after the other, and their
-        offsets arrays are rewritten in place. Without it, all in use is copied."""
-        caps = np.asarray(caps, np.int64) * self.cols
+        live: the slices in use, as (offsets, lengths) pairs of arrays (items): if the arrays
+        must grow, only these are copied, one after the other, and their offsets arrays are
+        rewritten in place. Without it, all in use is copied."""
+        cols = self.cols
+        caps = np.asarray(caps, np.int64) * cols
         total = int(caps.sum())
         if self.used + total > self.arrays[0].size:
             if live is not None:
-                keep = sum(int(np.sum(length)) for _off, length in live)
+                keep = sum(int(np.sum(length)) for _off, length in live) * cols
                 grown = self._new(max(2 * (keep + total), self.first))
                 pos = 0
                 for off, length in live:
-                    idx = _slices(off, length)
+                    length = np.asarray(length, np.int64)
+                    idx = _slices(np.asarray(off, np.int64) * cols, length * cols)
                     for new, old in zip(grown, self.arrays):
                         new[pos:pos + idx.size] = old[idx]
-                    off[:] = pos + np.concatenate(([0], np.cumsum(length)[:-1]))
+                    off[:] = pos // cols + np.concatenate(([0], np.cumsum(length)[:-1]))
                     pos += idx.size
                 self.used = pos
             else:
@@ -306,23 +319,25 @@ class _Wave:
     then their fragments, then theirs, ...) and their slices of the chunk's arenas."""
 
     def __init__(self, tasks, room, arenas, spawn, before):
-        from .kernel.propagate import C_CELLS, C_VERTS, N_COUNTS
-        p_arena, c_arena, v_arena = arenas
+        from .kernel.propagate import C_CELLS, C_CROSS, C_VERTS, N_COUNTS
+        p_arena, c_arena, v_arena, x_arena = arenas
         m = tasks.shape[0]
         self.tasks = tasks
-        self.c_cap, self.v_cap, self.s_cap = room
+        self.c_cap, self.v_cap, self.x_cap, self.s_cap = room
         self.p_off = p_arena.reserve(np.ones(m, np.int64))
         self.c_off = c_arena.reserve(self.c_cap, live(before, "c_off", C_CELLS))
         self.v_off = v_arena.reserve(self.v_cap, live(before, "v_off", C_VERTS))
+        self.x_off = x_arena.reserve(self.x_cap, live(before, "x_off", C_CROSS))
         spawn.reset()
         self.s_off = spawn.reserve(self.s_cap)
         self.counts = np.zeros((m, N_COUNTS), np.int64)
 
 
 def live(waves, offsets, column, over=None):
-    """The slices of cell records (offsets "c_off", column C_CELLS) or vertices ("v_off",
-    C_VERTS) that the waves' pieces wrote, as _Arena.reserve takes them; over: the tasks of
-    the last wave that run again (their slices are of no use)."""
+    """The slices of cell records (offsets "c_off", column C_CELLS), vertices ("v_off",
+    C_VERTS) or crossing records ("x_off", C_CROSS) that the waves' pieces wrote, as
+    _Arena.reserve takes them; over: the tasks of the last wave that run again (their slices
+    are of no use)."""
     pairs = [(getattr(w, offsets), w.counts[:, column].copy()) for w in waves]
     if over is not None:
         pairs[-1][1][over] = 0
@@ -344,7 +359,8 @@ def _no_hugepages():
 
 
 def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_size,
-         trajectories, warning, root_ids, run_pieces, merge_parallel):
+         trajectories, warning, root_ids, run_pieces, merge_parallel, barriers=None):
+    from . import barriers as fence
     from .kernel import propagate as kp
     from .kernel.rasters import RasterAccumulator
 
@@ -374,13 +390,17 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     pieces_per_root = np.zeros(n, np.int64)
     totals = np.zeros(kp.N_COUNTS, np.int64)  # counts summed over all tasks
     vert_parts = []
+    cross_parts = []  # per chunk: (crossing records, their tasks' columns)
 
     # the released blocks' states (task columns S_X ... S_VOL) and what the kernel reads of
     # them: keys of their random streams, release points (where runouts are measured from)
     released = (releases.x, releases.y, rz, releases.vx, releases.vy, releases.vz,
                 releases.volume)
+    fences = (barriers.kernel_arrays(config.J_PER_KJ) if barriers is not None
+              else fence.no_lines())
     kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF), (root_key, releases.x, releases.y),
-                   (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, rg_t, geo), prm)
+                   (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, rg_t, geo), fences,
+                   prm)
     piece_est, cell_est = _room_estimate(releases.volume, params, terrain)
     adaptive = chunk_size is None
     # a first chunk of about PIECES_PER_FIRST_CHUNK expected pieces (one block per thread at
@@ -397,7 +417,9 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
               _Arena(_cell_types(terrain.shape[0] * terrain.shape[1]),
                      first=config.CHUNK_RECORD_BUDGET),
               _Arena(_V_TYPES, first=config.CHUNK_TASKS_FIRST * config.VERTICES_PER_BLOCK_FIRST
-                     if trajectories else 0))
+                     if trajectories else 0),
+              _Arena((np.float64,), kp.X_COLS,
+                     first=config.CHUNK_TASKS_FIRST if len(fences[2]) else 0))
     spawn = _Arena((np.float64,), kp.S_COLS, first=config.CHUNK_TASKS_FIRST)
     hint = _CellHint(terrain)
     t_kernel = 0.0  # seconds in the trajectory kernel and in the raster merge (reported)
@@ -415,7 +437,8 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             arena.reset()
         t0 = _time.perf_counter()
         waves, next_piece = _run_chunk(done, end, released, prm, params, hint, trajectories,
-                                       run_pieces, kernel_args, arenas, spawn)
+                                       run_pieces, kernel_args, arenas, spawn,
+                                       len(fences[2]) > 0)
         t_kernel += _time.perf_counter() - t0
         pieces_per_root[done:end] = next_piece
         # every task of the chunk, in (block, piece) order: a block's slices follow one
@@ -440,6 +463,14 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         for name, arr in zip(STOP_FIELDS, arenas[0].arrays):
             stop_parts[name].append(arr[rows])
         stop_root.append(t_root[final])
+        n_cross = counts[:, kp.C_CROSS]
+        if n_cross.any():
+            # crossing records, in (block, piece) order, with their pieces' columns
+            x_off = np.concatenate([w.x_off for w in waves])
+            tasks_all = np.concatenate([w.tasks for w in waves])
+            idx = _slices(x_off[order], n_cross[order])
+            cross_parts.append((arenas[3].rows()[idx].copy(),
+                                np.repeat(tasks_all[order], n_cross[order], axis=0)))
         if trajectories:
             v_off = np.concatenate([w.v_off for w in waves])
             for t in order:
@@ -468,10 +499,12 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     t0 = _time.perf_counter()
     summaries = rasters.summaries(config.HIGH_PERCENTILE, hists=False)
     t_raster += _time.perf_counter() - t0
+    raw_x, x_root = _raw_crossings(cross_parts)
     result = assemble(SimulationResult(), terrain.shape, releases, params, root_key, raw, root,
                       pieces_per_root, summaries, int(totals[kp.C_BROKEN]),
                       int(totals[kp.C_CAPPED]), warning, seed, t_start,
-                      lines=_split_vertices(vert_parts) if trajectories else None)
+                      lines=_split_vertices(vert_parts) if trajectories else None,
+                      crossings=(raw_x, x_root))
     result._sums_builder = lambda: _sums_with_histograms(rasters, terrain.shape)
     # where the time went: trajectories (kernel), raster merge and summaries (raster)
     result.summary["kernel_time_s"] = t_kernel
@@ -482,7 +515,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
 
 
 def _run_chunk(start, end, released, prm, params, hint, trajectories, run_pieces, kernel_args,
-               arenas, spawn):
+               arenas, spawn, fenced=False):
     """The released blocks [start, end) and all their fragments, in waves: first the blocks,
     then the fragments they broke into, then theirs, until no piece breaks. Every wave runs
     its pieces in parallel, so the fragments of one block spread over all threads.
@@ -506,17 +539,19 @@ def _run_chunk(start, end, released, prm, params, hint, trajectories, run_pieces
     next_piece = np.ones(m, np.int64)  # the next piece number of every block
     waves = []
     while tasks.shape[0]:
-        wave = _Wave(tasks, _piece_room(tasks, params, hint, trajectories), arenas, spawn,
-                     waves)
+        wave = _Wave(tasks, _piece_room(tasks, params, hint, trajectories, fenced), arenas,
+                     spawn, waves)
         _call(run_pieces, _dealt(tasks.shape[0]), kernel_args, wave, arenas, spawn)
         cnt = wave.counts
         over = np.flatnonzero((cnt[:, kp.C_CELLS] > wave.c_cap)
                               | (cnt[:, kp.C_VERTS] > wave.v_cap)
+                              | (cnt[:, kp.C_CROSS] > wave.x_cap)
                               | (cnt[:, kp.C_SPAWN] > wave.s_cap))
         if over.size:
             # the few pieces that needed more room: again, with exactly what they need
             for cap, name, arena, col in ((wave.c_cap, "c_off", arenas[1], kp.C_CELLS),
                                           (wave.v_cap, "v_off", arenas[2], kp.C_VERTS),
+                                          (wave.x_cap, "x_off", arenas[3], kp.C_CROSS),
                                           (wave.s_cap, "s_off", spawn, kp.C_SPAWN)):
                 cap[over] = cnt[over, col]
                 slices = (live(waves + [wave], name, col, over) if arena is not spawn
@@ -575,9 +610,9 @@ class _CellHint:
             self.cells = int(min(self.most, max(self.MIN, 1.5 * q)))
 
 
-def _piece_room(tasks, params, hint, trajectories):
-    """First-attempt room per piece: cell records (see _CellHint), vertices and fragment
-    rows.
+def _piece_room(tasks, params, hint, trajectories, fenced=False):
+    """First-attempt room per piece: cell records (see _CellHint), vertices, crossing records
+    (with barriers or evaluation lines) and fragment rows.
 
     A piece that breaks gets rows for the pieces it may make (_pieces_estimate, within its
     budget). Pieces that need more are run again with exactly what they needed, so the
@@ -592,7 +627,8 @@ def _piece_room(tasks, params, hint, trajectories):
                            tasks[:, kp.S_BUDGET]).astype(np.int64)
     else:
         frags = np.zeros(m, np.int64)
-    return cells, verts, frags
+    crossings = np.full(m, config.CROSSINGS_PER_PIECE_FIRST if fenced else 0, np.int64)
+    return cells, verts, crossings, frags
 
 
 def _sums_with_histograms(rasters, shape):
@@ -645,12 +681,30 @@ def numba_threads():
 
 
 def _call(run_pieces, todo, kernel_args, wave, arenas, spawn):
-    p_arena, c_arena, v_arena = arenas
+    p_arena, c_arena, v_arena, x_arena = arenas
     run_pieces(todo, kernel_args[0], wave.tasks, *kernel_args[1:],
                (wave.p_off,) + tuple(p_arena.arrays),
                (wave.c_off, wave.c_cap) + tuple(c_arena.arrays),
                (wave.v_off, wave.v_cap) + tuple(v_arena.arrays),
+               (wave.x_off, wave.x_cap, x_arena.rows()),
                (wave.s_off, wave.s_cap, spawn.rows()), wave.counts)
+
+
+def _raw_crossings(parts):
+    """The crossing records of a run (rockfall.barriers.RAW_CROSSING_FIELDS) and the index of
+    the released block of each, from the chunks' (records, task rows) pairs."""
+    from . import barriers as fence
+    from .kernel import propagate as kp
+    rec = (np.concatenate([r for r, _t in parts]) if parts
+           else np.empty((0, kp.X_COLS)))
+    task = (np.concatenate([t for _r, t in parts]) if parts
+            else np.empty((0, kp.S_COLS)))
+    raw = {name: rec[:, k] for k, name in enumerate(fence.RECORD_FIELDS)}
+    raw["piece"] = task[:, kp.S_PIECE]
+    raw["parent_piece"] = task[:, kp.S_PARENT]
+    raw["generation"] = task[:, kp.S_GEN]
+    raw["volume_m3"] = task[:, kp.S_VOL]
+    return raw, task[:, kp.S_ROOT].astype(np.int64)
 
 
 def _cell_types(n_cells):

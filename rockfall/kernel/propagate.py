@@ -18,6 +18,8 @@ from numba import njit, prange
 
 from .rng import (BREAK_CRITERION, CONE_AZIMUTH, CONE_POLAR, FRAGMENT_VOLUME, REBOUND_N,
                   REBOUND_T, ROUGHNESS, VARIABILITY, piece_key, uniform, uniform_open0)
+from ..barriers import (BROKE_THROUGH as X_BROKE, CROSSED as X_CROSSED, KIND_EVALUATION,
+                        PASSED_OVER as X_OVER, STOPPED as X_STOPPED)
 from ..config import J_PER_KJ
 from ..coverage import ROUGHNESS_SHARES
 from .terrain import cell_index, surface, unit_normal
@@ -63,14 +65,17 @@ P_ROUGHNESS = 36
 P_FRICTION_VARIATION = 37
 P_MAX_TILT = 38
 P_OBSTACLE_SPACING = 39
-N_PARAMS = 40
+P_BARRIER_SHARE = 40
+N_PARAMS = 41
 
 # stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
-# connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain)
+# connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain),
+# BARRIER held by a barrier (rockfall.barriers)
 STOPPED = 0
 LEFT_DEM = 1
 LIMIT = 2
 NODATA = 3
+BARRIER = 4
 
 # columns of a task (a piece to propagate: its state at release or birth). S_ROOT: the index
 # of its released block in the roots; S_BUDGET: the final pieces it may end as at most (its
@@ -81,8 +86,16 @@ S_PIECE, S_PARENT, S_GEN, S_BIRTH_E, S_FROZEN, S_ROOT, S_BUDGET = 10, 11, 12, 13
 S_COLS = 17
 
 # columns of a task's counts (see run_pieces)
-C_FINAL, C_CELLS, C_VERTS, C_SPAWN, C_BROKEN, C_CAPPED, C_ZERO = 0, 1, 2, 3, 4, 5, 6
-N_COUNTS = 7
+C_FINAL, C_CELLS, C_VERTS, C_SPAWN, C_BROKEN, C_CAPPED, C_ZERO, C_CROSS = 0, 1, 2, 3, 4, 5, 6, 7
+N_COUNTS = 8
+
+# columns of a crossing record (a piece crossing a barrier or an evaluation line, see
+# rockfall.barriers): line, position (z: the piece's), passing height (m), speed (m/s),
+# kinetic energy at the line and after it (kJ), angle of the path to the line (deg),
+# outcome (rockfall.barriers.OUTCOME_NAMES), direction (+1 from the line's left), time (s)
+X_LINE, X_X, X_Y, X_Z, X_HEIGHT, X_SPEED, X_ENERGY, X_RESIDUAL = 0, 1, 2, 3, 4, 5, 6, 7
+X_ANGLE, X_OUTCOME, X_DIR, X_TIME = 8, 9, 10, 11
+X_COLS = 12
 
 # mode of a piece
 FLY = 0
@@ -298,9 +311,10 @@ def patch_at(dem, nodata, i, j):
 def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0, c0, g,
         rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell,
         record_vertices, vertex_spacing, since_vertex, vx_out, vy_out, vz_out, v_piece,
-        vstart, vcap, n_verts, given, kw_in, kq_in, lift):
+        vstart, vcap, n_verts, given, kw_in, kq_in, lift, t_stop):
     """One flight from (x, y, z) with velocity (vx, vy, vz) on the exact parabola, to the
-    first contact with the bilinear terrain or to the edge of the usable terrain.
+    first contact with the bilinear terrain, to the edge of the usable terrain or to the time
+    t_stop (a barrier the piece meets in the air; np.inf: none).
 
     The ground track of a flight is a straight line, so it is walked (Amanatides-Woo) over
     the grid of half cells: each half cell lies in one raster cell and in one bilinear patch
@@ -316,9 +330,10 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     coordinates round) and, when the velocity is tangent to the ground and the patch curves
     away faster than the parabola (lift), a clearance that does not start downwards.
 
-    Returns (t, hit, hole, n_cells, last_cell, since_vertex, n_verts): hit is False when
-    the flight leaves the usable terrain (domain edge or a patch with a nodata corner) at t;
-    hole is True when that patch has a corner in a hole inside the DEM (nodata code 2).
+    Returns (t, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts): hit is False
+    when the flight leaves the usable terrain (domain edge or a patch with a nodata corner)
+    at t; hole is True when that patch has a corner in a hole inside the DEM (nodata code 2);
+    cut when it reached t_stop in the air (t = t_stop, hit False).
     """
     rows, cols = dem.shape
     au = vx / cw  # d(u)/dt, u = column coordinate of the patch grid
@@ -361,6 +376,7 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     t_end = 0.0
     hit = False
     hole = False
+    cut = False
     first = True
     lx = x
     ly = y
@@ -382,6 +398,12 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         t_b = min(tw, tq)
         if t_b < t_a:
             t_b = t_a
+        cut_here = False
+        if t_b >= t_stop:
+            # a barrier ahead in the air: the flight ends there unless it lands first
+            # (np.inf when there is none: then only an infinite t_b, caught below, gets here)
+            t_b = t_stop
+            cut_here = True
         jg = (kw - 1) >> 1  # patch of the whole grid (corners at centres jg, jg + 1)
         ig = (kq - 1) >> 1
         i = ig - r0
@@ -455,6 +477,10 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             t_end = t_a + s
             hit = True
             break
+        if cut_here:
+            t_end = t_stop
+            cut = True
+            break
         if record_vertices:
             xb = x + vx * t_b
             yb = y + vy * t_b
@@ -478,7 +504,180 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     if cur >= 0:
         n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece, rec_e,
                                          rec_h, cstart, ccap, n_cells, last_cell)
-    return t_end, hit, hole, n_cells, last_cell, since_vertex, n_verts
+    return t_end, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts
+
+
+@njit(cache=True)
+def next_crossing(x, y, ux, uy, tau_min, tau_max, seg, seg_line, crossed):
+    """The first crossing, at tau in [tau_min, tau_max], of the straight path
+    (x + ux tau, y + uy tau) with a barrier or evaluation line segment (seg rows x0, y0, x1,
+    y1 of line seg_line) whose line the piece has not crossed yet in that direction
+    (crossed[2 line + (direction > 0)] == 0). Returns (tau, segment, direction): segment -1
+    when there is none; direction +1 crossing from the line's left to its right (looking
+    along the segment), -1 the other way. Equal taus: the first segment."""
+    best = np.inf
+    best_k = -1
+    best_dir = 0
+    for k in range(seg.shape[0]):
+        ax = seg[k, 0]
+        ay = seg[k, 1]
+        dx = seg[k, 2] - ax
+        dy = seg[k, 3] - ay
+        den = dx * uy - ux * dy
+        if den == 0.0:
+            continue  # parallel: grazing along a line is no crossing
+        rx = ax - x
+        ry = ay - y
+        # x + ux tau = ax + dx s, y + uy tau = ay + dy s (Cramer's rule)
+        tau = (dx * ry - dy * rx) / den
+        if tau < tau_min or tau > tau_max or tau >= best:
+            continue
+        s = (ux * ry - uy * rx) / den
+        if s < 0.0 or s > 1.0:
+            continue
+        d = 1 if den < 0.0 else -1
+        if crossed[2 * seg_line[k] + (1 if d > 0 else 0)] != 0:
+            continue
+        best = tau
+        best_k = k
+        best_dir = d
+    return best, best_k, best_dir
+
+
+@njit(cache=True)
+def crossing_outcome(kind, height, capacity_j, share, hc, e):
+    """What a line does to a piece crossing it at passing height hc (m) with kinetic energy e
+    (J): (outcome, energy after, J). An evaluation line records it (crossed); a barrier lets a
+    piece above its height pass over; below it, it holds a piece with e up to its capacity
+    (stopped) and takes its capacity from a faster one, which keeps the share `share` of the
+    rest (broke through: s (E - C), rockfall.barriers)."""
+    if kind == KIND_EVALUATION:
+        return X_CROSSED, e
+    if hc >= height:
+        return X_OVER, e
+    if e <= capacity_j:
+        return X_STOPPED, 0.0
+    return X_BROKE, share * (e - capacity_j)
+
+
+@njit(cache=True)
+def record_crossing(xrec, xstart, xcap, n_cross, line, x, y, z, hc, v2, mass, e_after, ux, uy,
+                    seg, k, outcome, direction, time):
+    """One crossing record (X_* columns) in the piece's slice of xrec, if there is room (the
+    caller runs a piece that needs more again). Returns the piece's crossing count."""
+    if n_cross < xcap:
+        r = xstart + n_cross
+        dx = seg[k, 2] - seg[k, 0]
+        dy = seg[k, 3] - seg[k, 1]
+        norm = math.sqrt((dx * dx + dy * dy) * (ux * ux + uy * uy))
+        sin_a = abs(dx * uy - dy * ux) / norm if norm > 0.0 else 0.0
+        xrec[r, X_LINE] = line
+        xrec[r, X_X] = x
+        xrec[r, X_Y] = y
+        xrec[r, X_Z] = z
+        xrec[r, X_HEIGHT] = hc
+        xrec[r, X_SPEED] = math.sqrt(v2)
+        xrec[r, X_ENERGY] = KJ_PER_HALF_V2 * mass * v2
+        xrec[r, X_RESIDUAL] = J_TO_KJ * e_after
+        xrec[r, X_ANGLE] = math.degrees(math.asin(min(1.0, sin_a)))
+        xrec[r, X_OUTCOME] = outcome
+        xrec[r, X_DIR] = direction
+        xrec[r, X_TIME] = time
+    return n_cross + 1
+
+
+@njit(cache=True)
+def flight_crossings(commit, reached, t_end, x, y, z, vx, vy, vz, mass, time, g, dem, nodata,
+                     geo, fences, crossed, prm, xs, n_cross):
+    """The lines a flight from (x, y, z), velocity (vx, vy, vz), crosses up to t_end, in
+    time order, where its straight ground track meets them (exact: the parabola's height
+    there is closed form), until the first barrier that acts on it (holds it, or it breaks
+    through). A crossing where the parabola is below the ground or off the terrain ends the
+    search: the flight lands before it.
+
+    Before the flight (commit False, t_end np.inf): only where it would end, t_stop (np.inf:
+    no barrier acts), the crossing state left as it was. After it (commit True, t_end the
+    flight's end, reached: it ended at t_stop): the crossings are recorded and marked.
+    Returns (t_stop, outcome, e_after (J), n_cross); outcome -1 when no barrier acts."""
+    seg, seg_line, cap, height, kind = fences
+    xrec, xstart, xcap = xs
+    x_min, y_max, cw, ch, r0, c0 = window(geo)
+    share = prm[P_BARRIER_SHARE]
+    tol = prm[P_TOL]
+    mark = 1 if commit else 2
+    t_last = 0.0
+    t_stop = np.inf
+    outcome = -1
+    e_after = 0.0
+    while True:
+        tau, k, d = next_crossing(x, y, vx, vy, t_last, t_end, seg, seg_line, crossed)
+        if k < 0:
+            break
+        xc = x + vx * tau
+        yc = y + vy * tau
+        zc = z + (vz - 0.5 * g * tau) * tau
+        h, _gx, _gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, xc, yc)
+        if ok <= 0 or zc < h - tol:
+            break  # the flight lands (or leaves the terrain) before this line
+        line = seg_line[k]
+        hc = max(zc - h, 0.0)
+        vzc = vz - g * tau
+        v2 = vx * vx + vy * vy + vzc * vzc
+        out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, hc,
+                                      0.5 * mass * v2)
+        acts = out == X_STOPPED or out == X_BROKE
+        if commit and acts and not (reached and tau >= t_end):
+            break  # the flight landed before the barrier (at the same instant: first)
+        crossed[2 * line + (1 if d > 0 else 0)] = mark
+        t_last = tau
+        if commit:
+            n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, xc, yc, zc, hc, v2,
+                                      mass, e_res, vx, vy, seg, k, out, d, time + tau)
+        if acts:
+            t_stop = tau
+            outcome = out
+            e_after = e_res
+            break
+    if not commit:
+        for i in range(crossed.size):
+            if crossed[i] == 2:
+                crossed[i] = 0
+    return t_stop, outcome, e_after, n_cross
+
+
+@njit(cache=True)
+def step_crossings(x, y, x1, y1, v2a, v2b, mass, time, dt, jg, ig, z00, ca, cb, cc, geo,
+                   fences, crossed, prm, xs, n_cross):
+    """The lines a contact step from (x, y) to (x1, y1) crosses (its chord; speed squared
+    v2a at its start, v2b at its end, linear in between as in the step's energy balance),
+    in order along it, recorded and marked, until the first barrier that acts on the piece.
+    Returns (fraction of the step, outcome, e_after (J), n_cross): outcome -1 and fraction 1
+    when no barrier acts."""
+    seg, seg_line, cap, height, kind = fences
+    xrec, xstart, xcap = xs
+    x_min, y_max, cw, ch, r0, c0 = window(geo)
+    share = prm[P_BARRIER_SHARE]
+    ux = x1 - x
+    uy = y1 - y
+    f_last = 0.0
+    while True:
+        f, k, d = next_crossing(x, y, ux, uy, f_last, 1.0, seg, seg_line, crossed)
+        if k < 0:
+            break
+        line = seg_line[k]
+        crossed[2 * line + (1 if d > 0 else 0)] = 1
+        f_last = f
+        xc = x + ux * f
+        yc = y + uy * f
+        zc, _gx, _gy = on_patch(xc, yc, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
+        v2 = max(0.0, v2a + (v2b - v2a) * f)
+        out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, 0.0,
+                                      0.5 * mass * v2)
+        n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, xc, yc, zc, 0.0, v2,
+                                  mass, e_res, ux, uy, seg, k, out, d, time + dt * f)
+        if out == X_STOPPED or out == X_BROKE:
+            return f, out, e_res, n_cross
+    return 1.0, -1, 0.0, n_cross
 
 
 @njit(cache=True)
@@ -774,7 +973,7 @@ def takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem, nodata, geo, prm):
 def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
                   zero_side, contact_steps, launch, loops, mass, piece, ground, texture, rolled,
                   prm, cells, verts, cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts,
-                  since_vertex):
+                  since_vertex, fences, crossed, xs, n_cross):
     """The contact phase of a piece (sliding / rolling), from where it enters it to its next
     event: a take-off (mode FLY; given: the flight starts in half cell (kw, kq); lift: from
     inside a patch that curves away), an impact (impact True: a sharp concave break; the
@@ -797,9 +996,12 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     phase (unpacked in simulate_root). texture: (mu_fac, radius, base), the piece's friction
     factor (block-to-block variability), radius and random key; rolled: the distance (m) the
     piece has rolled or slid so far, which places the obstacles it meets (roughness: one every
-    obstacle spacing, see rolling_over).
+    obstacle spacing, see rolling_over). fences, crossed, xs, n_cross: the barriers and
+    evaluation lines, the ones the piece has crossed, its crossing records and their count
+    (a step that crosses a barrier ends there: step_crossings).
     """
     dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo = ground
+    fenced = fences[0].shape[0] > 0
     mu_fac, radius, base = texture
     rough = prm[P_ROUGHNESS] > 0.5
     spacing = prm[P_OBSTACLE_SPACING]
@@ -1010,6 +1212,24 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 ds *= frac
                 dt *= frac
                 side = 0
+            held = False
+            if fenced:
+                # the lines along the step; a barrier that acts ends the step on it
+                frac, acted, e_after, n_cross = step_crossings(
+                    x, y, x1, y1, speed * speed, s2, mass, time, dt, jg, ig, z00, ca, cb, cc,
+                    geo, fences, crossed, prm, xs, n_cross)
+                if acted >= 0:
+                    x1 = x + (x1 - x) * frac
+                    y1 = y + (y1 - y) * frac
+                    fu1 = (x1 - x_min) / cw - 0.5 - jg
+                    fv1 = (y_max - y1) / ch - 0.5 - ig
+                    h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                    ds *= frac
+                    dt *= frac  # the time to the line: by the share of the chord
+                    side = 0
+                    capped = False
+                    s2 = 2.0 * e_after / mass
+                    held = acted == X_STOPPED
             # the direction at the end: the velocity's change, in the tangent plane
             # of the patch there
             wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
@@ -1051,6 +1271,14 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 mode = DONE
                 status = STOPPED
                 break
+            if held:
+                # held by a barrier (its capacity took the piece's energy)
+                vx = 0.0
+                vy = 0.0
+                vz = 0.0
+                mode = DONE
+                status = BARRIER
+                break
             if capped and s2 < vstop * vstop and side == 0:
                 # slowed down to a turn: the second slow turn within a cell of the
                 # first is a block rocking in a hollow, which friction would stop
@@ -1086,7 +1314,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             continue
     return (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy, time,
             path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops, n_cells,
-            last_cell, n_verts, since_vertex, rolled)
+            last_cell, n_verts, since_vertex, rolled, n_cross)
 
 
 #: breakage's outcomes
@@ -1312,22 +1540,26 @@ def write_stop(stops, k, x, y, z, vol, piece, parent, gen, runout, e_max_j, impa
 
 
 @njit(cache=True)
-def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spawn, counts):
+def simulate_piece(t, seed, tasks, roots, ground, fences, prm, stops, cells, verts, crosses,
+                   spawn, counts):
     """Propagate the piece of task t (tasks[t]: its state, S_* columns) until it stops or
     breaks.
 
     roots: the released blocks (root_key, x, y: the keys of their random streams, their
     release points); ground: the terrain and its classes (dem, nodata, cls, rn_t, rt_t, mu_t,
-    rg_t, geo); prm: the parameter vector (P_* indices); stops, cells, verts, spawn: the
-    output buffers (see run_pieces).
+    rg_t, geo); fences: the barriers and evaluation lines (seg, seg_line, capacity (J),
+    height (m), kind; see rockfall.barriers); prm: the parameter vector (P_* indices); stops,
+    cells, verts, crosses, spawn: the output buffers (see run_pieces).
     counts[t, :] (C_* columns) = final piece (1) or not (0), cell records, vertices,
     fragments made, broken (1), breakages refused by the piece cap, flights of no length (0
-    by design).
+    by design), crossing records.
 
     A piece goes through phases until it is done: a flight (fly: the exact parabola to the
     first contact), the contact phase (sliding and rolling, walked half cell by half cell,
     see contact_phase), and at every impact the rebound (rebound, Eq. 3)
     and the breakage test (breakage, Eqs. 1-8), which may end it in fragments (new tasks).
+    A barrier met in the air or on the ground holds it or takes energy from it (the flight or
+    the contact step ends on the line: flight_crossings, step_crossings).
     A final piece's stop is written by write_stop.
     """
     root_key, rx, ry = roots
@@ -1336,6 +1568,12 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
     c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
     v_off, v_cap, vx_out, vy_out, vz_out, v_piece = verts
     s_off, s_cap = spawn[0], spawn[1]
+    x_off, x_cap, xrec = crosses
+    fenced = fences[0].shape[0] > 0
+    # the lines crossed so far, per direction (crossed once per direction at most)
+    crossed = np.zeros(2 * fences[2].size, np.uint8)
+    xs = (xrec, x_off[t], x_cap[t])
+    n_cross = 0
     x_min, y_max, cw, ch, r0, c0 = window(geo)
     rows, cols = dem.shape
     g = prm[P_G]
@@ -1472,13 +1710,26 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
             impact = True
         elif mode == FLY:
             # ---- flight: the exact parabola to the first contact (see fly) ----------
-            t_fin, hit, hole, n_cells, last_cell, since_vertex, n_verts = fly(
+            t_stop = np.inf
+            if fenced:
+                # where a barrier ahead would end the flight in the air
+                t_stop, _o, _e, _n = flight_crossings(False, False, np.inf, x, y, z, vx, vy,
+                                                      vz, mass, time, g, dem, nodata, geo,
+                                                      fences, crossed, prm, xs, n_cross)
+            t_fin, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts = fly(
                 x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
                 c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
                 last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
-                vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift)
+                vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift, t_stop)
             given = False
             lift = False
+            acted = -1
+            e_after = 0.0
+            if fenced:
+                # the lines the flight crossed, recorded
+                _t, acted, e_after, n_cross = flight_crossings(
+                    True, cut, t_fin, x, y, z, vx, vy, vz, mass, time, g, dem, nodata, geo,
+                    fences, crossed, prm, xs, n_cross)
             if hit and t_fin <= 0.0:
                 n_zero += 1  # a flight of no length (bench figure: must stay 0)
                 if n_zero > zero_flights_max:
@@ -1497,6 +1748,28 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
             if e_end > e_max:
                 e_max = e_end
             h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
+            if cut:
+                # at a barrier in the air (found on the terrain by flight_crossings)
+                if record_vertices:
+                    n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
+                                            v_piece, vstart, vcap, n_verts)
+                    since_vertex = 0.0
+                if acted != X_STOPPED:
+                    # through it with the energy left, in the same direction: flies on
+                    if acted == X_BROKE:
+                        scale = math.sqrt(e_after / e_end) if e_end > 0.0 else 0.0
+                        vx *= scale
+                        vy *= scale
+                        vz *= scale
+                    continue
+                # held: it drops to the foot of the barrier
+                z = h if ok > 0 else z
+                vx = 0.0
+                vy = 0.0
+                vz = 0.0
+                status = BARRIER
+                mode = DONE
+                break
             if hit and ok > 0:
                 z = h  # onto the surface: the root is exact to rounding
                 if record_vertices:
@@ -1531,11 +1804,11 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
             texture = (mu_fac, radius, base)
             (mode, status, impact, given, lift, from_contact, x, y, z, vx, vy, vz, gx, gy,
              time, path, e_max, kw, kq, crease, zero_run, zero_side, contact_steps, loops,
-             n_cells, last_cell, n_verts, since_vertex, rolled) = contact_phase(
+             n_cells, last_cell, n_verts, since_vertex, rolled, n_cross) = contact_phase(
                 x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease, zero_run,
                 zero_side, contact_steps, launch, loops, mass, piece, ground, texture, rolled,
                 prm, cells, verts, cstart, ccap, n_cells, last_cell, vstart, vcap, n_verts,
-                since_vertex)
+                since_vertex, fences, crossed, xs, n_cross)
             launch = False
             if mode == DONE:
                 break
@@ -1642,10 +1915,12 @@ def simulate_piece(t, seed, tasks, roots, ground, prm, stops, cells, verts, spaw
     counts[t, C_BROKEN] = 1 if broken else 0
     counts[t, C_CAPPED] = n_capped
     counts[t, C_ZERO] = n_zero
+    counts[t, C_CROSS] = n_cross
 
 
 @njit(parallel=True, nogil=True, cache=True)
-def run_pieces(todo, seed, tasks, roots, ground, prm, stops, cells, verts, spawn, counts):
+def run_pieces(todo, seed, tasks, roots, ground, fences, prm, stops, cells, verts, crosses,
+               spawn, counts):
     """Propagate the pieces of the tasks listed in `todo` (rows of `tasks`), in parallel;
     every task writes only into its own slices and row of `counts` (C_* columns).
 
@@ -1656,13 +1931,16 @@ def run_pieces(todo, seed, tasks, roots, ground, prm, stops, cells, verts, spawn
     ground = (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo): the DEM window, its nodata
     codes, the class index of every cell, the per-class coefficients (rg_t: the obstacle
     heights rg70, rg20, rg10 of each class, one row a class), the window's geometry;
+    fences = (seg, seg_line, capacity (J), height (m), kind): the barriers' and evaluation
+    lines' segments (x0, y0, x1, y1) and their lines (rockfall.barriers.kernel_arrays);
     stops = (p_off, x, y, z, volume, piece, parent, generation, runout, max energy,
     impacts, status, birth x, birth y, birth energy, final speed): row p_off[t] for the stop
     of task t if its piece does not break;
     cells = (c_off, c_cap, cell, piece, energy, height): its slice of raster cell records;
     verts = (v_off, v_cap, x, y, z, piece): its slice of trajectory vertices;
+    crosses = (x_off, x_cap, rows): its slice of crossing records (X_* columns);
     spawn = (s_off, s_cap, rows): its slice of rows (S_* columns) for the fragments it breaks
     into."""
     for k in prange(todo.size):
-        simulate_piece(todo[k], seed, tasks, roots, ground, prm, stops, cells, verts, spawn,
-                       counts)
+        simulate_piece(todo[k], seed, tasks, roots, ground, fences, prm, stops, cells, verts,
+                       crosses, spawn, counts)

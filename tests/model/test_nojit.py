@@ -10,7 +10,8 @@ import sys
 import pytest
 
 KERNEL_TEST_FILES = ("tests/model/test_kernel_physics.py", "tests/model/test_fragmentation.py",
-                     "tests/model/test_raster_merge.py", "tests/model/test_roughness.py")
+                     "tests/model/test_raster_merge.py", "tests/model/test_roughness.py",
+                     "tests/model/test_barriers.py")
 
 
 @pytest.mark.kernel
