@@ -31,6 +31,7 @@ from qgis.core import (
     QgsProcessingOutputNumber,
     QgsProcessingParameterEnum,
     QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFileDestination,
     QgsProcessingParameterRasterDestination,
     QgsProcessingParameterString,
 )
@@ -38,8 +39,9 @@ from qgis.core import (
 from ..rockfall import config
 from ..rockfall.accumulate import RunRasters
 from ..rockfall.statistics import deposit_runout
-from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_POINT_Z, QT_TRANSLATE_NOOP,
-                                     SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON, check_dependencies)
+from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_NONE, GEOMETRY_POINT_Z,
+                                     QT_TRANSLATE_NOOP, SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON,
+                                     SOURCE_VECTOR, check_dependencies)
 from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from ..rockgis_plugin.phase_times import PhaseTimes, clock_line, mark
@@ -118,7 +120,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         "is assigned to a random release point, anew for every run.<br>Outputs: stop points of "
         "every final block or fragment; passage frequency, kinetic energy, passing height (bands "
         "max, mean, p95) and reach probability rasters on the DEM grid; density polygons holding "
-        "given shares of the stopped blocks; optionally the trajectories (small runs only). "
+        "given shares of the stopped blocks (those held by barriers included); optionally the "
+        "trajectories (small runs only).<br>Barriers and evaluation lines (optional line layers):"
+        " a piece crossing a barrier below its height_m is held there when its kinetic energy is"
+        " at most capacity_kj (status barrier), else it breaks through and goes on with "
+        "BARRIER_RESIDUAL_SHARE x (E - capacity); above the height it passes over. Evaluation "
+        "lines stop nothing. Every crossing of either (found exactly on the flight parabola and "
+        "along the rolling path, once per line and direction) is a BARRIER_CROSSINGS point; "
+        "BARRIER_SUMMARY has a row per line and run, BARRIER_REPORT the design curves "
+        "(exceedance of energy and passing height, fragments against unbroken blocks). The "
+        "rasters are computed with the barriers in place. "
         "Rasters are written in the format their file extension names (.tif GeoTIFF, .asc Esri "
         "ASCII grid with its .prj, .sdat SAGA grid, .img, ...; no extension: GeoTIFF); the energy"
         " and height rasters have three bands and need a multi-band format such as .tif or .img. "
@@ -173,6 +184,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     PASSING_HEIGHT = "PASSING_HEIGHT"
     REACH_PROBABILITY = "REACH_PROBABILITY"
     TRAJECTORIES = "TRAJECTORIES"
+    BARRIERS = "BARRIERS"
+    EVALUATION_LINES = "EVALUATION_LINES"
+    BARRIER_CROSSINGS = "BARRIER_CROSSINGS"
+    BARRIER_SUMMARY = "BARRIER_SUMMARY"
+    BARRIER_REPORT = "BARRIER_REPORT"
 
     NUMBERS = (
         ("RELEASED_BLOCKS",
@@ -190,6 +206,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                            "Volume that entered nodata holes of the DEM (m3, all runs)")),
         ("BREAKAGES",
          QT_TRANSLATE_NOOP("RockGIS", "Breakages (all runs)")),
+        ("BARRIER_VOLUME",
+         QT_TRANSLATE_NOOP("RockGIS", "Volume held by barriers (m3, all runs)")),
     )
 
     RASTER_NODATA = -9999.0
@@ -220,6 +238,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
     def initAlgorithm(self, config_=None):
         # DEM, ground cover, release points, IBSD and every number of rockfall.params
         add_simulation_parameters(self)
+        from ..rockgis_plugin.barrier_io import line_parameters
+        for param in line_parameters(self.BARRIERS, self.EVALUATION_LINES):
+            self.addParameter(param)
         self.add_parameter(
             QgsProcessingParameterString(self.DENSITY_PERCENTAGES,
                                          self.tr("Density polygon percentages"),
@@ -255,7 +276,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     "volume_m3, mass_kg, runout_m (horizontal, from its release point), "
                     "max_energy_kj, impacts, status (stopped; left_dem: left over the DEM's edge "
                     "or outline; limit: a safety limit; nodata: entered a nodata hole inside the "
-                    "DEM)."))
+                    "DEM; barrier: held by a barrier)."))
         self.add_parameter(
             QgsProcessingParameterRasterDestination(self.PASSAGE_FREQUENCY,
                                                     self.tr("Passage frequency")),
@@ -288,6 +309,36 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     " (block_id, root_id, source_id, run); "
                     "only for runs of up to {} released "
                     "blocks.").format(config.MAX_TRAJECTORY_BLOCKS))
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(
+                self.BARRIER_CROSSINGS, self.tr("Barrier crossings"), SOURCE_POINT,
+                optional=True, createByDefault=True),
+            self.tr("With BARRIERS or EVALUATION_LINES: one point (z: the piece's) per crossing "
+                    "of a line: line_id, line_name, line_kind, run, block_id, root_id, "
+                    "parent_id, generation (0: an unbroken block), source_id, volume_m3, "
+                    "mass_kg, energy_kj (kinetic energy at the line), residual_energy_kj (after "
+                    "it), passing_height_m, speed_m_s, angle_deg (of the path to the line, 90 "
+                    "square), outcome (stopped, broke_through, passed_over; crossed for "
+                    "evaluation lines), direction (+1 from the line's left), time_s. Not "
+                    "written without lines."))
+        self.add_parameter(
+            QgsProcessingParameterFeatureSink(
+                self.BARRIER_SUMMARY, self.tr("Barrier summary"), SOURCE_VECTOR,
+                optional=True, createByDefault=True),
+            self.tr("With BARRIERS or EVALUATION_LINES: a table with one row per line and run "
+                    "(run 0: all runs, when there are several): pieces reaching it, stopped, "
+                    "broke through, passed over, crossed, fragments among them, and the 50, 95 "
+                    "and 99 % and largest energy (kJ) and passing height (m) at the line. Not "
+                    "written without lines."))
+        self.add_parameter(
+            QgsProcessingParameterFileDestination(
+                self.BARRIER_REPORT, self.tr("Barrier design report"),
+                self.tr("HTML files (*.html)"), optional=True, createByDefault=False),
+            self.tr("Optional HTML report (with a folder of its figures beside it) of the design "
+                    "curves of every line: the probability that a piece reaching it exceeds an "
+                    "energy or a passing height, for all pieces, unbroken blocks and fragments, "
+                    "with the barrier's capacity and height, and the values exceeded with 50, "
+                    "20, 10, 5 and 1 %."))
         for key, title in self.NUMBERS:
             self.addOutput(QgsProcessingOutputNumber(key, self.translated(title)))
 
@@ -335,6 +386,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             self.DENSITY_PERCENTAGES)
         inputs = read_inputs(self, parameters, context, feedback)
         n_per_run = inputs.blocks_per_run
+        self._lines = self._read_lines(parameters, context, inputs, feedback)
+        line_outputs = ([self.BARRIER_CROSSINGS, self.BARRIER_SUMMARY]
+                        if self._lines is not None else [])
 
         trajectories_wanted = bool(self.parameterAsOutputLayer(parameters, self.TRAJECTORIES,
                                                                context))
@@ -348,7 +402,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         check_destinations(self, parameters, context,
                            [self.STOP_POINTS, self.PASSAGE_FREQUENCY, self.DENSITY_POLYGONS,
                             self.KINETIC_ENERGY, self.PASSING_HEIGHT, self.REACH_PROBABILITY]
-                           + ([self.TRAJECTORIES] if trajectories_wanted else []),
+                           + ([self.TRAJECTORIES] if trajectories_wanted else [])
+                           + line_outputs,
+                           file_keys=[self.BARRIER_REPORT] if line_outputs else [],
                            rasters=self.RASTER_LAYOUTS)
 
         times.lap("reading and checking inputs")
@@ -371,6 +427,23 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # ---- write (nothing exists under the output paths before this point) -------------
         return self._write(parameters, context, feedback, inputs.grid, inputs.dem_crs, runs,
                            percentages, trajectories_wanted, t_start, times, load_times)
+
+    def _read_lines(self, parameters, context, inputs, feedback):
+        """The barriers and evaluation lines (rockfall.barriers.Barriers, in the DEM's CRS),
+        checked to lie on the DEM, or None without them."""
+        from ..rockgis_plugin.barrier_io import read_lines
+        lines = read_lines(self, parameters, context, inputs.dem_crs, self.BARRIERS,
+                           self.EVALUATION_LINES, feedback)
+        if lines is None or not len(lines):
+            return None
+        try:
+            lines.check_on(inputs.grid.extent())
+        except ValueError as err:
+            raise QgsProcessingException(str(err)) from None
+        n_barriers = sum(1 for ln in lines.lines if ln.kind == 0)
+        feedback.pushInfo("{} barrier(s) and {} evaluation line(s).".format(
+            n_barriers, len(lines) - n_barriers))
+        return lines
 
     # ------------------------------------------------------------------------------------
     def _check_size(self, inputs, feedback):
@@ -483,7 +556,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 result = simulate(terrain, releases, inputs.params, coverage=inputs.coverage,
                                   table=inputs.table, seed=seed_r, progress=progress,
                                   trajectories=trajectories,
-                                  default_class=inputs.default_class)
+                                  default_class=inputs.default_class,
+                                  barriers=getattr(self, "_lines", None))
             except Cancelled:
                 raise self.cancelled() from None
             except ValueError as err:
@@ -500,11 +574,13 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     else "no block stopped on the DEM")
         feedback.pushInfo(
             "Run {}/{} (seed {}): {} released block(s), {} final piece(s), {} breakage(s); "
-            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}{}; {}; "
+            "volume released {:.6g} m3, deposited {:.6g} m3, left the DEM {:.6g} m3{}{}{}; {}; "
             "{:.1f} s.".format(
                 run, repetitions, seed_r, s["released_blocks"], s["final_blocks"],
                 s["breakages"], s["released_volume"], s["deposited_volume"],
                 s["left_dem_volume"],
+                ", held by barriers {:.6g} m3".format(s["barrier_volume"])
+                if s.get("barrier_volume") else "",
                 ", entered nodata holes {:.6g} m3".format(s["nodata_volume"])
                 if s.get("nodata_volume") else "",
                 ", stopped by a safety limit {:.6g} m3".format(s["limit_volume"])
@@ -541,8 +617,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         """Trace the density polygons, then write every output. Cancelled (or failed) while
         writing: what was written is removed, so the outputs exist whole or not at all."""
         # density polygons of the stopped blocks of all runs (before anything is written)
-        xs = np.concatenate([res.stops["x"][res.stops["status"] == 0] for *_x, res in runs])
-        ys = np.concatenate([res.stops["y"][res.stops["status"] == 0] for *_x, res in runs])
+        xs = np.concatenate([res.stops["x"][_deposited(res.stops)] for *_x, res in runs])
+        ys = np.concatenate([res.stops["y"][_deposited(res.stops)] for *_x, res in runs])
         cell = max(grid.cell_w, grid.cell_h)
         polygons = []
         if xs.size:
@@ -664,8 +740,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             if step():
                 return None
 
+        # barrier crossings, summary and design report
+        if getattr(self, "_lines", None) is not None:
+            if not self._write_lines(parameters, context, feedback, dem_crs, runs, results,
+                                     written):
+                return None
+            times.lap("writing BARRIER_CROSSINGS")
+
         # styles only for outputs that are there to stay
         for key, qml in ((self.STOP_POINTS, "stop_points.qml"),
+                         (self.BARRIER_CROSSINGS, "barrier_crossings.qml"),
                          (self.PASSAGE_FREQUENCY, "passage_frequency.qml"),
                          (self.KINETIC_ENERGY, "kinetic_energy.qml"),
                          (self.PASSING_HEIGHT, "passing_height.qml"),
@@ -676,6 +760,56 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                             band_label=self.LEGEND_LABELS.get(key))
         times.lap("styles")
         return results
+
+    def _write_lines(self, parameters, context, feedback, dem_crs, runs, results, written):
+        """BARRIER_CROSSINGS, BARRIER_SUMMARY and BARRIER_REPORT (those asked for); False when
+        the user cancels."""
+        from ..rockfall.barriers import CROSSING_FIELDS, summary_rows
+        from ..rockgis_plugin import barrier_io as bio
+
+        lines = self._lines
+        if self.parameterAsOutputLayer(parameters, self.BARRIER_CROSSINGS, context):
+            fields = bio.crossing_fields()
+            sink, dest = self._sink(parameters, self.BARRIER_CROSSINGS, context, fields,
+                                    GEOMETRY_POINT_Z, dem_crs)
+            written.append(dest)
+            for run, _seed, _rel, res in runs:
+                batch = []
+                for feature in bio.crossing_features(res.crossings, lines, run, fields):
+                    batch.append(feature)
+                    if len(batch) == WRITE_BATCH:
+                        sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+                        batch = []
+                        if feedback.isCanceled():
+                            del sink
+                            return False
+                sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
+            del sink
+            results[self.BARRIER_CROSSINGS] = dest
+        # every run's crossings together, with their run numbers
+        together = {name: np.concatenate([res.crossings[name] for *_x, res in runs])
+                    for name in CROSSING_FIELDS}
+        together["run"] = np.concatenate([np.full(res.crossings["line"].size, run, np.int64)
+                                          for run, _s, _r, res in runs])
+        rows = summary_rows(together, lines, runs=[run for run, *_x in runs])
+        if self.parameterAsOutputLayer(parameters, self.BARRIER_SUMMARY, context):
+            fields = bio.summary_fields()
+            sink, dest = self._sink(parameters, self.BARRIER_SUMMARY, context, fields,
+                                    GEOMETRY_NONE, dem_crs)
+            written.append(dest)
+            sink.addFeatures(list(bio.summary_features(rows, fields)),
+                             QgsFeatureSink.Flag.FastInsert)
+            del sink
+            results[self.BARRIER_SUMMARY] = dest
+        report = self.parameterAsFileOutput(parameters, self.BARRIER_REPORT, context)
+        if report:
+            written.append(report)
+            bio.write_design_report(report, together, lines, rows)
+            results[self.BARRIER_REPORT] = report
+        for row in rows:
+            if row["run"] in (0, runs[0][0]) and (row["run"] == 0 or len(runs) == 1):
+                feedback.pushInfo(_line_text(row))
+        return True
 
     def _write_stop_points(self, parameters, context, dem_crs, runs, written, step):
         """Write STOP_POINTS; its destination, or None when the user cancels. ``step(n)``
@@ -735,7 +869,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         # numbers and the summary
         totals = {k: 0.0 for k in ("released_blocks", "final_blocks", "released_volume",
                                    "deposited_volume", "left_dem_volume", "nodata_volume",
-                                   "breakages")}
+                                   "breakages", "barrier_volume")}
         for *_x, res in runs:
             for k in totals:
                 totals[k] += res.summary[k]
@@ -747,6 +881,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             "LEFT_DEM_VOLUME": float(totals["left_dem_volume"]),
             "NODATA_VOLUME": float(totals["nodata_volume"]),
             "BREAKAGES": int(totals["breakages"]),
+            "BARRIER_VOLUME": float(totals["barrier_volume"]),
         })
         if len(runs) > 1:
             feedback.pushInfo(
@@ -760,3 +895,24 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         feedback.pushInfo("Done in {:.1f} s.".format(time.perf_counter() - t_start))
         feedback.setProgress(100.0)
         return results
+
+
+def _deposited(stops):
+    """The pieces that came to rest on the slope: stopped, or held by a barrier."""
+    status = stops["status"]
+    return (status == 0) | (status == 4)
+
+
+def _line_text(row):
+    """The log line of a barrier's or evaluation line's summary row (all runs)."""
+    head = "{} {}{}: {} piece(s) reached it".format(
+        "Barrier" if row["kind"] == "barrier" else "Evaluation line", row["line"],
+        " ('{}')".format(row["name"]) if row["name"] else "", row["reaching"])
+    if row["kind"] == "barrier":
+        head += ", {} stopped, {} broke through, {} passed over".format(
+            row["stopped"], row["broke_through"], row["passed_over"])
+    if row["reaching"]:
+        head += "; energy p95 {:.1f} kJ, max {:.1f} kJ; passing height p95 {:.2f} m".format(
+            row["energy_p95"], row["energy_max"], row["height_p95"])
+        head += "; {} fragment(s)".format(row["fragments"])
+    return head + "."

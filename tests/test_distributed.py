@@ -83,6 +83,25 @@ def test_dask_equals_local_with_roughness_and_variability(clusters):
     assert_same(local, res)
 
 
+def test_dask_equals_local_with_barriers_and_fragments(case, clusters):
+    """The same crossings (and stops, rasters) on the workers as in the local run: a net and
+    an evaluation line, pieces held, breaking through, fragments counted at the lines."""
+    from rockgis.rockfall.barriers import Barriers
+    terr, rel, params, _local = case
+    lines = Barriers()
+    lines.add_barrier(np.array([[0.0, 150.0], [160.0, 150.0]]), 300.0, 3.0, name="net")
+    lines.add_evaluation_line(np.array([[0.0, 170.0], [160.0, 172.0]]), name="above")
+    local = run(terr, rel, params, seed=7, barriers=lines)
+    assert (local.stops["status"] == 4).any()
+    assert local.crossings["line"].size > 0
+    res = simulate_distributed(terr, rel, params, seed=7, client=clusters(2), tasks=5,
+                               barriers=lines)
+    assert_same(local, res)
+    assert set(res.crossings) == set(local.crossings)
+    for key in local.crossings:
+        np.testing.assert_array_equal(res.crossings[key], local.crossings[key], err_msg=key)
+
+
 def test_a_different_seed_differs(case, clusters):
     """The comparison can fail: another seed gives other stops."""
     terr, rel, params, local = case

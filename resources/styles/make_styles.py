@@ -71,7 +71,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 #: status text -> fill colour of the stop points
 STATUS_COLOURS = (("stopped", "#8c510a", "stopped"),
                   ("left_dem", "#7f7f7f", "left the DEM"),
-                  ("limit", "#7b3294", "safety limit reached"))
+                  ("limit", "#7b3294", "safety limit reached"),
+                  ("nodata", "#d7191c", "entered a nodata hole of the DEM"),
+                  ("barrier", "#2166ac", "held by a barrier"))
 #: upper bound of a range of percent -> outline colour of the density polygons (inner regions
 #: warm). The ranges cover 0-100, so any percentage has a colour; the default percentages
 #: (50, 80, 90, 96, 99) fall in ranges of their own.
