@@ -27,11 +27,11 @@ def run_demo(*args, timeout=900):
                           check=False)
 
 
-def summary_value(text, label):
-    """The text after ``label:`` on its summary line."""
-    match = re.search(r"^\s*{}:\s*(.+)$".format(re.escape(label)), text, re.MULTILINE)
-    assert match, "no '{}' line in the summary:\n{}".format(label, text)
-    return match.group(1)
+def summary_value(text, label, last=False):
+    """The text after ``label:`` on its summary line (``last``: the last such line)."""
+    matches = re.findall(r"^\s*{}:\s*(.+)$".format(re.escape(label)), text, re.MULTILINE)
+    assert matches, "no '{}' line in the summary:\n{}".format(label, text)
+    return matches[-1 if last else 0]
 
 
 def leading_number(text):
@@ -40,10 +40,13 @@ def leading_number(text):
     return float(match.group(0))
 
 
-def feature_count(path):
+def feature_count(path, where=None):
     ds = ogr.Open(path)
     assert ds is not None, path
-    count = ds.GetLayer(0).GetFeatureCount()
+    layer = ds.GetLayer(0)
+    if where:
+        layer.SetAttributeFilter(where)
+    count = layer.GetFeatureCount()
     ds = None
     return count
 
@@ -72,6 +75,11 @@ def test_outputs_exist(demo):
                  "crossings.csv", "summary_table.csv", "report.html", "map.png", "summary.txt"):
         assert (out / name).is_file(), name
     assert any((out / "report_files").iterdir()), "the report has no images"
+    # the run with the proposed net
+    for name in ("map_with_net.png", "with_net/stop_points.gpkg",
+                 "with_net/barrier_crossings.gpkg", "with_net/barrier_summary.csv",
+                 "with_net/barriers.html", "with_net/crossings.csv"):
+        assert (out / name).is_file(), name
     html = (out / "report.html").read_text(encoding="utf-8")
     assert "Blocks crossing the reference line" in html
     # Written whole: no staging folder is left next to the output.
@@ -126,6 +134,19 @@ def test_summary_has_the_numbers(demo):
     assert summary_value(text, "map") == str(out / "map.png")
     assert summary_value(text, "report") == str(out / "report.html")
     assert (out / "summary.txt").read_text(encoding="utf-8") in text
+    # the net holds pieces, and fewer cross the road than without it
+    net = summary_value(text, "net reached by")
+    m = re.match(r"(\d+) pieces: (\d+) held \(([-+.\deE]+) m3\), (\d+) broke through, "
+                 r"(\d+) passed over", net)
+    assert m, net
+    reached, held, _vol, through, over = (float(g) for g in m.groups())
+    assert held > 0 and reached == held + through + over
+    assert held == feature_count(str(out / "with_net" / "stop_points.gpkg"),
+                                 "\"status\" = 'barrier'")
+    road = summary_value(text, "road crossings", last=True)
+    m = re.match(r"(\d+) pieces, [-+.\deE]+ m3 crossing \(without the net (\d+), ", road)
+    assert m, road
+    assert int(m.group(1)) < int(m.group(2)) == leading_number(crossings)
 
 
 def test_refuses_to_replace_a_foreign_folder(tmp_path):

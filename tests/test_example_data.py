@@ -57,7 +57,7 @@ def _projected_metres(wkt):
 
 def test_vilanova_files_exist_and_are_small():
     names = ["dem.tif", "coverage.tif", "coverage_table.csv", "release_points.gpkg", "ibsd.csv",
-             "ibsd.gpkg", "forest_road.gpkg", "README.md"]
+             "ibsd.gpkg", "forest_road.gpkg", "proposed_net.gpkg", "README.md"]
     total = 0
     for name in names:
         path = os.path.join(VILANOVA, name)
@@ -141,6 +141,21 @@ def test_vilanova_road_crosses_the_site():
     ys = [line.GetY(k) for k in range(line.GetPointCount())]
     assert min(xs) <= gt[0] and max(xs) >= gt[0] + 400.0
     assert all(gt[3] - 900.0 < y < gt[3] - 300.0 for y in ys)
+
+
+def test_vilanova_net_lies_above_the_road():
+    """The demo's proposed net: one barrier with its capacity and height, on the DEM, 20 m up
+    the slope from the road (north of it: the slope falls to the south)."""
+    _dem, gt, _, _ = _raster(os.path.join(VILANOVA, "dem.tif"))
+    road, _wkt = _features(os.path.join(VILANOVA, "forest_road.gpkg"), "forest_road")
+    rows, wkt = _features(os.path.join(VILANOVA, "proposed_net.gpkg"), "proposed_net")
+    assert _projected_metres(wkt) and len(rows) == 1
+    assert rows[0]["capacity_kj"] > 0 and rows[0]["height_m"] > 0
+    net = ogr.CreateGeometryFromWkt(rows[0]["_geom"])
+    road_line = ogr.CreateGeometryFromWkt(road[0]["_geom"])
+    assert net.Distance(road_line) == pytest.approx(20.0 / (1.0 + 0.06 ** 2) ** 0.5, rel=1e-3)
+    for k in range(net.GetPointCount()):
+        assert gt[0] < net.GetX(k) < gt[0] + 400.0 and gt[3] - 900.0 < net.GetY(k) < gt[3]
 
 
 def test_vilanova_generator_is_deterministic(tmp_path):

@@ -141,6 +141,7 @@ STYLE_TARGETS = {
     "reference_line.qml": "reference_line", "passage_frequency.qml": "passage_frequency",
     "kinetic_energy.qml": "passage_frequency", "passing_height.qml": "passage_frequency",
     "reach_probability.qml": "passage_frequency", "cog.qml": "stop_points",
+    "barriers.qml": "reference_line",
 }
 
 

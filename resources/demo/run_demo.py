@@ -16,7 +16,11 @@ from any clone of the repository, whatever its folder name:
 4. ``map.png``: a hillshade of the DEM, the passage frequency, the density polygons, the stop
    points sized by volume and the road, framed on the release area and the deposit, drawn by
    ``tests/support/map_render.py`` (render_map) in a headless QgsApplication;
-5. a short summary on stdout (also kept as ``summary.txt``).
+5. the same simulation again with the site's proposed rockfall net (``proposed_net.gpkg``,
+   BARRIERS) into ``with_net/``: its outputs, the crossings of the net, its summary table and
+   design report, the road crossings that remain, and ``map_with_net.png`` (the net drawn, the
+   pieces it holds in their own colour);
+6. a short summary on stdout (also kept as ``summary.txt``).
 
 Everything is first written into a hidden folder next to the output folder, which replaces the
 output folder only once all is done: ``demo-output/`` (git-ignored) is complete or absent, never
@@ -77,6 +81,9 @@ MAP_PADDING = 0.12
 #: The road is framed too when it lies closer to the deposit than this many times the framed
 #: area's larger side (else the map would be mostly empty forest).
 ROAD_FRAMING_REACH = 0.6
+
+#: How far up the slope from the road the proposed net runs (m; make_example.NET_ABOVE_ROAD_M).
+NET_ABOVE_ROAD_M = 20.0
 
 #: Marks that the simulation compiled the numba kernel in this run.
 COMPILE_MESSAGE = "Compiling the simulation kernel"
@@ -163,8 +170,9 @@ def count(text):
     return int(value) if math.isfinite(value) else 0
 
 
-def simulate(qp, out):
-    """rockgis:simulaterockfall into ``out``; (results, log lines, wall time in s)."""
+def simulate(qp, out, net=False):
+    """rockgis:simulaterockfall into ``out`` (with the proposed net as BARRIERS: ``net``);
+    (results, log lines, wall time in s)."""
     params = dict(
         DEM=SITE / "dem.tif",
         COVERAGE=SITE / "coverage.tif",
@@ -179,6 +187,11 @@ def simulate(qp, out):
         PASSING_HEIGHT=out["passing_height"],
         REACH_PROBABILITY=out["reach_probability"],
     )
+    if net:
+        params.update(BARRIERS="{}|layername=proposed_net".format(SITE / "proposed_net.gpkg"),
+                      BARRIER_CROSSINGS=out["barrier_crossings"],
+                      BARRIER_SUMMARY=out["barrier_summary"],
+                      BARRIER_REPORT=out["barrier_report"])
     params.update(simulation_parameters())
     start = time.perf_counter()
     doc = qp.run("simulaterockfall", **params)
@@ -288,10 +301,11 @@ def _slide(low, high, dem_low, dem_high, least, most):
     return min(max(wanted, least), most) if least <= most else 0.0
 
 
-def render(out, png_path, work):
+def render(out, png_path, work, net_out=None, net_png=None):
     """map.png of the run in a headless QgsApplication of this process (profile and Qt's
-    runtime folder in ``work``); returns the application, the distance from the deposit to the
-    road (m) and whether the map shows it."""
+    runtime folder in ``work``), and the map of the run with the net (``net_out`` into
+    ``net_png``) on the same frame; returns the application, the distance from the deposit to
+    the road (m) and whether the map shows it."""
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     profile_dir = os.path.join(work, "profile")
     runtime = os.path.join(work, "runtime")
@@ -329,10 +343,47 @@ def render(out, png_path, work):
                    out["released_blocks"], VOLUME_CUT))
     # render_map writes through mkstemp (owner-only); the demo's map is for everyone to read.
     os.chmod(png_path, 0o644)
+    if net_out is not None:
+        layers = dict(layers, passage_frequency=net_out["passage_frequency"],
+                      density_polygons=net_out["density_polygons"],
+                      stop_points="{}|subset=\"volume_m3\" > {:g}".format(
+                          net_out["stop_points"], VOLUME_CUT),
+                      cog=net_out["cog"], reference_line=road,
+                      barriers="{}|layername=proposed_net".format(SITE / "proposed_net.gpkg"))
+        render_map(net_png, layers, extent=extent, width=MAP_WIDTH, height=MAP_HEIGHT,
+                   title="RockGIS demo with the proposed net: {} held, {} m3".format(
+                       net_out["held"], "{:.0f}".format(net_out["held_volume"])))
+        os.chmod(net_png, 0o644)
     return app, road_distance, road_framed
 
 
-def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
+def net_lines(net_sim, net_rows, net_crossing_rows, crossing_rows, paths):
+    """The summary lines of the run with the proposed net."""
+    row = next((r for r in net_rows if r.get("run") in ("0", "1")), {})
+    crossing = next((r for r in net_crossing_rows if r.get("kind") == "simulated"), {})
+    before = next((r for r in crossing_rows if r.get("kind") == "simulated"), {})
+    return [
+        "  with the proposed net ({:g} kJ, {:g} m high, {:.0f} m above the road):".format(
+            number(row.get("capacity_kj")), number(row.get("height_m")), NET_ABOVE_ROAD_M),
+        "    net reached by:       {:d} pieces: {:d} held ({:.6g} m3), {:d} broke through, "
+        "{:d} passed over".format(count(row.get("reaching")), count(row.get("stopped")),
+                                  number(net_sim.get("BARRIER_VOLUME")),
+                                  count(row.get("broke_through")),
+                                  count(row.get("passed_over"))),
+        "    energy at the net:    p95 {:.0f} kJ, max {:.0f} kJ; passing height p95 {:.2f} m"
+        .format(number(row.get("energy_p95")), number(row.get("energy_max")),
+                number(row.get("height_p95"))),
+        "    road crossings:       {:d} pieces, {:.6g} m3 crossing (without the net {:d}, "
+        "{:.6g} m3)".format(count(crossing.get("total_crossing")),
+                            number(crossing.get("crossing_volume_m3")),
+                            count(before.get("total_crossing")),
+                            number(before.get("crossing_volume_m3"))),
+        "    map:                  {}".format(paths["net_map"]),
+        "    design report:        {}".format(paths["net_report"]),
+    ]
+
+
+def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled, net=()):
     """The summary the demo prints, one line per item."""
     cog_runout = math.nan
     for row in stats_rows:
@@ -361,7 +412,7 @@ def summary_lines(sim, stats_rows, crossing_rows, road, times, paths, compiled):
         "  map:                    {}".format(paths["map"]),
         "  report:                 {}".format(paths["report"]),
     ]
-    return lines
+    return lines + list(net)
 
 
 def run(argv=None):
@@ -389,12 +440,22 @@ def run(argv=None):
             ("summary_table", ".csv"), ("crossings", ".csv"), ("runout_histogram", ".csv"),
             ("volume_distribution", ".csv"), ("report", ".html"))}
         out["ibsd_limit"] = args.ibsd_limit
+        net_dir = os.path.join(staging, "with_net")
+        os.makedirs(net_dir)
+        net_out = {name: os.path.join(net_dir, os.path.basename(path))
+                   for name, path in out.items() if name != "ibsd_limit"}
+        net_out.update(ibsd_limit=args.ibsd_limit,
+                       barrier_crossings=os.path.join(net_dir, "barrier_crossings.gpkg"),
+                       barrier_summary=os.path.join(net_dir, "barrier_summary.csv"),
+                       barrier_report=os.path.join(net_dir, "barriers.html"))
         try:
             qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=REPO_ROOT,
                              plugins_dir=plugin_path(work))
             qp.enable()
             sim, log, sim_time = simulate(qp, out)
             stats = deposit_statistics(qp, out)
+            net_sim, _log, _t = simulate(qp, net_out, net=True)
+            deposit_statistics(qp, net_out)
         except QgisProcessError as err:
             raise DemoError(str(err)) from err
         missing = [key for key in ("STOP_POINTS", "PASSAGE_FREQUENCY", "DENSITY_POLYGONS")
@@ -402,17 +463,27 @@ def run(argv=None):
         if missing or not stats.get("REPORT"):
             raise DemoError("qgis_process gave no {}".format(", ".join(missing or ["REPORT"])))
         out["released_blocks"] = int(sim["RELEASED_BLOCKS"])
-        app, road_distance, road_framed = render(out, os.path.join(staging, "map.png"), work)
+        net_rows = read_table(net_out["barrier_summary"])
+        held = next((r for r in net_rows if r.get("run") in ("0", "1")), {})
+        net_out.update(held=count(held.get("stopped")),
+                       held_volume=number(net_sim.get("BARRIER_VOLUME")))
+        app, road_distance, road_framed = render(out, os.path.join(staging, "map.png"), work,
+                                                 net_out,
+                                                 os.path.join(staging, "map_with_net.png"))
         compiled = any(COMPILE_MESSAGE in line for line in log)
         with open(os.path.join(staging, MARKER), "w", encoding="utf-8") as handle:
             handle.write("Written by resources/demo/run_demo.py; replaced by the next run.\n")
         paths = {"map": os.path.join(output, "map.png"),
-                 "report": os.path.join(output, "report.html")}
+                 "report": os.path.join(output, "report.html"),
+                 "net_map": os.path.join(output, "map_with_net.png"),
+                 "net_report": os.path.join(output, "with_net", "barriers.html")}
         stats_rows = read_table(out["summary_table"])
         crossing_rows = read_table(out["crossings"])
         times = {"simulation": sim_time, "demo": time.perf_counter() - start}
+        net = net_lines(net_sim, net_rows, read_table(net_out["crossings"]), crossing_rows,
+                        paths)
         lines = summary_lines(sim, stats_rows, crossing_rows, (road_distance, road_framed),
-                              times, paths, compiled)
+                              times, paths, compiled, net)
         with open(os.path.join(staging, "summary.txt"), "w", encoding="utf-8") as handle:
             handle.write("\n".join(lines) + "\n")
         publish(staging, output)

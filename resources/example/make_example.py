@@ -63,6 +63,10 @@ IBSD (``ibsd.csv`` and the attribute table ``ibsd`` in ``ibsd.gpkg``)
 
 Reference line (``forest_road.gpkg``, layer ``forest_road``): the road's centre line.
 
+Proposed net (``proposed_net.gpkg``, layer ``proposed_net``): a barrier NET_ABOVE_ROAD_M up
+the slope from the road, along it, with fields capacity_kj, height_m and name (the demo's run
+with a protection measure).
+
 Coverage table (``coverage_table.csv``, header ``class,name,rn,rt,friction``): paper Table 1
 restitution coefficients; the rolling friction coefficients are defaults beyond the paper.
 """
@@ -114,6 +118,11 @@ ROUGH_COARSE_M = 1.0
 ROUGH_FINE_M = {3: 0.6, 2: 0.4, 1: 0.25}
 ROAD_S0_M, ROAD_GRADE = 335.0, 0.06
 ROAD_HALF_WIDTH_M, ROAD_BLEND_M = 1.0, 2.0
+#: The proposed rockfall net of the demo: this far up the slope from the road's centre line,
+#: along it (NET_MARGIN_M short of the DEM's sides), a 2,000 kJ net of 4 m effective height
+#: (a common product class: maximum energy levels of 100-8,000 kJ, heights of 3-8 m).
+NET_ABOVE_ROAD_M, NET_MARGIN_M = 20.0, 4.0
+NET_CAPACITY_KJ, NET_HEIGHT_M = 2000.0, 4.0
 DEPRESSION_X, DEPRESSION_S = 375040.0, 720.0
 DEPRESSION_DEPTH_M, DEPRESSION_SIGMA_M = 6.0, 22.0
 
@@ -330,6 +339,8 @@ def write_site(out_dir, seed=SEED):
     lyr.CreateFeature(feat)
     ds = None
 
+    write_net(out_dir)
+
     with open(os.path.join(out_dir, "coverage_table.csv"), "w", newline="",
               encoding="utf-8") as fh:
         writer = csv.writer(fh, lineterminator="\n")
@@ -347,6 +358,29 @@ def write_site(out_dir, seed=SEED):
         "ibsd_share_0p5_5": float(((vols >= 0.5) & (vols <= 5.0)).mean()),
         "classes": {int(c): int((cov == c).sum()) for c in np.unique(cov)},
     }
+
+
+def write_net(out_dir):
+    """proposed_net.gpkg (layer proposed_net): a rockfall net NET_ABOVE_ROAD_M up the slope
+    from the road, along it, with capacity_kj, height_m and name: the barrier of the demo's
+    second run (rockgis:simulaterockfall BARRIERS)."""
+    xs = np.arange(X_MIN + NET_MARGIN_M, X_MIN + NCOLS * CELL - NET_MARGIN_M + 0.1, 10.0)
+    ys = Y_MAX - (road_centre_s(xs) - NET_ABOVE_ROAD_M)
+    ds = _new_gpkg(os.path.join(out_dir, "proposed_net.gpkg"))
+    lyr = ds.CreateLayer("proposed_net", _srs(), ogr.wkbLineString)
+    for name, kind in (("name", ogr.OFTString), ("capacity_kj", ogr.OFTReal),
+                       ("height_m", ogr.OFTReal)):
+        lyr.CreateField(ogr.FieldDefn(name, kind))
+    feat = ogr.Feature(lyr.GetLayerDefn())
+    feat.SetField("name", "proposed net")
+    feat.SetField("capacity_kj", NET_CAPACITY_KJ)
+    feat.SetField("height_m", NET_HEIGHT_M)
+    line = ogr.Geometry(ogr.wkbLineString)
+    for x, y in zip(xs, ys):
+        line.AddPoint_2D(float(x), float(y))
+    feat.SetGeometry(line)
+    lyr.CreateFeature(feat)
+    ds = None
 
 
 def main():

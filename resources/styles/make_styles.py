@@ -26,6 +26,7 @@ Styles (file -> the output it is meant for):
   fill, labelled "<percent> %" along the outline.
 * ``reference_line.qml``: the reference line (e.g. the forest road), a dashed red line on a white
   casing.
+* ``barriers.qml``: barriers (rockfall nets), a solid dark blue line on a white casing.
 * ``cog.qml``: centre-of-gravity points, a red cross-in-circle marker.
 """
 
@@ -225,6 +226,16 @@ def reference_line_style(path):
     _save(layer, path)
 
 
+def barriers_style(path):
+    """A barrier (a proposed rockfall net): a solid dark blue line on a white casing."""
+    layer = _memory_layer("LineString", [("name", "string")])
+    casing = QgsSimpleLineSymbolLayer(QColor("#ffffff"), 1.6)
+    line = QgsSimpleLineSymbolLayer(QColor("#08306b"), 0.9)
+    symbol = QgsLineSymbol([casing, line])
+    layer.setRenderer(QgsSingleSymbolRenderer(symbol))
+    _save(layer, path)
+
+
 def cog_style(path):
     layer = _memory_layer("Point", [("name", "string")])
     symbol = QgsMarkerSymbol.createSimple({
@@ -246,6 +257,7 @@ def write_styles(out_dir):
     stop_points_style(target("stop_points.qml"))
     density_polygons_style(target("density_polygons.qml"))
     reference_line_style(target("reference_line.qml"))
+    barriers_style(target("barriers.qml"))
     cog_style(target("cog.qml"))
     with tempfile.TemporaryDirectory() as tmp:
         layer = _raster_layer(tmp, "passage", 1)

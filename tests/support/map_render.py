@@ -47,6 +47,7 @@ LAYERS = (
     ("stop_points", "vector", "Stop points (size: volume)", "stop_points.qml"),
     ("density_polygons", "vector", "Stop density (% of blocks)", "density_polygons.qml"),
     ("reference_line", "vector", "Reference line", "reference_line.qml"),
+    ("barriers", "vector", "Barrier", "barriers.qml"),
     ("passage_frequency", "raster", "Passage frequency (blocks)", "passage_frequency.qml"),
     ("kinetic_energy", "raster", "Kinetic energy, max (kJ)", "kinetic_energy.qml"),
     ("passing_height", "raster", "Passing height (m)", "passing_height.qml"),
