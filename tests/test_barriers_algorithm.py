@@ -112,14 +112,17 @@ def test_lines_in_another_crs_are_transformed(run_alg, tmp_path):
         assert float(r[1].split("(")[1].split()[1]) == pytest.approx(NET_Y, abs=1e-3)
 
 
+#: a line that crosses itself
+ZIGZAG = [(LEFT, NET_Y), (RIGHT, NET_Y), (100.0 + data.X0, NET_Y + 10.0),
+          (100.0 + data.X0, NET_Y - 10.0)]
+
+
 @pytest.mark.parametrize("what, layer, message", [
     ("capacity", lambda f: net(f, capacity=0.0),
      r"BARRIERS feature 1 \('proposed net'\): field capacity_kj is 0"),
     ("outside", lambda f: net(f, line=[(LEFT, NET_Y), (RIGHT + 500.0, NET_Y)]),
      r"BARRIERS feature 1 \('proposed net'\): vertex .* is outside the DEM"),
-    ("self-crossing", lambda f: net(f, line=[(LEFT, NET_Y), (RIGHT, NET_Y),
-                                            (100.0 + data.X0, NET_Y + 10.0),
-                                            (100.0 + data.X0, NET_Y - 10.0)]),
+    ("self-crossing", lambda f: net(f, line=ZIGZAG),
      r"BARRIERS feature 1 \('proposed net'\): crosses itself"),
 ])
 def test_bad_barriers_are_named_before_any_work(run_alg, tmp_path, what, layer, message):
@@ -139,3 +142,16 @@ def test_barriers_through_qgis_process(qgis_process, run_alg, tmp_path):
     _n, b = data.read_features(same["BARRIER_CROSSINGS"])
     assert a and [r[1:] for r in a] == [r[1:] for r in b]
     assert float(out["BARRIER_VOLUME"]) == float(same["BARRIER_VOLUME"])
+
+
+def test_repetitions_give_a_summary_row_per_run_and_one_over_all(run_alg, tmp_path):
+    p = params(tmp_path, "reps", BARRIERS=net(tmp_path), REPETITIONS=2)
+    res = run_alg("simulaterockfall", p)
+    _n, crossings = data.read_features(res["BARRIER_CROSSINGS"])
+    _n, summary = data.read_features(res["BARRIER_SUMMARY"])
+    assert {r[2]["run"] for r in crossings} == {1, 2}
+    rows = {r[2]["run"]: r[2] for r in summary}
+    assert sorted(rows) == [0, 1, 2]
+    assert rows[0]["reaching"] == rows[1]["reaching"] + rows[2]["reaching"] == len(crossings)
+    assert rows[0]["stopped"] == rows[1]["stopped"] + rows[2]["stopped"]
+    assert rows[0]["energy_max"] == max(rows[1]["energy_max"], rows[2]["energy_max"])

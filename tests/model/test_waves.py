@@ -40,12 +40,32 @@ def test_rows_arena_gives_row_offsets():
     assert second[0] == 3 and arena.rows().shape[1] == 3 and arena.rows().shape[0] >= 7
 
 
+def test_rows_arena_growth_keeps_only_the_live_rows():
+    arena = simulate_module._Arena((np.float64,), cols=2)
+    off = arena.reserve([2, 3])                       # rows 0-1 and 2-4 (room 10 values)
+    arena.rows()[off[1]] = [7.0, 8.0]                 # slice 1 holds one row, slice 0 none
+    new = arena.reserve([10], live=[(off, np.array([0, 1]))])  # grows, keeping that row
+    assert off[1] == 0 and new[0] == 1 and arena.used == 2 + 20
+    np.testing.assert_array_equal(arena.rows()[0], [7.0, 8.0])
+
+
+def _lines():
+    from rockgis.rockfall.barriers import Barriers
+    lines = Barriers()
+    lines.add_barrier(np.array([[0.0, 150.0], [160.0, 150.0]]), 50.0, 3.0)
+    for y in (190.0, 175.0, 165.0, 120.0):
+        lines.add_evaluation_line(np.array([[0.0, y], [160.0, y + 2.0]]))
+    return lines
+
+
 def test_small_first_room_and_arenas_give_the_same_run(monkeypatch):
     """Pieces given far too little room are run again with what they need, and arenas that
-    must grow in the middle of a chunk keep what is written: the same run to the bit."""
+    must grow in the middle of a chunk keep what is written (crossing records too): the same
+    run to the bit."""
     terr, rel, p = shattering()
-    plain = run(terr, rel, p, seed=6, trajectories=True)
+    plain = run(terr, rel, p, seed=6, trajectories=True, barriers=_lines())
     assert plain.stops["x"].size > 5 * len(rel)
+    assert plain.crossings["line"].size > 5 * len(rel)
     monkeypatch.setattr(config, "CHUNK_RECORD_BUDGET", 50)
     monkeypatch.setattr(config, "CHUNK_TASKS_FIRST", 2)
     monkeypatch.setattr(config, "CELLS_PER_BLOCK_FIRST", 1)
@@ -56,12 +76,15 @@ def test_small_first_room_and_arenas_give_the_same_run(monkeypatch):
     room = simulate_module._piece_room
 
     def one_fragment_row(*args):
-        cells, verts, frags = room(*args)
-        return cells, verts, np.minimum(frags, 1)   # every breakage runs again
+        cells, verts, crossings, frags = room(*args)
+        # every breakage and every piece crossing more than one line runs again
+        return cells, verts, np.minimum(crossings, 1), np.minimum(frags, 1)
 
     monkeypatch.setattr(simulate_module, "_piece_room", one_fragment_row)
-    tight = run(terr, rel, p, seed=6, trajectories=True)
+    tight = run(terr, rel, p, seed=6, trajectories=True, barriers=_lines())
     assert_same_run(plain, tight)
+    for key in plain.crossings:
+        np.testing.assert_array_equal(plain.crossings[key], tight.crossings[key], err_msg=key)
     assert len(plain.trajectories) == len(tight.trajectories)
     for a, b in zip(plain.trajectories, tight.trajectories):
         assert a[:2] == b[:2]
