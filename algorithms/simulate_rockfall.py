@@ -769,22 +769,15 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
         lines = self._lines
         if self.parameterAsOutputLayer(parameters, self.BARRIER_CROSSINGS, context):
-            fields = bio.crossing_fields()
-            sink, dest = self._sink(parameters, self.BARRIER_CROSSINGS, context, fields,
-                                    GEOMETRY_POINT_Z, dem_crs)
-            written.append(dest)
-            for run, _seed, _rel, res in runs:
-                batch = []
-                for feature in bio.crossing_features(res.crossings, lines, run, fields):
-                    batch.append(feature)
-                    if len(batch) == WRITE_BATCH:
-                        sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
-                        batch = []
-                        if feedback.isCanceled():
-                            del sink
-                            return False
-                sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)
-            del sink
+            dest = self._write_points(
+                parameters, self.BARRIER_CROSSINGS, context, bio.crossing_fields(), dem_crs,
+                runs, written, lambda n=0: feedback.isCanceled(),
+                lambda res, run: (res.crossings,
+                                  bio.crossing_columns(res.crossings, lines, run)),
+                lambda res, run, fields: bio.crossing_features(res.crossings, lines, run,
+                                                               fields))
+            if dest is None:
+                return False
             results[self.BARRIER_CROSSINGS] = dest
         # every run's crossings together, with their run numbers
         together = {name: np.concatenate([res.crossings[name] for *_x, res in runs])
@@ -812,8 +805,20 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         return True
 
     def _write_stop_points(self, parameters, context, dem_crs, runs, written, step):
-        """Write STOP_POINTS; its destination, or None when the user cancels. ``step(n)``
-        reports n more features written and returns True when the user has cancelled.
+        """Write STOP_POINTS; its destination, or None when the user cancels (_write_points).
+        """
+        from ..rockgis_plugin import simulation_io as sio
+        return self._write_points(
+            parameters, self.STOP_POINTS, context, sio.stop_fields(), dem_crs, runs, written,
+            step, lambda res, run: (res.stops, sio.stop_columns(res.stops, run)),
+            lambda res, run, fields: sio.stop_features(res.stops, run, fields))
+
+    def _write_points(self, parameters, key, context, fields, dem_crs, runs, written, step,
+                      columns, features):
+        """Write the PointZ layer ``key`` of every run; its destination, or None when the user
+        cancels. ``step(n)`` reports n more features written and returns True when the user
+        has cancelled; ``columns(result, run)``: (a dict with the arrays x, y, z, one list per
+        field in field order); ``features(result, run, fields)``: the same as QgsFeatures.
 
         The layer is created by the feature sink. A GeoPackage file given by its path (what
         qgis_process and most dialog runs write) then gets its rows in bulk, in one SQL
@@ -822,15 +827,12 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         memory layers, provider URIs and other formats get the features through the sink,
         WRITE_BATCH at a time."""
         from ..rockgis_plugin import gpkg_writer
-        from ..rockgis_plugin import simulation_io as sio
         from ..rockgis_plugin.outputs import given_destination
 
-        fields = sio.stop_fields()
-        sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
-                                GEOMETRY_POINT_Z, dem_crs)
+        sink, dest = self._sink(parameters, key, context, fields, GEOMETRY_POINT_Z, dem_crs)
         written.append(dest)
         path = None
-        if given_destination(parameters, self.STOP_POINTS, context) is not None:
+        if given_destination(parameters, key, context) is not None:
             path = gpkg_writer.geopackage_path(dest)
         if path is not None:
             del sink  # the empty layer, as the sink makes it
@@ -840,19 +842,19 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 layer = None
             if layer is not None:
                 for run, _seed, _rel, res in runs:
-                    s = res.stops
-                    layer.append(s["x"], s["y"], s["z"], sio.stop_columns(s, run))
-                    if step(s["x"].size):
+                    xyz, cols = columns(res, run)
+                    layer.append(xyz["x"], xyz["y"], xyz["z"], cols)
+                    if step(len(xyz["x"])):
                         layer.rollback()
                         return None
                 layer.commit()
                 return dest
             # not a layer the bulk writer knows (never seen): through the sink after all
-            sink, dest = self._sink(parameters, self.STOP_POINTS, context, fields,
-                                    GEOMETRY_POINT_Z, dem_crs)
+            sink, dest = self._sink(parameters, key, context, fields, GEOMETRY_POINT_Z,
+                                    dem_crs)
         for run, _seed, _rel, res in runs:
             batch = []
-            for feature in sio.stop_features(res.stops, run, fields):
+            for feature in features(res, run, fields):
                 batch.append(feature)
                 if len(batch) == WRITE_BATCH:
                     sink.addFeatures(batch, QgsFeatureSink.Flag.FastInsert)

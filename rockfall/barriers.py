@@ -190,9 +190,31 @@ class Barriers:
         return seg, seg_line, cap, height, kind
 
 
-def no_lines():
-    """The kernel's lines of a run without barriers (nothing to cross)."""
-    return Barriers().kernel_arrays(1.0)
+def cells_near(seg, terrain):
+    """uint8 raster on the terrain's grid (a window's own): 1 in every cell a segment passes
+    through, and in their 8 neighbours (samples every quarter cell along the segments, so
+    that no cell a segment touches is missed by rounding). A contact step stays inside one
+    cell: only a step in a marked cell can cross a line (kernel: step_crossings)."""
+    near = np.zeros(terrain.shape, np.uint8)
+    if seg.shape[0] == 0:
+        return near
+    spacing = 0.25 * min(terrain.cell_w, terrain.cell_h)
+    xs, ys = [], []
+    for x0, y0, x1, y1 in seg:
+        n = int(np.ceil(np.hypot(x1 - x0, y1 - y0) / spacing)) + 1
+        t = np.linspace(0.0, 1.0, n + 1)
+        xs.append(x0 + t * (x1 - x0))
+        ys.append(y0 + t * (y1 - y0))
+    col = np.floor((np.concatenate(xs) - terrain.x_min) / terrain.cell_w).astype(np.int64)
+    row = np.floor((terrain.y_max - np.concatenate(ys)) / terrain.cell_h).astype(np.int64)
+    rows, cols = terrain.shape
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            r = row + dr
+            c = col + dc
+            ok = (r >= 0) & (r < rows) & (c >= 0) & (c < cols)
+            near[r[ok], c[ok]] = 1
+    return near
 
 
 def self_crossing(seg, part_sizes):

@@ -396,8 +396,13 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
     # them: keys of their random streams, release points (where runouts are measured from)
     released = (releases.x, releases.y, rz, releases.vx, releases.vy, releases.vz,
                 releases.volume)
-    fences = (barriers.kernel_arrays(config.J_PER_KJ) if barriers is not None
-              else fence.no_lines())
+    # the lines, or None: numba then compiles (and caches) a kernel without their code, as
+    # fast as if they did not exist (passing even empty arrays costs a fifth more time)
+    fences = None
+    if barriers is not None and len(barriers):
+        lines = barriers.kernel_arrays(config.J_PER_KJ)
+        fences = lines + (fence.cells_near(lines[0], terrain),)
+    fenced = fences is not None
     kernel_args = (np.uint64(seed & 0xFFFFFFFFFFFFFFFF), (root_key, releases.x, releases.y),
                    (terrain.dem, terrain.nodata, cls, rn_t, rt_t, mu_t, rg_t, geo), fences,
                    prm)
@@ -419,7 +424,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
               _Arena(_V_TYPES, first=config.CHUNK_TASKS_FIRST * config.VERTICES_PER_BLOCK_FIRST
                      if trajectories else 0),
               _Arena((np.float64,), kp.X_COLS,
-                     first=config.CHUNK_TASKS_FIRST if len(fences[2]) else 0))
+                     first=config.CHUNK_TASKS_FIRST if fenced else 0))
     spawn = _Arena((np.float64,), kp.S_COLS, first=config.CHUNK_TASKS_FIRST)
     hint = _CellHint(terrain)
     t_kernel = 0.0  # seconds in the trajectory kernel and in the raster merge (reported)
@@ -437,8 +442,7 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
             arena.reset()
         t0 = _time.perf_counter()
         waves, next_piece = _run_chunk(done, end, released, prm, params, hint, trajectories,
-                                       run_pieces, kernel_args, arenas, spawn,
-                                       len(fences[2]) > 0)
+                                       run_pieces, kernel_args, arenas, spawn, fenced)
         t_kernel += _time.perf_counter() - t0
         pieces_per_root[done:end] = next_piece
         # every task of the chunk, in (block, piece) order: a block's slices follow one
@@ -686,7 +690,7 @@ def _call(run_pieces, todo, kernel_args, wave, arenas, spawn):
                (wave.p_off,) + tuple(p_arena.arrays),
                (wave.c_off, wave.c_cap) + tuple(c_arena.arrays),
                (wave.v_off, wave.v_cap) + tuple(v_arena.arrays),
-               (wave.x_off, wave.x_cap, x_arena.rows()),
+               (wave.x_off, wave.x_cap, x_arena.rows()) if kernel_args[3] is not None else None,
                (wave.s_off, wave.s_cap, spawn.rows()), wave.counts)
 
 

@@ -106,7 +106,9 @@ def line_parameters(barriers_key=BARRIERS, evaluation_key=EVALUATION_LINES):
         "its height stops there if its kinetic energy is at most the capacity, otherwise it "
         "breaks through with part of the energy above the capacity; a piece passing higher "
         "passes over it. A multi-line is one barrier of several parts; a line must not cross "
-        "itself and must lie on the DEM."))
+        "itself and must lie on the DEM. The first run with barriers or evaluation lines on a "
+        "computer compiles the simulation kernel's variant for them (about a minute with numba"
+        " 0.56, several with numba 0.61); later runs load it from the cache."))
     evaluation = QgsProcessingParameterFeatureSource(
         evaluation_key, tr("Evaluation lines"), [SOURCE_LINE], optional=True)
     evaluation.setHelp(tr(

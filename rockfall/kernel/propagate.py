@@ -311,10 +311,11 @@ def patch_at(dem, nodata, i, j):
 def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0, c0, g,
         rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells, last_cell,
         record_vertices, vertex_spacing, since_vertex, vx_out, vy_out, vz_out, v_piece,
-        vstart, vcap, n_verts, given, kw_in, kq_in, lift, t_stop):
+        vstart, vcap, n_verts, given, kw_in, kq_in, lift, fences, crossed, xs, n_cross,
+        time, share):
     """One flight from (x, y, z) with velocity (vx, vy, vz) on the exact parabola, to the
-    first contact with the bilinear terrain, to the edge of the usable terrain or to the time
-    t_stop (a barrier the piece meets in the air; np.inf: none).
+    first contact with the bilinear terrain, to the edge of the usable terrain or to a barrier
+    that acts on it in the air.
 
     The ground track of a flight is a straight line, so it is walked (Amanatides-Woo) over
     the grid of half cells: each half cell lies in one raster cell and in one bilinear patch
@@ -330,11 +331,20 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     coordinates round) and, when the velocity is tangent to the ground and the patch curves
     away faster than the parabola (lift), a clearance that does not start downwards.
 
-    Returns (t, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts): hit is False
-    when the flight leaves the usable terrain (domain edge or a patch with a nodata corner)
-    at t; hole is True when that patch has a corner in a hole inside the DEM (nodata code 2);
-    cut when it reached t_stop in the air (t = t_stop, hit False).
+    Barriers and evaluation lines (fences; crossed, xs, n_cross: the lines the piece has
+    crossed, its crossing records and their count; time: its time at the start; share:
+    BARRIER_RESIDUAL_SHARE) are met where the ground track crosses them, in the half cells
+    of the raster cells they pass near (flight_crossings: exact, in time order); the first
+    barrier that acts ends the flight there (cut), so nothing is recorded beyond it.
+
+    Returns (t, hit, hole, cut, acted, e_after, n_cross, n_cells, last_cell, since_vertex,
+    n_verts): hit is False when the flight leaves the usable terrain (domain edge or a patch
+    with a nodata corner) at t; hole is True when that patch has a corner in a hole inside
+    the DEM (nodata code 2); cut when a barrier acts at t (acted: its outcome, X_STOPPED or
+    X_BROKE; e_after: the energy left, J; hit False).
     """
+    acted = -1
+    e_after = 0.0
     rows, cols = dem.shape
     au = vx / cw  # d(u)/dt, u = column coordinate of the patch grid
     av = -vy / ch  # d(v)/dt, v grows southwards
@@ -398,12 +408,6 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
         t_b = min(tw, tq)
         if t_b < t_a:
             t_b = t_a
-        cut_here = False
-        if t_b >= t_stop:
-            # a barrier ahead in the air: the flight ends there unless it lands first
-            # (np.inf when there is none: then only an infinite t_b, caught below, gets here)
-            t_b = t_stop
-            cut_here = True
         jg = (kw - 1) >> 1  # patch of the whole grid (corners at centres jg, jg + 1)
         ig = (kq - 1) >> 1
         i = ig - r0
@@ -452,6 +456,19 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             break
         else:
             end = length
+        if fences is not None:
+            # (a run without lines passes None: numba compiles that variant without this)
+            if fences[5][(kq >> 1) - r0, (kw >> 1) - c0]:
+                # a line passes near: its crossings on [t_a, t_a + end]; a barrier that
+                # acts ends the flight there
+                n_cross, acted, e_after, cut_at = flight_crossings(
+                    t_a, end, f_a, b1, a2, x, y, z, vx, vy, vz, mass, time, g, fences,
+                    crossed, share, xs, n_cross)
+                if acted >= 0:
+                    end = cut_at
+                    f_e = f_a + (b1 + a2 * end) * end
+                    s = -1.0
+                    cut = True
         # largest clearance and kinetic energy on [0, end]: the quadratics' maxima (an apex
         # inside when a2 < 0 and 0 < -b1 / (2 a2) < end)
         f_top = max(f_a, f_e)
@@ -477,9 +494,8 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
             t_end = t_a + s
             hit = True
             break
-        if cut_here:
-            t_end = t_stop
-            cut = True
+        if cut:
+            t_end = t_a + end
             break
         if record_vertices:
             xb = x + vx * t_b
@@ -504,7 +520,8 @@ def fly(x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
     if cur >= 0:
         n_cells, last_cell = record_cell(cur, cur_e, cur_h, piece, rec_cell, rec_piece, rec_e,
                                          rec_h, cstart, ccap, n_cells, last_cell)
-    return t_end, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts
+    return (t_end, hit, hole, cut, acted, e_after, n_cross, n_cells, last_cell, since_vertex,
+            n_verts)
 
 
 @njit(cache=True)
@@ -587,62 +604,36 @@ def record_crossing(xrec, xstart, xcap, n_cross, line, x, y, z, hc, v2, mass, e_
 
 
 @njit(cache=True)
-def flight_crossings(commit, reached, t_end, x, y, z, vx, vy, vz, mass, time, g, dem, nodata,
-                     geo, fences, crossed, prm, xs, n_cross):
-    """The lines a flight from (x, y, z), velocity (vx, vy, vz), crosses up to t_end, in
-    time order, where its straight ground track meets them (exact: the parabola's height
-    there is closed form), until the first barrier that acts on it (holds it, or it breaks
-    through). A crossing where the parabola is below the ground or off the terrain ends the
-    search: the flight lands before it.
-
-    Before the flight (commit False, t_end np.inf): only where it would end, t_stop (np.inf:
-    no barrier acts), the crossing state left as it was. After it (commit True, t_end the
-    flight's end, reached: it ended at t_stop): the crossings are recorded and marked.
-    Returns (t_stop, outcome, e_after (J), n_cross); outcome -1 when no barrier acts."""
-    seg, seg_line, cap, height, kind = fences
+def flight_crossings(t_a, end, f_a, b1, a2, x, y, z, vx, vy, vz, mass, time, g, fences,
+                     crossed, share, xs, n_cross):
+    """The lines a flight from (x, y, z), velocity (vx, vy, vz), crosses on [t_a, t_a + end]
+    (one half cell of fly: its clearance there f_a + b1 s + a2 s^2, s = t - t_a), in time
+    order, recorded and marked, until the first barrier that acts on it: where its straight
+    ground track meets them, the parabola's height and the clearance in closed form.
+    Returns (n_cross, outcome, e_after (J), s): outcome -1 when no barrier acts; s its time
+    in the half cell."""
+    seg, seg_line, cap, height, kind, _near = fences
     xrec, xstart, xcap = xs
-    x_min, y_max, cw, ch, r0, c0 = window(geo)
-    share = prm[P_BARRIER_SHARE]
-    tol = prm[P_TOL]
-    mark = 1 if commit else 2
-    t_last = 0.0
-    t_stop = np.inf
-    outcome = -1
-    e_after = 0.0
+    t_last = t_a
     while True:
-        tau, k, d = next_crossing(x, y, vx, vy, t_last, t_end, seg, seg_line, crossed)
+        tau, k, d = next_crossing(x, y, vx, vy, t_last, t_a + end, seg, seg_line, crossed)
         if k < 0:
             break
-        xc = x + vx * tau
-        yc = y + vy * tau
-        zc = z + (vz - 0.5 * g * tau) * tau
-        h, _gx, _gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, xc, yc)
-        if ok <= 0 or zc < h - tol:
-            break  # the flight lands (or leaves the terrain) before this line
         line = seg_line[k]
-        hc = max(zc - h, 0.0)
+        crossed[2 * line + (1 if d > 0 else 0)] = 1
+        t_last = tau
+        sc = min(max(tau - t_a, 0.0), end)
+        hc = max(f_a + (b1 + a2 * sc) * sc, 0.0)
         vzc = vz - g * tau
         v2 = vx * vx + vy * vy + vzc * vzc
         out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, hc,
                                       0.5 * mass * v2)
-        acts = out == X_STOPPED or out == X_BROKE
-        if commit and acts and not (reached and tau >= t_end):
-            break  # the flight landed before the barrier (at the same instant: first)
-        crossed[2 * line + (1 if d > 0 else 0)] = mark
-        t_last = tau
-        if commit:
-            n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, xc, yc, zc, hc, v2,
-                                      mass, e_res, vx, vy, seg, k, out, d, time + tau)
-        if acts:
-            t_stop = tau
-            outcome = out
-            e_after = e_res
-            break
-    if not commit:
-        for i in range(crossed.size):
-            if crossed[i] == 2:
-                crossed[i] = 0
-    return t_stop, outcome, e_after, n_cross
+        n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, x + vx * tau,
+                                  y + vy * tau, z + (vz - 0.5 * g * tau) * tau, hc, v2, mass,
+                                  e_res, vx, vy, seg, k, out, d, time + tau)
+        if out == X_STOPPED or out == X_BROKE:
+            return n_cross, out, e_res, sc
+    return n_cross, -1, 0.0, end
 
 
 @njit(cache=True)
@@ -653,7 +644,7 @@ def step_crossings(x, y, x1, y1, v2a, v2b, mass, time, dt, jg, ig, z00, ca, cb, 
     in order along it, recorded and marked, until the first barrier that acts on the piece.
     Returns (fraction of the step, outcome, e_after (J), n_cross): outcome -1 and fraction 1
     when no barrier acts."""
-    seg, seg_line, cap, height, kind = fences
+    seg, seg_line, cap, height, kind, _near = fences
     xrec, xstart, xcap = xs
     x_min, y_max, cw, ch, r0, c0 = window(geo)
     share = prm[P_BARRIER_SHARE]
@@ -1001,7 +992,6 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     (a step that crosses a barrier ends there: step_crossings).
     """
     dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo = ground
-    fenced = fences[0].shape[0] > 0
     mu_fac, radius, base = texture
     rough = prm[P_ROUGHNESS] > 0.5
     spacing = prm[P_OBSTACLE_SPACING]
@@ -1213,23 +1203,26 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 dt *= frac
                 side = 0
             held = False
-            if fenced:
-                # the lines along the step; a barrier that acts ends the step on it
-                frac, acted, e_after, n_cross = step_crossings(
-                    x, y, x1, y1, speed * speed, s2, mass, time, dt, jg, ig, z00, ca, cb, cc,
-                    geo, fences, crossed, prm, xs, n_cross)
-                if acted >= 0:
-                    x1 = x + (x1 - x) * frac
-                    y1 = y + (y1 - y) * frac
-                    fu1 = (x1 - x_min) / cw - 0.5 - jg
-                    fv1 = (y_max - y1) / ch - 0.5 - ig
-                    h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
-                    ds *= frac
-                    dt *= frac  # the time to the line: by the share of the chord
-                    side = 0
-                    capped = False
-                    s2 = 2.0 * e_after / mass
-                    held = acted == X_STOPPED
+            if fences is not None:
+                # (a run without lines passes None: numba compiles that variant without this)
+                if fences[5][(kq >> 1) - r0, (kw >> 1) - c0]:
+                    # the lines along the step (it stays in this cell: only where a line passes
+                    # near); a barrier that acts ends the step on it
+                    frac, acted, e_after, n_cross = step_crossings(
+                        x, y, x1, y1, speed * speed, s2, mass, time, dt, jg, ig, z00, ca, cb, cc,
+                        geo, fences, crossed, prm, xs, n_cross)
+                    if acted >= 0:
+                        x1 = x + (x1 - x) * frac
+                        y1 = y + (y1 - y) * frac
+                        fu1 = (x1 - x_min) / cw - 0.5 - jg
+                        fv1 = (y_max - y1) / ch - 0.5 - ig
+                        h1 = z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+                        ds *= frac
+                        dt *= frac  # the time to the line: by the share of the chord
+                        side = 0
+                        capped = False
+                        s2 = 2.0 * e_after / mass
+                        held = acted == X_STOPPED
             # the direction at the end: the velocity's change, in the tangent plane
             # of the patch there
             wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
@@ -1548,7 +1541,7 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, prm, stops, cells, ver
     roots: the released blocks (root_key, x, y: the keys of their random streams, their
     release points); ground: the terrain and its classes (dem, nodata, cls, rn_t, rt_t, mu_t,
     rg_t, geo); fences: the barriers and evaluation lines (seg, seg_line, capacity (J),
-    height (m), kind; see rockfall.barriers); prm: the parameter vector (P_* indices); stops,
+    height (m), kind, near; see run_pieces); prm: the parameter vector (P_* indices); stops,
     cells, verts, crosses, spawn: the output buffers (see run_pieces).
     counts[t, :] (C_* columns) = final piece (1) or not (0), cell records, vertices,
     fragments made, broken (1), breakages refused by the piece cap, flights of no length (0
@@ -1568,11 +1561,15 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, prm, stops, cells, ver
     c_off, c_cap, rec_cell, rec_piece, rec_e, rec_h = cells
     v_off, v_cap, vx_out, vy_out, vz_out, v_piece = verts
     s_off, s_cap = spawn[0], spawn[1]
-    x_off, x_cap, xrec = crosses
-    fenced = fences[0].shape[0] > 0
-    # the lines crossed so far, per direction (crossed once per direction at most)
-    crossed = np.zeros(2 * fences[2].size, np.uint8)
-    xs = (xrec, x_off[t], x_cap[t])
+    if fences is not None:
+        # the lines crossed so far, per direction (crossed once per direction at most), and
+        # the piece's slice of crossing records
+        crossed = np.zeros(2 * fences[2].size, np.uint8)
+        xs = (crosses[2], crosses[0][t], crosses[1][t])
+    else:
+        # a run without lines: None (numba compiles a variant without their code)
+        crossed = None
+        xs = None
     n_cross = 0
     x_min, y_max, cw, ch, r0, c0 = window(geo)
     rows, cols = dem.shape
@@ -1710,26 +1707,16 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, prm, stops, cells, ver
             impact = True
         elif mode == FLY:
             # ---- flight: the exact parabola to the first contact (see fly) ----------
-            t_stop = np.inf
-            if fenced:
-                # where a barrier ahead would end the flight in the air
-                t_stop, _o, _e, _n = flight_crossings(False, False, np.inf, x, y, z, vx, vy,
-                                                      vz, mass, time, g, dem, nodata, geo,
-                                                      fences, crossed, prm, xs, n_cross)
-            t_fin, hit, hole, cut, n_cells, last_cell, since_vertex, n_verts = fly(
+            (t_fin, hit, hole, cut, acted, e_after, n_cross, n_cells, last_cell,
+             since_vertex, n_verts) = fly(
                 x, y, z, vx, vy, vz, mass, piece, dem, nodata, x_min, y_max, cw, ch, r0,
                 c0, g, rec_cell, rec_piece, rec_e, rec_h, cstart, ccap, n_cells,
                 last_cell, record_vertices, vertex_spacing, since_vertex, vx_out, vy_out,
-                vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift, t_stop)
+                vz_out, v_piece, vstart, vcap, n_verts, given, kw, kq, lift, fences, crossed,
+                xs, n_cross, time, prm[P_BARRIER_SHARE])
             given = False
             lift = False
-            acted = -1
-            e_after = 0.0
-            if fenced:
-                # the lines the flight crossed, recorded
-                _t, acted, e_after, n_cross = flight_crossings(
-                    True, cut, t_fin, x, y, z, vx, vy, vz, mass, time, g, dem, nodata, geo,
-                    fences, crossed, prm, xs, n_cross)
+
             if hit and t_fin <= 0.0:
                 n_zero += 1  # a flight of no length (bench figure: must stay 0)
                 if n_zero > zero_flights_max:
@@ -1749,7 +1736,7 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, prm, stops, cells, ver
                 e_max = e_end
             h, gx, gy, ok = surface(dem, nodata, x_min, y_max, cw, ch, r0, c0, x, y)
             if cut:
-                # at a barrier in the air (found on the terrain by flight_crossings)
+                # at a barrier in the air (flight_crossings)
                 if record_vertices:
                     n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
                                             v_piece, vstart, vcap, n_verts)
@@ -1931,14 +1918,17 @@ def run_pieces(todo, seed, tasks, roots, ground, fences, prm, stops, cells, vert
     ground = (dem, nodata, cls, rn_t, rt_t, mu_t, rg_t, geo): the DEM window, its nodata
     codes, the class index of every cell, the per-class coefficients (rg_t: the obstacle
     heights rg70, rg20, rg10 of each class, one row a class), the window's geometry;
-    fences = (seg, seg_line, capacity (J), height (m), kind): the barriers' and evaluation
-    lines' segments (x0, y0, x1, y1) and their lines (rockfall.barriers.kernel_arrays);
+    fences = (seg, seg_line, capacity (J), height (m), kind, near): the barriers' and
+    evaluation lines' segments (x0, y0, x1, y1), their lines (rockfall.barriers.kernel_arrays)
+    and the cells a line passes near (rockfall.barriers.cells_near: the window's grid), or
+    None without lines (numba compiles that variant without the code of the lines);
     stops = (p_off, x, y, z, volume, piece, parent, generation, runout, max energy,
     impacts, status, birth x, birth y, birth energy, final speed): row p_off[t] for the stop
     of task t if its piece does not break;
     cells = (c_off, c_cap, cell, piece, energy, height): its slice of raster cell records;
     verts = (v_off, v_cap, x, y, z, piece): its slice of trajectory vertices;
-    crosses = (x_off, x_cap, rows): its slice of crossing records (X_* columns);
+    crosses = (x_off, x_cap, rows): its slice of crossing records (X_* columns; None without
+    lines);
     spawn = (s_off, s_cap, rows): its slice of rows (S_* columns) for the fragments it breaks
     into."""
     for k in prange(todo.size):
