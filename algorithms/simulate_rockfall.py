@@ -440,7 +440,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             lines.check_on(inputs.grid.extent())
         except ValueError as err:
             raise QgsProcessingException(str(err)) from None
-        n_barriers = sum(1 for ln in lines.lines if ln.kind == 0)
+        from ..rockfall.barriers import KIND_BARRIER
+        n_barriers = sum(1 for ln in lines.lines if ln.kind == KIND_BARRIER)
         feedback.pushInfo("{} barrier(s) and {} evaluation line(s).".format(
             n_barriers, len(lines) - n_barriers))
         return lines
@@ -901,8 +902,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
 def _deposited(stops):
     """The pieces that came to rest on the slope: stopped, or held by a barrier."""
+    from ..rockfall import STATUS_NAMES
     status = stops["status"]
-    return (status == 0) | (status == 4)
+    return ((status == STATUS_NAMES.index("stopped"))
+            | (status == STATUS_NAMES.index("barrier")))
 
 
 def _line_text(row):

@@ -6,6 +6,36 @@ error names the layer (parameter), the field and the feature, in words a geologi
 import numpy as np
 from qgis.core import QgsProcessingException
 
+from .compat import is_text_field
+
+
+def match_fields(fields, names, layer_name):
+    """lower-case name -> actual name of the fields of ``fields`` (QgsFields) whose names are
+    in ``names`` (lower case), matched without regard to case; two fields that differ only in
+    case are an error naming the layer."""
+    present = {}
+    for field in fields:
+        low = field.name().lower()
+        if low in names:
+            if low in present:
+                raise QgsProcessingException(
+                    "{} has two fields named '{}' and '{}' (fields are matched without "
+                    "regard to case); rename one.".format(layer_name, present[low],
+                                                          field.name()))
+            present[low] = field.name()
+    return present
+
+
+def check_numeric_field(fields, name, layer_name, meaning):
+    """QgsProcessingException unless field ``name`` holds numbers, or text (its values are
+    then checked one by one by attribute_number); ``meaning`` says what it should hold."""
+    field = fields.field(fields.lookupField(name))
+    if field.isNumeric() or is_text_field(field):
+        return
+    raise QgsProcessingException(
+        "{}: field '{}' is of type {}; it must be numeric ({}).".format(
+            layer_name, name, field.typeName(), meaning))
+
 
 def is_null(raw):
     """True for NULL (None, a null QVariant) and for an empty or blank text."""

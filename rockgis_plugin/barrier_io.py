@@ -35,9 +35,8 @@ from qgis.PyQt.QtCore import QCoreApplication
 
 from ..rockfall.barriers import (CROSSING_FIELDS, KIND_BARRIER, KIND_EVALUATION, KIND_NAMES,
                                  OUTCOME_NAMES, Barriers, design_curves, exceedance)
-from .attributes import attribute_number, is_null
+from .attributes import attribute_number, check_numeric_field, is_null, match_fields
 from .compat import KIND_LINE, KIND_NONE, KIND_POINT, KIND_POLYGON, SOURCE_LINE, make_fields
-from .compat import is_text_field
 
 #: Parameter keys the simulation uses for the two layers (read_lines takes them as arguments).
 BARRIERS = "BARRIERS"
@@ -124,16 +123,7 @@ def line_parameters(barriers_key=BARRIERS, evaluation_key=EVALUATION_LINES):
 
 def _field_map(fields, wanted, layer_name):
     """lower-case name -> actual name of the fields of ``wanted`` present in ``fields``."""
-    present = {}
-    for field in fields:
-        low = field.name().lower()
-        if low in wanted:
-            if low in present:
-                raise QgsProcessingException(
-                    "{} has two fields named '{}' and '{}' (fields are matched without "
-                    "regard to case); rename one.".format(layer_name, present[low],
-                                                          field.name()))
-            present[low] = field.name()
+    present = match_fields(fields, wanted, layer_name)
     missing = [name for name, (required, _text) in wanted.items()
                if required and name not in present]
     if missing:
@@ -143,14 +133,8 @@ def _field_map(fields, wanted, layer_name):
                 "; ".join("{}: {}".format(m, wanted[m][1]) for m in missing),
                 ", ".join(fields.names()) or "none"))
     for low, name in present.items():
-        if low == "name":
-            continue
-        field = fields.field(fields.lookupField(name))
-        # numbers, or text holding numbers (checked value by value)
-        if not (field.isNumeric() or is_text_field(field)):
-            raise QgsProcessingException(
-                "{}: field '{}' is of type {}; it must be numeric ({}).".format(
-                    layer_name, name, field.typeName(), wanted[low][1]))
+        if low != "name":
+            check_numeric_field(fields, name, layer_name, wanted[low][1])
     return present
 
 

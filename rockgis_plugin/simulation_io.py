@@ -33,8 +33,8 @@ from qgis.core import (
 )
 
 from ..rockfall import STATUS_NAMES
-from .compat import REQUEST_NO_GEOMETRY, is_text_field, make_field
-from .attributes import attribute_number
+from .compat import REQUEST_NO_GEOMETRY, make_field
+from .attributes import attribute_number, check_numeric_field, match_fields
 from .crs_scale import require_metric_crs
 from .raster_io import read_raster
 
@@ -86,31 +86,6 @@ def read_dem(layer, name="DEM"):
 
 # --- release points ---------------------------------------------------------------------------
 
-def _field_map(fields):
-    """lower-case name -> actual name, for the optional fields present."""
-    present = {}
-    for field in fields:
-        low = field.name().lower()
-        if low in SOURCE_FIELDS or low == SOURCE_ID_FIELD:
-            if low in present:
-                raise QgsProcessingException(
-                    "SOURCES has two fields named '{}' and '{}' (fields are matched without "
-                    "regard to case); rename one.".format(present[low], field.name()))
-            present[low] = field.name()
-    return present
-
-
-def _check_field_type(fields, name, layer_name):
-    field = fields.field(fields.lookupField(name))
-    # numbers, or text holding numbers (checked value by value)
-    if field.isNumeric() or is_text_field(field):
-        return
-    raise QgsProcessingException(
-        "{}: field '{}' is of type {}; it must be numeric ({}).".format(
-            layer_name, name, field.typeName(),
-            SOURCE_FIELDS.get(name.lower(), ("", "an integer id"))[1]))
-
-
 def _value(raw, kind, layer_name, field, fid):
     """A number from an attribute value, or None for NULL (attributes.attribute_number)."""
     return attribute_number(raw, layer_name, field, fid, kind=kind, allow_null=True)
@@ -130,9 +105,11 @@ def read_sources(source, context, dem_crs, defaults, layer_name="SOURCES", feedb
     values that are not numbers, volumes <= 0, heights < 0 and n_blocks < 1.
     """
     fields = source.fields()
-    present = _field_map(fields)
-    for name in present.values():
-        _check_field_type(fields, name, layer_name)
+    # the optional fields present, matched without regard to case
+    present = match_fields(fields, set(SOURCE_FIELDS) | {SOURCE_ID_FIELD}, layer_name)
+    for low, name in present.items():
+        check_numeric_field(fields, name, layer_name,
+                            SOURCE_FIELDS.get(low, ("", "an integer id"))[1])
     request = QgsFeatureRequest()
     if source.sourceCrs().isValid():
         request.setDestinationCrs(dem_crs, context.transformContext())

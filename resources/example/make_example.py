@@ -326,19 +326,8 @@ def write_site(out_dir, seed=SEED):
     ds = None
 
     xs = np.arange(X_MIN, X_MIN + NCOLS * CELL + 0.1, 10.0)
-    ys = Y_MAX - road_centre_s(xs)
-    ds = _new_gpkg(os.path.join(out_dir, "forest_road.gpkg"))
-    lyr = ds.CreateLayer("forest_road", _srs(), ogr.wkbLineString)
-    lyr.CreateField(ogr.FieldDefn("name", ogr.OFTString))
-    feat = ogr.Feature(lyr.GetLayerDefn())
-    feat.SetField("name", "forest road")
-    line = ogr.Geometry(ogr.wkbLineString)
-    for x, y in zip(xs, ys):
-        line.AddPoint_2D(float(x), float(y))
-    feat.SetGeometry(line)
-    lyr.CreateFeature(feat)
-    ds = None
-
+    _write_line(out_dir, "forest_road", xs, Y_MAX - road_centre_s(xs),
+                (("name", ogr.OFTString, "forest road"),))
     write_net(out_dir)
 
     with open(os.path.join(out_dir, "coverage_table.csv"), "w", newline="",
@@ -365,16 +354,22 @@ def write_net(out_dir):
     from the road, along it, with capacity_kj, height_m and name: the barrier of the demo's
     second run (rockgis:simulaterockfall BARRIERS)."""
     xs = np.arange(X_MIN + NET_MARGIN_M, X_MIN + NCOLS * CELL - NET_MARGIN_M + 0.1, 10.0)
-    ys = Y_MAX - (road_centre_s(xs) - NET_ABOVE_ROAD_M)
-    ds = _new_gpkg(os.path.join(out_dir, "proposed_net.gpkg"))
-    lyr = ds.CreateLayer("proposed_net", _srs(), ogr.wkbLineString)
-    for name, kind in (("name", ogr.OFTString), ("capacity_kj", ogr.OFTReal),
-                       ("height_m", ogr.OFTReal)):
+    _write_line(out_dir, "proposed_net", xs, Y_MAX - (road_centre_s(xs) - NET_ABOVE_ROAD_M),
+                (("name", ogr.OFTString, "proposed net"),
+                 ("capacity_kj", ogr.OFTReal, NET_CAPACITY_KJ),
+                 ("height_m", ogr.OFTReal, NET_HEIGHT_M)))
+
+
+def _write_line(out_dir, layer, xs, ys, fields):
+    """``<layer>.gpkg`` in out_dir with a layer ``layer`` of one line through (xs, ys) and the
+    attributes ``fields``: (name, OGR type, value) each."""
+    ds = _new_gpkg(os.path.join(out_dir, layer + ".gpkg"))
+    lyr = ds.CreateLayer(layer, _srs(), ogr.wkbLineString)
+    for name, kind, _value in fields:
         lyr.CreateField(ogr.FieldDefn(name, kind))
     feat = ogr.Feature(lyr.GetLayerDefn())
-    feat.SetField("name", "proposed net")
-    feat.SetField("capacity_kj", NET_CAPACITY_KJ)
-    feat.SetField("height_m", NET_HEIGHT_M)
+    for name, _kind, value in fields:
+        feat.SetField(name, value)
     line = ogr.Geometry(ogr.wkbLineString)
     for x, y in zip(xs, ys):
         line.AddPoint_2D(float(x), float(y))

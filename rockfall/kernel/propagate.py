@@ -553,12 +553,36 @@ def next_crossing(x, y, ux, uy, tau_min, tau_max, seg, seg_line, crossed):
         if s < 0.0 or s > 1.0:
             continue
         d = 1 if den < 0.0 else -1
-        if crossed[2 * seg_line[k] + (1 if d > 0 else 0)] != 0:
+        if crossed[flag_index(seg_line[k], d)] != 0:
             continue
         best = tau
         best_k = k
         best_dir = d
     return best, best_k, best_dir
+
+
+@njit(cache=True)
+def flag_index(line, direction):
+    """The entry of a piece's crossing flags for crossing `line` in `direction` (+1 / -1)."""
+    return 2 * line + (1 if direction > 0 else 0)
+
+
+@njit(cache=True)
+def meet_line(k, d, x, y, z, hc, v2, mass, ux, uy, time, fences, crossed, share, xs,
+              n_cross):
+    """A piece meets the line of segment k in direction d at (x, y, z), passing height hc,
+    speed squared v2, along the horizontal path (ux, uy), at time `time`: marked as crossed,
+    its outcome (crossing_outcome) recorded (record_crossing). Returns (n_cross, outcome,
+    energy after, J)."""
+    seg, seg_line, cap, height, kind, _near = fences
+    xrec, xstart, xcap = xs
+    line = seg_line[k]
+    crossed[flag_index(line, d)] = 1
+    out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, hc,
+                                  0.5 * mass * v2)
+    n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, x, y, z, hc, v2, mass, e_res,
+                              ux, uy, seg, k, out, d, time)
+    return n_cross, out, e_res
 
 
 @njit(cache=True)
@@ -612,25 +636,19 @@ def flight_crossings(t_a, end, f_a, b1, a2, x, y, z, vx, vy, vz, mass, time, g, 
     ground track meets them, the parabola's height and the clearance in closed form.
     Returns (n_cross, outcome, e_after (J), s): outcome -1 when no barrier acts; s its time
     in the half cell."""
-    seg, seg_line, cap, height, kind, _near = fences
-    xrec, xstart, xcap = xs
     t_last = t_a
     while True:
-        tau, k, d = next_crossing(x, y, vx, vy, t_last, t_a + end, seg, seg_line, crossed)
+        tau, k, d = next_crossing(x, y, vx, vy, t_last, t_a + end, fences[0], fences[1],
+                                  crossed)
         if k < 0:
             break
-        line = seg_line[k]
-        crossed[2 * line + (1 if d > 0 else 0)] = 1
         t_last = tau
         sc = min(max(tau - t_a, 0.0), end)
-        hc = max(f_a + (b1 + a2 * sc) * sc, 0.0)
         vzc = vz - g * tau
-        v2 = vx * vx + vy * vy + vzc * vzc
-        out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, hc,
-                                      0.5 * mass * v2)
-        n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, x + vx * tau,
-                                  y + vy * tau, z + (vz - 0.5 * g * tau) * tau, hc, v2, mass,
-                                  e_res, vx, vy, seg, k, out, d, time + tau)
+        n_cross, out, e_res = meet_line(
+            k, d, x + vx * tau, y + vy * tau, z + (vz - 0.5 * g * tau) * tau,
+            max(f_a + (b1 + a2 * sc) * sc, 0.0), vx * vx + vy * vy + vzc * vzc, mass, vx, vy,
+            time + tau, fences, crossed, share, xs, n_cross)
         if out == X_STOPPED or out == X_BROKE:
             return n_cross, out, e_res, sc
     return n_cross, -1, 0.0, end
@@ -644,28 +662,21 @@ def step_crossings(x, y, x1, y1, v2a, v2b, mass, time, dt, jg, ig, z00, ca, cb, 
     in order along it, recorded and marked, until the first barrier that acts on the piece.
     Returns (fraction of the step, outcome, e_after (J), n_cross): outcome -1 and fraction 1
     when no barrier acts."""
-    seg, seg_line, cap, height, kind, _near = fences
-    xrec, xstart, xcap = xs
     x_min, y_max, cw, ch, r0, c0 = window(geo)
-    share = prm[P_BARRIER_SHARE]
     ux = x1 - x
     uy = y1 - y
     f_last = 0.0
     while True:
-        f, k, d = next_crossing(x, y, ux, uy, f_last, 1.0, seg, seg_line, crossed)
+        f, k, d = next_crossing(x, y, ux, uy, f_last, 1.0, fences[0], fences[1], crossed)
         if k < 0:
             break
-        line = seg_line[k]
-        crossed[2 * line + (1 if d > 0 else 0)] = 1
         f_last = f
         xc = x + ux * f
         yc = y + uy * f
         zc, _gx, _gy = on_patch(xc, yc, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
-        v2 = max(0.0, v2a + (v2b - v2a) * f)
-        out, e_res = crossing_outcome(kind[line], height[line], cap[line], share, 0.0,
-                                      0.5 * mass * v2)
-        n_cross = record_crossing(xrec, xstart, xcap, n_cross, line, xc, yc, zc, 0.0, v2,
-                                  mass, e_res, ux, uy, seg, k, out, d, time + dt * f)
+        n_cross, out, e_res = meet_line(
+            k, d, xc, yc, zc, 0.0, max(0.0, v2a + (v2b - v2a) * f), mass, ux, uy,
+            time + dt * f, fences, crossed, prm[P_BARRIER_SHARE], xs, n_cross)
         if out == X_STOPPED or out == X_BROKE:
             return f, out, e_res, n_cross
     return 1.0, -1, 0.0, n_cross
