@@ -80,6 +80,39 @@ def derived_rasters(shape, n_released, s):
     return out
 
 
+def piece_bases(pieces_per_root):
+    """The block id of the first piece of every released block: the prefix sum of the pieces
+    (broken ones included) of the blocks before it, so every piece of the run has its own."""
+    pieces_per_root = np.asarray(pieces_per_root, dtype=np.int64)
+    return np.concatenate(([0], np.cumsum(pieces_per_root)[:-1])).astype(np.int64)
+
+
+def stop_records(raw_stops, stop_release, piece_base, root_key, source_id, rock_density):
+    """The published stop records (SimulationResult.stops) of raw STOP_FIELDS arrays, in
+    (released block, piece) order: block_id, parent_id from ``piece_base`` (piece_bases of the
+    whole run), root_id (``root_key``), source_id, mass_kg, release_index. Used for a whole
+    run (assemble) and for one part of a run whose stops were written per task
+    (rockfall.distributed.read_stop_part)."""
+    root = np.asarray(stop_release, dtype=np.int64)
+    # (released block, piece) is unique: one deterministic order whatever the merge order
+    order = np.lexsort((np.asarray(raw_stops["piece"]), root))
+    stops = {name: np.asarray(raw_stops[name])[order] for name in STOP_FIELDS}
+    root = root[order]
+    parent = stops.pop("parent_piece").astype(np.int64)
+    piece = stops.pop("piece").astype(np.int64)
+    stops["block_id"] = piece_base[root] + piece
+    stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
+    stops["root_id"] = np.asarray(root_key, dtype=np.int64)[root]
+    stops["source_id"] = np.asarray(source_id)[root]
+    stops["generation"] = stops["generation"].astype(np.int64)
+    stops["impacts"] = stops["impacts"].astype(np.int64)
+    stops["status"] = stops["status"].astype(np.int64)
+    stops["mass_kg"] = stops["volume_m3"] * rock_density
+    stops["piece"] = piece
+    stops["release_index"] = root
+    return stops
+
+
 def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
              pieces_per_root, summaries, breakages, capped, warning, seed, t_start,
              lines=None, crossings=None, forested=False):
@@ -98,25 +131,10 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     order plus the piece index, so a distributed run numbers them as the local run does.
     """
     n = len(releases)
-    root = np.asarray(stop_release, dtype=np.int64)
-    # (released block, piece) is unique: one deterministic order whatever the merge order
-    order = np.lexsort((np.asarray(raw_stops["piece"]), root))
-    stops = {name: np.asarray(raw_stops[name])[order] for name in STOP_FIELDS}
-    root = root[order]
     pieces_per_root = np.asarray(pieces_per_root, dtype=np.int64)
-    piece_base = np.concatenate(([0], np.cumsum(pieces_per_root)[:-1])).astype(np.int64)
-    parent = stops.pop("parent_piece").astype(np.int64)
-    piece = stops.pop("piece").astype(np.int64)
-    stops["block_id"] = piece_base[root] + piece
-    stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
-    stops["root_id"] = np.asarray(root_key, dtype=np.int64)[root]
-    stops["source_id"] = releases.source_id[root]
-    stops["generation"] = stops["generation"].astype(np.int64)
-    stops["impacts"] = stops["impacts"].astype(np.int64)
-    stops["status"] = stops["status"].astype(np.int64)
-    stops["mass_kg"] = stops["volume_m3"] * params.rock_density
-    stops["piece"] = piece
-    stops["release_index"] = root
+    piece_base = piece_bases(pieces_per_root)
+    stops = stop_records(raw_stops, stop_release, piece_base, root_key, releases.source_id,
+                         params.rock_density)
     result.stops = stops
 
     rasters = derived_rasters(shape, n, summaries)

@@ -41,7 +41,8 @@ from dataclasses import asdict
 
 import numpy as np
 
-from .accumulate import STOP_FIELDS, RasterMerge, assemble, derived_rasters
+from .accumulate import (STOP_FIELDS, RasterMerge, assemble, derived_rasters, piece_bases,
+                         stop_records)
 from .barriers import RAW_FIELDS, RECORD_FIELDS
 from .coverage import CoverageTable
 from .params import Params
@@ -325,8 +326,101 @@ def run_task(resolve, task):
             break
         halo = 2.0 * halo if limit is None else min(2.0 * halo, limit)
         reruns += 1
-    return result_part(res, task["index"], window, task["root_ids"], reruns, cut,
+    part = result_part(res, task["index"], window, task["root_ids"], reruns, cut,
                        task["trajectories"], t0)
+    if task.get("stop_folder"):
+        spill_stops(part, task["stop_folder"], grid, params.rock_density)
+    return part
+
+
+#: Status codes of the pieces that came to rest on the slope (stopped, held by a barrier or by
+#: a tree): what the density polygons count.
+DEPOSITED_STATUS = (0, 4, 5)
+
+#: Status codes counted apart in a run's summary (rockfall.STATUS_NAMES: stopped, left_dem,
+#: limit, nodata, barrier, tree).
+N_STATUS = 6
+
+
+def stop_part_path(folder, index):
+    """The file a task writes its stop records to (spill_stops)."""
+    return os.path.join(str(folder), "stops-{:06d}.npz".format(int(index)))
+
+
+def spill_stops(part, folder, grid, rock_density):
+    """Write the raw stop records of a task's ``part`` to ``folder`` (on the worker), and put
+    in their place what the client needs to merge them without reading them: their number,
+    the volume of every status, the mass-weighted sums of the centre of gravity of the
+    stopped pieces, and the deposited pieces per DEM cell (sparse: cell index, count).
+
+    The file is written under a temporary name and renamed into place, so a task that runs
+    again (a lost worker) leaves one whole file."""
+    raw, root = part["stops"], part["root"]
+    path = stop_part_path(folder, part["index"])
+    tmp = "{}.{}.tmp".format(path, uuid.uuid4().hex)
+    with open(tmp, "wb") as handle:
+        np.savez(handle, root=root, **raw)
+    os.replace(tmp, path)
+    rows, cols, x0, y0, cw, ch = grid
+    status = np.asarray(raw["status"], np.int64)
+    vol = np.asarray(raw["volume_m3"], np.float64)
+    stopped = status == 0
+    mass = vol[stopped] * rock_density
+    kept = np.isin(status, DEPOSITED_STATUS)
+    col = np.floor((raw["x"][kept] - x0) / cw).astype(np.int64)
+    row = np.floor((y0 - raw["y"][kept]) / ch).astype(np.int64)
+    inside = (col >= 0) & (col < cols) & (row >= 0) & (row < rows)
+    cells, counts = np.unique(row[inside] * cols + col[inside], return_counts=True)
+    part["stops"] = None
+    part["stop_file"] = path
+    part["stop_sums"] = {
+        "count": int(status.size),
+        "volume": np.bincount(status, weights=vol, minlength=N_STATUS)[:N_STATUS],
+        "cog": np.array([mass.sum(), (mass * raw["x"][stopped]).sum(),
+                         (mass * raw["y"][stopped]).sum()])}
+    part["stop_cells"] = (cells.astype(np.int64), counts.astype(np.int32))
+    return part
+
+
+def read_stop_part(path, piece_base, root_key, source_id, rock_density):
+    """The published stop records (as SimulationResult.stops) of one task's file, numbered
+    within the whole run: ``piece_base``, ``root_key`` and ``source_id`` are the run's
+    (StreamedStops holds them)."""
+    with np.load(path) as data:
+        raw = {name: data[name] for name in STOP_FIELDS}
+        root = data["root"]
+    return stop_records(raw, root, piece_base, root_key, source_id, rock_density)
+
+
+class StreamedStops:
+    """The stop records of a run whose tasks wrote them to files (simulate_distributed with
+    ``stop_folder``): ``parts`` the files in task order, ``count`` the records in all. Iterate
+    to get them one task at a time (a dict as SimulationResult.stops, in (released block,
+    piece) order within the task), so no process ever holds them all."""
+
+    def __init__(self, parts, count, pieces_per_root, root_key, source_id, rock_density):
+        self.parts = list(parts)
+        self.count = int(count)
+        self.piece_base = piece_bases(pieces_per_root)
+        self.root_key = np.asarray(root_key, np.int64)
+        self.source_id = np.asarray(source_id)
+        self.rock_density = float(rock_density)
+
+    def __len__(self):
+        return len(self.parts)
+
+    def __iter__(self):
+        for path in self.parts:
+            yield read_stop_part(path, self.piece_base, self.root_key, self.source_id,
+                                 self.rock_density)
+
+    def remove(self):
+        """Delete the part files."""
+        for path in self.parts:
+            try:
+                os.remove(path)
+            except OSError:
+                pass
 
 
 def result_part(res, index, window, root_ids, reruns=0, cut=None, trajectories=False,
@@ -448,7 +542,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                          blocks_per_task=None, max_runout_m=None, max_halo_m=None,
                          threads=1, progress=None, trajectories=False, default_class=None,
                          tile_size=None, tile_writer=None, check_versions=True,
-                         barriers=None, forest=None):
+                         barriers=None, forest=None, stop_folder=None):
     """Simulate on a dask.distributed cluster; the same result as ``rockfall.simulate`` for
     the same seed (every stop record and raster value), for any number of workers or tasks.
 
@@ -472,6 +566,13 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     barriers: rockfall.barriers.Barriers or None (as rockfall.simulate).
     forest: rockfall.forest.ForestRasters on the whole grid, or None (as rockfall.simulate;
         the rasters go to every worker once, each task takes its window).
+    stop_folder: a folder every worker can write to (and the client read): each task writes
+        its stop records there (spill_stops) instead of sending them to the client, which
+        keeps only their counts. ``result.stops`` is then a StreamedStops (iterate it for
+        the records, task by task), ``result.stop_count`` the deposited pieces per cell
+        (int32, whole grid; with tile_writer the tiles get it as ``stop_count``), and
+        ``summary['deposit_cog']`` the mass-weighted sums (m, m x, m y) of the stopped
+        pieces. Not with trajectories, barriers or a forest.
     summary (beyond the local run's): engine, tasks, workers, window_edge_blocks (released
     blocks cut by their final window; 0 means the result equals the local run), window_reruns.
     """
@@ -481,6 +582,14 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     if max_runout_m is not None and not (max_runout_m > 0):
         raise ValueError(f"max_runout_m: must be > 0 m, got {max_runout_m}")
     tiled = tile_writer is not None
+    if stop_folder is not None:
+        given = [name for name, value in (("trajectories", trajectories),
+                                          ("barriers", barriers), ("forest", forest))
+                 if value]
+        if given:
+            raise ValueError("stop_folder: stops written per task are not available with "
+                             "{} (their records go with the stops)".format(", ".join(given)))
+        os.makedirs(str(stop_folder), exist_ok=True)
     if tiled:
         if max_runout_m is None or not tile_size:
             raise ValueError("tile_writer: needs max_runout_m and tile_size")
@@ -526,7 +635,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                 "default_class": default_class, "halo_m": max_runout_m,
                 "max_halo_m": max_halo_m,
                 "barriers": barriers.to_dict() if barriers is not None else None,
-                "forest": stand}
+                "forest": stand,
+                "stop_folder": None if stop_folder is None else str(stop_folder)}
         futures = []
         windows = []
         for k, ids in enumerate(plan):
@@ -537,7 +647,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             futures.append(cl.submit(remote.call, code, ("rockfall", "distributed", "run_task"),
                                      task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}"))
         merged = _Merge(shape, len(releases), tile_size if tiled else None, tile_writer,
-                        windows)
+                        windows, streamed=stop_folder is not None)
         try:
             _collect(distributed, futures, merged, progress)
         except BaseException:
@@ -575,8 +685,13 @@ def _collect(distributed, futures, merged, progress):
 class _Merge:
     """The client's running merge of task results (rasters whole or by tiles, stops)."""
 
-    def __init__(self, shape, n_released, tile_size, writer, windows):
+    def __init__(self, shape, n_released, tile_size, writer, windows, streamed=False):
         self.shape = shape
+        # stops written per task (spill_stops): their files and sums, counts per cell
+        self.streamed = streamed
+        self.stop_files = {}
+        self.stop_sums = {"count": 0, "volume": np.zeros(N_STATUS), "cog": np.zeros(3)}
+        self.counts = {}
         self.n = n_released
         self.stops = []
         self.pieces = np.zeros(n_released, np.int64)
@@ -590,6 +705,8 @@ class _Merge:
         self.writer = writer
         if tile_size is None:
             self.whole = RasterMerge(shape)
+            if streamed:
+                self.counts[None] = np.zeros(shape[0] * shape[1], np.int32)
             return
         self.whole = None
         self.tile = int(tile_size)
@@ -614,10 +731,39 @@ class _Merge:
                             min(self.tile, self.shape[1] - c0)), r0, c0)
 
     def _write(self, tr, tc, acc):
-        self.writer(acc.row0, acc.col0, derived_rasters(acc.shape, self.n, acc.summaries()))
+        rasters = derived_rasters(acc.shape, self.n, acc.summaries())
+        if self.streamed:
+            count = self.counts.pop((tr, tc), None)
+            rasters["stop_count"] = (np.zeros(acc.shape, np.int32) if count is None
+                                     else count.reshape(acc.shape))
+        self.writer(acc.row0, acc.col0, rasters)
+
+    def _add_counts(self, part):
+        """The deposited pieces per cell of a streamed part, into the grid or its tiles."""
+        cells, counts = part["stop_cells"]
+        if not cells.size:
+            return
+        if self.whole is not None:
+            np.add.at(self.counts[None], cells, counts)
+            return
+        rows, cols = np.divmod(cells, self.shape[1])
+        keys = (rows // self.tile) * (self.shape[1] // self.tile + 1) + cols // self.tile
+        for key in np.unique(keys):
+            sel = keys == key
+            tr, tc = int(rows[sel][0] // self.tile), int(cols[sel][0] // self.tile)
+            r0, c0 = tr * self.tile, tc * self.tile
+            t_cols = min(self.tile, self.shape[1] - c0)
+            if (tr, tc) not in self.counts:
+                self.counts[(tr, tc)] = np.zeros(min(self.tile, self.shape[0] - r0) * t_cols,
+                                                 np.int32)
+            np.add.at(self.counts[(tr, tc)], (rows[sel] - r0) * t_cols + (cols[sel] - c0),
+                      counts[sel])
 
     def add(self, part):
         r0, c0 = part["window"][:2]
+        if self.streamed:
+            # before the tiles this part completes are written
+            self._add_counts(part)
         if self.whole is not None:
             self.whole.add(r0, c0, part["summaries"])
         else:
@@ -628,7 +774,14 @@ class _Merge:
                 self.pending[key] -= 1
                 if self.pending[key] == 0:
                     self._write(key[0], key[1], self.tiles.pop(key))
-        self.stops.append((part["root"], part["stops"]))
+        if self.streamed:
+            self.stop_files[part["index"]] = part["stop_file"]
+            sums = part["stop_sums"]
+            self.stop_sums["count"] += sums["count"]
+            self.stop_sums["volume"] += sums["volume"]
+            self.stop_sums["cog"] += sums["cog"]
+        else:
+            self.stops.append((part["root"], part["stops"]))
         self.pieces[part["root_ids"]] = part["pieces_per_root"]
         self.breakages += int(part["breakages"])
         self.capped += int(part["capped"])
@@ -641,8 +794,13 @@ class _Merge:
         self.forested = self.forested or bool(part.get("forested"))
 
     def result(self, releases, params, warning, seed, t_start):
-        root = np.concatenate([r for r, _s in self.stops])
-        raw = {name: np.concatenate([s[name] for _r, s in self.stops]) for name in STOP_FIELDS}
+        if self.streamed:
+            root = np.empty(0, np.int64)
+            raw = {name: np.empty(0) for name in STOP_FIELDS}
+        else:
+            root = np.concatenate([r for r, _s in self.stops])
+            raw = {name: np.concatenate([s[name] for _r, s in self.stops])
+                   for name in STOP_FIELDS}
         if self.whole is not None:
             summaries = self.whole.summaries()
         else:
@@ -665,4 +823,22 @@ class _Merge:
             for name in SimulationResult.RASTERS + ("reach",):
                 setattr(result, name, None)
             result.sums = None
+        if self.streamed:
+            self._streamed_result(result, releases, params)
         return result
+
+    def _streamed_result(self, result, releases, params):
+        """Stops that stayed in their files: the StreamedStops, counts and the summary."""
+        sums = self.stop_sums
+        result.stops = StreamedStops([self.stop_files[k] for k in sorted(self.stop_files)],
+                                     sums["count"], self.pieces,
+                                     np.arange(len(releases), dtype=np.int64),
+                                     releases.source_id, params.rock_density)
+        result.stop_count = (self.counts[None].reshape(self.shape) if self.whole is not None
+                             else None)
+        vol = sums["volume"]
+        result.summary.update({
+            "final_blocks": int(sums["count"]), "deposited_volume": float(vol[0]),
+            "left_dem_volume": float(vol[1]), "limit_volume": float(vol[2]),
+            "nodata_volume": float(vol[3]), "barrier_volume": float(vol[4]),
+            "tree_volume": float(vol[5]), "deposit_cog": tuple(float(v) for v in sums["cog"])})

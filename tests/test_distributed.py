@@ -225,3 +225,82 @@ def test_missing_dask_is_a_clear_message(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)
     with pytest.raises(ImportError, match="python3-distributed"):
         dist.import_distributed()
+
+
+def _gathered(streamed):
+    """Every record of a StreamedStops, in block id order (the local run's order)."""
+    parts = list(streamed)
+    out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    order = np.argsort(out["block_id"], kind="stable")
+    return {key: value[order] for key, value in out.items()}
+
+
+def _local_counts(local, grid_shape, terr):
+    status = local.stops["status"]
+    kept = np.isin(status, (0, 4, 5))
+    x0, cw, _r, y0, _r2, ch = terr.geotransform
+    col = np.floor((local.stops["x"][kept] - x0) / cw).astype(int)
+    row = np.floor((y0 - local.stops["y"][kept]) / -ch).astype(int)
+    counts = np.zeros(grid_shape, np.int32)
+    np.add.at(counts, (row, col), 1)
+    return counts
+
+
+def test_stops_written_per_task_are_the_local_runs(case, clusters, tmp_path):
+    """With stop_folder every task writes its stops to a file and the client keeps only
+    their sums and counts per cell: read back, they are the local run's records."""
+    terr, rel, params, local = case
+    res = simulate_distributed(terr, rel, params, seed=7, client=clusters(2), tasks=5,
+                               stop_folder=tmp_path / "stops")
+    assert len(res.stops) == 5 and res.stops.count == local.stops["x"].size
+    got = _gathered(res.stops)
+    assert set(got) == set(local.stops)
+    for key in local.stops:
+        np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)
+    for name in RASTERS:
+        np.testing.assert_array_equal(getattr(res, name), getattr(local, name), err_msg=name)
+    np.testing.assert_array_equal(res.stop_count, _local_counts(local, local.passage.shape,
+                                                                terr))
+    for key in ("final_blocks", "breakages", "released_blocks"):
+        assert res.summary[key] == local.summary[key], key
+    for key in ("deposited_volume", "left_dem_volume", "limit_volume"):
+        assert res.summary[key] == pytest.approx(local.summary[key], rel=1e-12, abs=1e-12)
+    stopped = local.stops["status"] == 0
+    m = local.stops["mass_kg"][stopped]
+    assert res.summary["deposit_cog"] == pytest.approx(
+        (m.sum(), (m * local.stops["x"][stopped]).sum(), (m * local.stops["y"][stopped]).sum()),
+        rel=1e-12)
+    res.stops.remove()
+    assert not list((tmp_path / "stops").iterdir())
+
+
+def test_stops_per_task_with_windows_and_tiles(case, clusters, tmp_path):
+    """The regional path: windows from a GeoTIFF, rasters and stop counts by tiles, stops
+    per task; together the local run."""
+    terr, rel, params, local = case
+    path = tmp_path / "dem.tif"
+    _geotiff(path, terr)
+    tiles = {}
+
+    def writer(row0, col0, rasters):
+        tiles[(row0, col0)] = rasters
+
+    res = simulate_distributed(GdalWindowReader(path), rel, params, seed=7, client=clusters(2),
+                               tasks=6, max_runout_m=6.0, max_halo_m=480.0, tile_size=32,
+                               tile_writer=writer, stop_folder=tmp_path / "stops")
+    got = _gathered(res.stops)
+    for key in local.stops:
+        np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)
+    counts = np.zeros(local.passage.shape, np.int32)
+    for (r0, c0), rasters in tiles.items():
+        block = rasters["stop_count"]
+        counts[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+    np.testing.assert_array_equal(counts, _local_counts(local, local.passage.shape, terr))
+    assert res.stop_count is None
+
+
+def test_stops_per_task_refuse_what_goes_with_the_stops(case, tmp_path):
+    terr, rel, params, _local = case
+    with pytest.raises(ValueError, match="stop_folder.*trajectories"):
+        simulate_distributed(terr, rel, params, seed=7, client=object(), trajectories=True,
+                             stop_folder=tmp_path)
