@@ -9,7 +9,9 @@ blocks" (50, 80, 96, 99 %). This module does the grid part of that work:
    smooths the histogram with a Gaussian kernel (``scipy.ndimage.gaussian_filter``);
 3. :func:`density_levels` finds, for every percentage p, the smallest set of cells of highest
    smoothed density that holds p % of the total weight, and labels each cell with the index of
-   the smallest percentage whose region contains it.
+   the smallest percentage whose region contains it; its thresholds come from
+   :func:`level_thresholds`, which needs only the density and weight of the cells holding
+   weight (so that a tiled caller, rockgis_plugin.tiled_density, can collect just those).
 
 Choice documented here: a region is an upper level set {density >= t} of the smoothed surface
 (so its outline is a contour of the kernel estimate, and the regions are nested by
@@ -198,26 +200,57 @@ def check_percentages(percentages):
     return np.unique(p)
 
 
-def density_levels(density, counts, percentages):
-    """Regions of highest ``density`` holding the requested shares of ``counts``.
+def level_thresholds(density_values, counts, percentages):
+    """Density thresholds of the regions holding the requested shares of ``counts``.
 
-    ``density``: smoothed surface (decides the order of the cells); ``counts``: binned point
-    weights on the same grid (decides the share). For every p in ``percentages`` the region is
-    the smallest upper level set {density >= t} whose cells hold at least p % of the total
-    point weight. Ties at the threshold are all included, so the achieved share may exceed p.
-    Raises ValueError if the points carry no weight.
+    ``density_values`` and ``counts``: 1-D arrays (or anything that flattens to them) of the
+    smoothed density and the binned point weight of the same cells. For every p in
+    ``percentages`` the threshold t is the highest density such that the cells with
+    density >= t hold at least p % of the total weight; ties at t are all included, so the
+    achieved share may exceed p.
+
+    Returns ``(percentages, thresholds, achieved)``: the percentages sorted ascending and
+    de-duplicated (:func:`check_percentages`), the threshold of each, and the percentage of
+    the weight each region {density >= t} holds. Raises ValueError for bad percentages, or
+    if the cells carry no weight or have no positive density.
+
+    Passing only the cells with weight > 0 gives the same thresholds as passing the whole
+    grid. The cells are ranked by decreasing density and the cumulative weight only rises at
+    the cells with weight: adding a zero is exact, so the cumulative sums at those cells are
+    the same numbers either way, and the first cell where the cumulative weight reaches a
+    target (p % of the total, a positive number) is always a cell with weight. The total is
+    the same too: zero cells change a sum only by its rounding, and not at all for integer
+    counts (their sums are exact below 2**53). The order of tied cells (a stable sort keeps
+    the order given) does not change a threshold, which is the density of the tie; with
+    non-integer weights it can change the rounding of the cumulative sums, so pass the cells
+    in the grid's row-major order (restricting to the cells with weight keeps that order) for
+    results equal to the last bit.
+
+    The guard: a threshold is never below the smallest positive density of the cells passed
+    (a zero threshold would take in every cell of the grid). For the cells with weight only,
+    this is the same as the whole grid's guard: it acts only when the threshold found is
+    below it. Every cell with weight has a positive density (a Gaussian kernel, all of whose
+    weights are positive, smoothing non-negative counts), and a threshold found is the
+    density of a cell with weight, hence at least the smallest density of the cells with
+    weight, which is at least the smallest positive density of the whole grid; so the guard
+    changes nothing in either case. The one exception is a target left above the last
+    cumulative sum by rounding (impossible for integer counts): then the whole grid falls
+    back to its smallest positive density (the whole support of the surface) and the cells
+    with weight to the smallest density among them (a smaller region still holding all the
+    weight).
     """
-    density = np.asarray(density, dtype=np.float64)
-    counts = np.asarray(counts, dtype=np.float64)
-    if density.shape != counts.shape or density.ndim != 2:
-        raise ValueError("density and counts must be 2-D arrays of the same shape")
+    flat_d = np.asarray(density_values, dtype=np.float64).ravel()
+    flat_c = np.asarray(counts, dtype=np.float64).ravel()
+    if flat_d.shape != flat_c.shape:
+        raise ValueError("density and counts must have one value per cell ({} != {})"
+                         .format(flat_d.size, flat_c.size))
     p = check_percentages(percentages)
-    total = density.sum()
-    total_counts = counts.sum()
-    if not (total > 0 and total_counts > 0):
+    total_counts = flat_c.sum()
+    if not total_counts > 0:
         raise ValueError("the points carry no weight (total weight is zero)")
-    flat_d = density.ravel()
-    flat_c = counts.ravel()
+    positive = flat_d > 0
+    if not np.any(positive):
+        raise ValueError("the density is zero at every cell passed")
     order = np.argsort(-flat_d, kind="stable")
     cum = np.cumsum(flat_c[order])
     # A relative guard so that p = 100 is reached despite summation rounding.
@@ -227,16 +260,39 @@ def density_levels(density, counts, percentages):
     thresholds = flat_d[order][k]
     # A zero threshold would take in the whole grid (it can arise only from rounding, since a
     # cell holding a point has a positive density); the support of the density suffices.
-    thresholds = np.maximum(thresholds, flat_d[flat_d > 0].min())
-    levels = np.full(flat_d.size, OUTSIDE, dtype=np.int32)
+    thresholds = np.maximum(thresholds, flat_d[positive].min())
     achieved = np.empty(p.size)
+    for i in range(p.size):
+        achieved[i] = 100.0 * flat_c[flat_d >= thresholds[i]].sum() / total_counts
+    return p, thresholds, achieved
+
+
+def density_levels(density, counts, percentages):
+    """Regions of highest ``density`` holding the requested shares of ``counts``.
+
+    ``density``: smoothed surface (decides the order of the cells); ``counts``: binned point
+    weights on the same grid (decides the share). For every p in ``percentages`` the region is
+    the smallest upper level set {density >= t} whose cells hold at least p % of the total
+    point weight (:func:`level_thresholds`). Ties at the threshold are all included, so the
+    achieved share may exceed p. Raises ValueError if the points carry no weight.
+    """
+    density = np.asarray(density, dtype=np.float64)
+    counts = np.asarray(counts, dtype=np.float64)
+    if density.shape != counts.shape or density.ndim != 2:
+        raise ValueError("density and counts must be 2-D arrays of the same shape")
+    check_percentages(percentages)
+    total = density.sum()
+    if not (total > 0 and counts.sum() > 0):
+        raise ValueError("the points carry no weight (total weight is zero)")
+    flat_d = density.ravel()
+    p, thresholds, achieved = level_thresholds(flat_d, counts.ravel(), percentages)
+    levels = np.full(flat_d.size, OUTSIDE, dtype=np.int32)
     density_share = np.empty(p.size)
     cell_counts = np.empty(p.size, dtype=np.int64)
     # Largest share first, so that smaller (inner) regions overwrite the label.
     for i in range(p.size - 1, -1, -1):
         inside = flat_d >= thresholds[i]
         levels[inside] = i
-        achieved[i] = 100.0 * flat_c[inside].sum() / total_counts
         density_share[i] = 100.0 * flat_d[inside].sum() / total
         cell_counts[i] = int(inside.sum())
     return DensityLevels(levels.reshape(density.shape), p, thresholds, achieved, density_share,
