@@ -257,6 +257,9 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                     "worker process per CPU core for this run. Workers need Python"
                     " with numpy and numba of this computer's versions; the "
                     "RockGIS model code is sent to them with the tasks."), advanced=True)
+        from ..rockgis_plugin.regional_io import regional_parameters
+        for param, help_text in regional_parameters():
+            self.add_parameter(param, help_text, advanced=True)
 
         self.add_parameter(
             QgsProcessingParameterFeatureSink(self.STOP_POINTS, self.tr("Stop points"),
@@ -371,8 +374,16 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 import_distributed()
             except ImportError as err:
                 raise QgsProcessingException("ENGINE dask: {}".format(err)) from err
+        from ..rockgis_plugin import regional_io
+        self._regional = regional_io.read_regional(self, parameters, context,
+                                                   self.ENGINES[self._engine[0]])
 
         t_start = time.perf_counter()
+        if self._regional[1]:
+            # TILE_SIZE: a regional run, which never holds the whole grid (regional_io)
+            return regional_io.run_regional(self, parameters, context, feedback,
+                                            self._regional, self._engine[1], t_start,
+                                            (DENSITY_BANDWIDTH_CELLS, DENSITY_POLYGON_FIELDS))
         times = PhaseTimes()
         # ---- read and check everything before any work -----------------------------------
         percentages = parse_percentages(
@@ -534,8 +545,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
             feedback.pushInfo("Dask: {} worker thread(s) at {}.".format(
                 sum(client.nthreads().values()), scheduler or "a local cluster"))
 
+            max_runout = getattr(self, "_regional", (None,))[0]
+
             def simulate(*args, **kwargs):  # noqa: F811 (the dask engine, same signature)
-                return dist.simulate_distributed(*args, client=client, **kwargs)
+                return dist.simulate_distributed(*args, client=client, max_runout_m=max_runout,
+                                                 **kwargs)
         try:
             return self._runs(simulate, Cancelled, derive_seed, terrain, inputs, trajectories,
                               feedback)

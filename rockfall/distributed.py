@@ -622,6 +622,9 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
         else:
             n_tasks = tasks or TASKS_PER_THREAD * n_threads
         plan = plan_tasks(releases, grid, n_tasks, max_runout_m)
+        # the code archive once to every worker, not with every task (it is ~150 kB: with
+        # many tasks the client would hold one copy per task it has not sent yet)
+        code_ref = cl.scatter([code], broadcast=True, hash=False)[0]
         kwargs = reader.remote_kwargs()
         if isinstance(reader, ArrayReader):
             # arrays once to every worker (replicas survive the loss of a worker)
@@ -644,7 +647,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                 name: getattr(releases, name)[ids] for name in releases.FIELDS})
             windows.append(window_for(releases.x[ids], releases.y[ids],
                                       max_halo_m if tiled else max_runout_m, grid))
-            futures.append(cl.submit(remote.call, code, ("rockfall", "distributed", "run_task"),
+            futures.append(cl.submit(remote.call, code_ref,
+                                     ("rockfall", "distributed", "run_task"),
                                      task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}"))
         merged = _Merge(shape, len(releases), tile_size if tiled else None, tile_writer,
                         windows, streamed=stop_folder is not None)
