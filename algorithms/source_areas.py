@@ -1,4 +1,11 @@
-"""rockgis:sourceareas - release points from the steep cells of a DEM (slope-angle method)."""
+"""rockgis:sourceareas - release points from the steep cells of a DEM (slope-angle method).
+
+The DEM is read strip by strip (GDAL computes its slope into a temporary tiled GeoTIFF), so a
+regional DEM of hundreds of millions of cells needs memory for a strip, not the grid."""
+
+import os
+import shutil
+import tempfile
 
 import numpy as np
 from osgeo import gdal, ogr, osr
@@ -16,22 +23,24 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
 )
 
-from ..rockfall.sources import source_summary, thin_to_spacing
+from ..rockfall.sources import block_candidates, block_cells, spaced_points
 from ..rockgis_plugin.compat import (GEOMETRY_POINT, NUMBER_DOUBLE, NUMBER_INTEGER,
                                      QT_TRANSLATE_NOOP, SOURCE_POINT, SOURCE_POLYGON,
                                      make_fields)
 from ..rockgis_plugin.crs_scale import require_metric_crs
 from ..rockgis_plugin.outputs import check_destinations
-from ..rockgis_plugin.raster_io import read_raster
+from ..rockgis_plugin.raster_io import _open
 from .base import RockGISAlgorithm
 
 #: The fields of OUTPUT; n_blocks, volume and height are those simulaterockfall's SOURCES read.
 OUTPUT_FIELDS = [("n_blocks", "int"), ("volume", "double"), ("height", "double"),
                  ("slope_deg", "double")]
 
-#: Fill value of the DEM's nodata cells in the in-memory copy GDAL computes the slope on.
-_NODATA = -1.0e30
-_SLOPE_NODATA = -9999.0
+#: Cells read at a time (a strip of whole thinning blocks of about this many cells).
+STRIP_CELLS = 4_000_000
+
+#: Creation options of the temporary slope and mask rasters.
+_TILED = ["TILED=YES", "COMPRESS=DEFLATE", "BIGTIFF=IF_SAFER", "SPARSE_OK=TRUE"]
 
 
 class SourceAreasAlgorithm(RockGISAlgorithm):
@@ -159,42 +168,14 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         height = self.parameterAsDouble(parameters, self.RELEASE_HEIGHT, context)
         check_destinations(self, parameters, context, [self.OUTPUT])
 
-        grid = read_raster(layer, band=1, name="DEM")
-        if grid.nodata_mask.all():
-            raise QgsProcessingException("DEM: every cell is nodata.")
-        if not grid.crs_wkt:
-            grid.crs_wkt = layer.crs().toWkt()
-        feedback.setProgress(5.0)
-        slope = self._slope(grid)
-        if feedback.isCanceled():
-            raise self.cancelled()
-        feedback.setProgress(30.0)
-        valid = np.isfinite(slope)
-        if not valid.any():
-            raise QgsProcessingException("DEM: no cell has a slope (too much nodata).")
-        steep = valid & (slope > threshold)
-        if not steep.any():
-            raise QgsProcessingException(
-                "SLOPE_THRESHOLD: no cell of the DEM is steeper than {:g} degrees; the "
-                "steepest slope is {:.2f} degrees. Lower SLOPE_THRESHOLD.".format(
-                    threshold, float(np.nanmax(slope))))
-        n_steep = int(steep.sum())
-        for key, source, inside in ((self.MASK, masks[0], True),
-                                    (self.EXCLUDE, masks[1], False)):
-            if source is None:
-                continue
-            burnt = self._rasterize(source, key, grid, layer.crs(), context, feedback)
-            steep &= burnt if inside else ~burnt
-            if feedback.isCanceled():
-                raise self.cancelled()
-        feedback.setProgress(50.0)
-        if not steep.any():
-            raise QgsProcessingException(
-                "MASK/EXCLUDE: none of the {} cells steeper than {:g} degrees lies inside MASK "
-                "and outside EXCLUDE.".format(n_steep, threshold))
-
-        rows, cols = thin_to_spacing(steep, slope, grid.cell_w, grid.cell_h, spacing)
-        summary = source_summary(steep, grid.cell_w, grid.cell_h, rows.size)
+        work = tempfile.mkdtemp(prefix="rockgis-sources-")
+        try:
+            grid, n_steep, cells, (rows, cols, slopes) = self._source_cells(
+                layer, threshold, spacing, masks, context, feedback, work)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        summary = {"cells": cells, "area_m2": float(cells * grid.cell_w * grid.cell_h),
+                   "n_points": int(rows.size)}
         if feedback.isCanceled():
             raise self.cancelled()
         feedback.setProgress(70.0)
@@ -214,8 +195,7 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
             feature = QgsFeature(fields)
             feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(float(xs[k]),
                                                                    float(ys[k]))))
-            feature.setAttributes([n_blocks, volume, height,
-                                   float(slope[rows[k], cols[k]])])
+            feature.setAttributes([n_blocks, volume, height, float(slopes[k])])
             sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
         del sink
         feedback.setProgress(100.0)
@@ -228,35 +208,96 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
                 "N_POINTS": summary["n_points"]}
 
     # -----------------------------------------------------------------------------------------
+    def _source_cells(self, layer, threshold, spacing, masks, context, feedback, work):
+        """The DEM read strip by strip (never whole): its slope by gdal.DEMProcessing into a
+        tiled GeoTIFF in ``work``, the masks rasterized there too, then per strip of whole
+        thinning blocks the source cells and their block candidates
+        (rockfall.sources.block_candidates), spaced at the end (spaced_points). Returns
+        (grid, steep cells, source cells, (rows, cols, slopes) of the points)."""
+        dem = _open(layer, "DEM")
+        grid = _FileGrid(dem, layer)
+        slope_ds = self._slope(dem, os.path.join(work, "slope.tif"))
+        feedback.setProgress(30.0)
+        if feedback.isCanceled():
+            raise self.cancelled()
+        burnt = []
+        for key, source, inside in ((self.MASK, masks[0], True),
+                                    (self.EXCLUDE, masks[1], False)):
+            if source is not None:
+                path = os.path.join(work, key.lower() + ".tif")
+                burnt.append((self._rasterize(source, key, grid, layer.crs(), context,
+                                              feedback, path), inside))
+                if feedback.isCanceled():
+                    raise self.cancelled()
+        br, bc = block_cells(spacing, grid.cell_w, grid.cell_h)
+        strip = br * max(1, (STRIP_CELLS // grid.width) // br)
+        dem_band, slope_band = dem.GetRasterBand(1), slope_ds.GetRasterBand(1)
+        slope_nodata = slope_band.GetNoDataValue()
+        any_data = any_slope = False
+        max_slope = -np.inf
+        n_steep = cells = 0
+        found = []
+        for r0 in range(0, grid.height, strip):
+            nr = min(strip, grid.height - r0)
+            on_dem = ~_nodata_cells(dem_band, r0, nr, grid.width)
+            slope = slope_band.ReadAsArray(0, r0, grid.width, nr).astype(np.float64)
+            bad = ~on_dem | ~np.isfinite(slope) | (slope < 0.0)
+            if slope_nodata is not None:
+                bad |= slope == slope_nodata
+            slope[bad] = np.nan
+            any_data = any_data or bool(on_dem.any())
+            if not bad.all():
+                any_slope = True
+                max_slope = max(max_slope, float(np.nanmax(slope)))
+            steep = ~bad & (slope > threshold)
+            n_steep += int(steep.sum())
+            for ds, inside in burnt:
+                mask = ds.GetRasterBand(1).ReadAsArray(0, r0, grid.width, nr) == 1
+                steep &= mask if inside else ~mask
+            cells += int(steep.sum())
+            found.append(block_candidates(steep, slope, r0, br, bc))
+            if feedback.isCanceled():
+                raise self.cancelled()
+            feedback.setProgress(30.0 + 30.0 * (r0 + nr) / grid.height)
+        if not any_data:
+            raise QgsProcessingException("DEM: every cell is nodata.")
+        if not any_slope:
+            raise QgsProcessingException("DEM: no cell has a slope (too much nodata).")
+        if not n_steep:
+            raise QgsProcessingException(
+                "SLOPE_THRESHOLD: no cell of the DEM is steeper than {:g} degrees; the "
+                "steepest slope is {:.2f} degrees. Lower SLOPE_THRESHOLD.".format(
+                    threshold, max_slope))
+        if not cells:
+            raise QgsProcessingException(
+                "MASK/EXCLUDE: none of the {} cells steeper than {:g} degrees lies inside MASK "
+                "and outside EXCLUDE.".format(n_steep, threshold))
+        rows, cols, slopes = (np.concatenate([f[i] for f in found]) for i in range(3))
+        keep = spaced_points(rows, cols, slopes, (grid.height, grid.width), grid.cell_w,
+                             grid.cell_h, spacing)
+        return grid, n_steep, cells, (rows[keep], cols[keep], slopes[keep])
+
     @staticmethod
-    def _mem_raster(grid, dtype):
-        ds = gdal.GetDriverByName("MEM").Create("", grid.width, grid.height, 1, dtype)
-        ds.SetGeoTransform(grid.geotransform)
-        ds.SetProjection(grid.crs_wkt)
-        return ds
-
-    def _slope(self, grid):
-        """Slope (degrees) of every cell by gdal.DEMProcessing (NaN where it has none)."""
-        dem = self._mem_raster(grid, gdal.GDT_Float64)
+    def _slope(dem, path):
+        """gdal.DEMProcessing's slope (degrees, Horn) of ``dem`` into the tiled GeoTIFF
+        ``path``. A float DEM without a nodata value gets NaN as its nodata (through a VRT), so
+        its NaN cells are holes to GDAL, as nodata cells are."""
         band = dem.GetRasterBand(1)
-        band.SetNoDataValue(_NODATA)
-        band.WriteArray(np.where(grid.nodata_mask, _NODATA, grid.array))
-        out = gdal.DEMProcessing("", dem, "slope", format="MEM", band=1, scale=1.0,
-                                 computeEdges=True, alg="Horn")
+        source = dem
+        floats = (gdal.GDT_Float32, gdal.GDT_Float64)
+        if band.GetNoDataValue() is None and band.DataType in floats:
+            source = gdal.Translate("", dem, format="VRT", bandList=[1], noData="nan")
+        out = gdal.DEMProcessing(path, source, "slope", format="GTiff", band=1, scale=1.0,
+                                 computeEdges=True, alg="Horn", creationOptions=_TILED)
         if out is None:
-            raise QgsProcessingException("DEM: GDAL could not compute the slope.")
-        slope_band = out.GetRasterBand(1)
-        slope = slope_band.ReadAsArray().astype(np.float64)
-        nodata = slope_band.GetNoDataValue()
-        bad = grid.nodata_mask | ~np.isfinite(slope) | (slope < 0.0)
-        if nodata is not None:
-            bad |= slope == nodata
-        slope[bad] = np.nan
-        return slope
+            raise QgsProcessingException("DEM: GDAL could not compute the slope ({})."
+                                         .format(gdal.GetLastErrorMsg()))
+        return out
 
-    def _rasterize(self, source, key, grid, crs, context, feedback):
-        """Bool grid: True on the DEM cells whose centre lies inside a polygon of ``source``
-        (transformed to the DEM's CRS ``crs``)."""
+    def _rasterize(self, source, key, grid, crs, context, feedback, path):
+        """A Byte GeoTIFF ``path`` on the DEM's grid: 1 on the cells whose centre lies inside
+        a polygon of ``source`` (transformed to the DEM's CRS ``crs``), 0 elsewhere; the open
+        dataset."""
         if source.sourceCrs().isValid() and source.sourceCrs() != crs:
             feedback.pushInfo("{}: reprojected from {} to the DEM's CRS.".format(
                 key, source.sourceCrs().authid() or source.sourceCrs().description()))
@@ -277,7 +318,40 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
             count += 1
         if count == 0:
             raise QgsProcessingException("{} holds no polygons.".format(key))
-        target = self._mem_raster(grid, gdal.GDT_Byte)
+        target = gdal.GetDriverByName("GTiff").Create(path, grid.width, grid.height, 1,
+                                                      gdal.GDT_Byte, _TILED)
+        target.SetGeoTransform(grid.geotransform)
+        target.SetProjection(grid.crs_wkt)
         target.GetRasterBand(1).Fill(0)
         gdal.RasterizeLayer(target, [1], ogr_layer, burn_values=[1])
-        return target.GetRasterBand(1).ReadAsArray() == 1
+        target.FlushCache()
+        return target
+
+
+class _FileGrid:
+    """What sourceareas needs of the DEM's grid, read from its dataset (not its cells)."""
+
+    def __init__(self, ds, layer):
+        gt = ds.GetGeoTransform(can_return_null=True)
+        if gt is None or gt[2] != 0 or gt[4] != 0 or not (gt[1] > 0 and gt[5] < 0):
+            raise QgsProcessingException(
+                "DEM: not a north-up grid (geotransform {}); warp it first (gdalwarp)."
+                .format(gt))
+        self.geotransform = tuple(float(v) for v in gt)
+        self.width, self.height = ds.RasterXSize, ds.RasterYSize
+        self.x_min, self.cell_w = self.geotransform[0], self.geotransform[1]
+        self.y_max, self.cell_h = self.geotransform[3], -self.geotransform[5]
+        self.crs_wkt = ds.GetProjection() or layer.crs().toWkt()
+
+
+def _nodata_cells(band, row0, rows, cols):
+    """True on the DEM cells of rows row0.. without data: the band's nodata value, its mask
+    band, NaN or infinities (as raster_io.read_raster)."""
+    values = band.ReadAsArray(0, row0, cols, rows).astype(np.float64)
+    bad = ~np.isfinite(values)
+    nodata = band.GetNoDataValue()
+    if nodata is not None:
+        bad |= values == nodata
+    if not band.GetMaskFlags() & gdal.GMF_ALL_VALID:
+        bad |= band.GetMaskBand().ReadAsArray(0, row0, cols, rows) == 0
+    return bad

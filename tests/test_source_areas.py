@@ -177,3 +177,36 @@ def test_output_runs_into_simulaterockfall(run_alg, tmp_path):
     assert results["RELEASED_BLOCKS"] == 2 * len(data.read_features(
         tmp_path / "sources.gpkg")[1])
     assert gdal.Open(params["REACH_PROBABILITY"]) is not None
+
+
+def test_strips_give_the_points_of_the_whole_grid(run_alg, tmp_path, monkeypatch):
+    """The DEM read in strips of one thinning block of rows (instead of all at once): the
+    same points, fields and summary."""
+    from rockgis.algorithms import source_areas
+    whole, whole_path = run_sources(run_alg, tmp_path, SPACING=6.0)
+    monkeypatch.setattr(source_areas, "STRIP_CELLS", 1)
+    strips, strips_path = run_sources(run_alg, tmp_path, SPACING=6.0,
+                                      OUTPUT=str(tmp_path / "strips.gpkg"))
+    assert strips["N_POINTS"] == whole["N_POINTS"] > 10
+    assert strips["SOURCE_AREA_M2"] == whole["SOURCE_AREA_M2"]
+    assert rows_cols(strips_path) == rows_cols(whole_path)
+
+
+def test_nodata_cells_are_no_source(run_alg, tmp_path):
+    """Nodata in the band: no point on it or on the cells whose slope needs it."""
+    dem = band_dem()
+    dem[25:30, 10:20] = -9999.0
+    path = data.write_raster(str(tmp_path / "holes.tif"), dem, nodata=-9999.0)
+    res, out = run_sources(run_alg, tmp_path, DEM=path, SPACING=2.0)
+    _names, points = rows_cols(out)
+    assert points
+    assert not [p for p in points if 25 <= p[0] < 30 and 10 <= p[1] < 20]
+    # the rest of the band is there
+    assert {p[0] for p in points} == set(range(BAND[0], BAND[1] + 1))
+
+
+def test_a_mask_that_misses_the_dem_is_refused(run_alg, tmp_path):
+    mask = write_polygon(tmp_path, "far.gpkg", data.X0 + 5000.0, data.Y0 + 5000.0,
+                         data.X0 + 5100.0, data.Y0 + 5100.0)
+    with pytest.raises(QgsProcessingException, match="MASK/EXCLUDE: none of the"):
+        run_sources(run_alg, tmp_path, MASK=mask)

@@ -57,3 +57,22 @@ def test_summary_and_empty():
     assert rows.size == 0
     source[1, 1:3] = True
     assert source_summary(source, 2.0, 3.0, 1) == {"cells": 2, "area_m2": 12.0, "n_points": 1}
+
+
+def test_strips_of_whole_blocks_give_the_whole_grid_points():
+    """block_candidates on strips (as rockgis:sourceareas reads a DEM) then spaced_points:
+    the points of thin_to_spacing on the whole grid, with ties."""
+    from rockgis.rockfall.sources import block_candidates, spaced_points
+    rng = np.random.default_rng(5)
+    slope = np.round(rng.uniform(0.0, 90.0, (97, 61)))      # many equal slopes
+    source = slope > 45.0
+    whole = thin_to_spacing(source, slope, 2.0, 3.0, 10.0)
+    br, bc = block_cells(10.0, 2.0, 3.0)
+    for strip in (br, 3 * br, 100 * br):
+        found = [block_candidates(source[r0:r0 + strip], slope[r0:r0 + strip], r0, br, bc)
+                 for r0 in range(0, source.shape[0], strip)]
+        rows, cols, s = (np.concatenate([f[i] for f in found]) for i in range(3))
+        keep = spaced_points(rows, cols, s, source.shape, 2.0, 3.0, 10.0)
+        np.testing.assert_array_equal(rows[keep], whole[0])
+        np.testing.assert_array_equal(cols[keep], whole[1])
+        np.testing.assert_array_equal(s[keep], slope[whole])
