@@ -182,7 +182,9 @@ def test_windows_that_may_not_grow_report_the_cut_blocks(case, clusters):
     np.testing.assert_array_equal(res.stops["x"][keep], local.stops["x"][~cut])
 
 
-def test_a_worker_killed_mid_run_changes_nothing():
+@pytest.mark.parametrize("per_task", [False, True])
+def test_a_worker_killed_mid_run_changes_nothing(per_task, tmp_path):
+    """Also with the stops written per task: a task run again rewrites its whole file."""
     # enough work (40 tasks of 1000 blocks) that the run is still going when a task is done
     terr, rel, params = slope_run(n=40000, fragmentation=False)
     local = run(terr, rel, params, seed=7)
@@ -202,11 +204,16 @@ def test_a_worker_killed_mid_run_changes_nothing():
 
     try:
         res = simulate_distributed(terr, rel, params, seed=7, client=client, tasks=40,
-                                   progress=progress)
+                                   progress=progress,
+                                   stop_folder=tmp_path / "stops" if per_task else None)
     finally:
         client.close()
         cluster.close()
     assert killed and killed[0][1] < 1.0
+    if per_task:
+        # one whole file per task (a write cut by the kill leaves only a .tmp beside it)
+        assert len([n for n in os.listdir(tmp_path / "stops") if n.endswith(".npz")]) == 40
+        res.stops = _gathered(res.stops)
     assert_same(local, res)
 
 

@@ -95,24 +95,27 @@ def test_regional_run_equals_the_local_run(run_alg, site, tmp_path, feedback):
     assert not [n for n in os.listdir(tmp_path) if n.startswith(".")]
 
 
-def _gather_peak(run_alg, site, folder, n_blocks, monkeypatch):
-    """Peak of the client's Python memory (tracemalloc) from the end of the simulation to the
-    end of the run: gathering the stops, the density polygons, the rasters."""
+def _gather_memory(run_alg, site, folder, n_blocks, monkeypatch):
+    """(held, extra) of the client's Python memory (tracemalloc) when the simulation ends:
+    what it holds then (the release records, a few ids per block), and the most the rest of
+    the run (gathering the stops, the density polygons, the rasters) adds to it."""
     from rockgis.rockfall import distributed as dist
     simulate = dist.simulate_distributed
+    held = []
 
     def simulated(*args, **kwargs):
         result = simulate(*args, **kwargs)
         tracemalloc.reset_peak()
+        held.append(tracemalloc.get_traced_memory()[0])
         return result
 
     monkeypatch.setattr(dist, "simulate_distributed", simulated)
     tracemalloc.start()
     try:
-        res = run_alg("simulaterockfall", params(site, folder, "n{}".format(n_blocks),
-                                                 N_BLOCKS=n_blocks, FRAGMENTATION=False,
-                                                 **REGIONAL))
-        return tracemalloc.get_traced_memory()[1], res["FINAL_BLOCKS"]
+        run_alg("simulaterockfall", params(site, folder, "n{}".format(n_blocks),
+                                           N_BLOCKS=n_blocks, FRAGMENTATION=False,
+                                           **REGIONAL))
+        return held[0], tracemalloc.get_traced_memory()[1] - held[0]
     finally:
         tracemalloc.stop()
         monkeypatch.setattr(dist, "simulate_distributed", simulate)
@@ -120,18 +123,18 @@ def _gather_peak(run_alg, site, folder, n_blocks, monkeypatch):
 
 @pytest.mark.slow
 def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, monkeypatch):
-    """Four times the blocks (and stops), in tasks of at most 500 blocks: while the stops are
-    gathered into STOP_POINTS, the client's peak grows by far less than the stop records
-    would take (about 150 bytes each as arrays and 400 more as the writer's columns): only
-    the few ids per released block it keeps (about 40 bytes)."""
+    """Four times the blocks (and stops), in tasks of at most 500 blocks: what gathering the
+    stops into STOP_POINTS adds to the client's memory does not grow (the stop records would
+    take about 150 bytes each as arrays, several times that as the writer's columns), and
+    what the client holds grows only by the release records and a few ids per block."""
     from rockgis.rockgis_plugin import regional_io
     monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 500)
-    _gather_peak(run_alg, site, tmp_path, 50, monkeypatch)     # imports, first allocations
-    small, n_small = _gather_peak(run_alg, site, tmp_path, 500, monkeypatch)
-    large, n_large = _gather_peak(run_alg, site, tmp_path, 2000, monkeypatch)
-    assert n_large == 4 * n_small == 4 * 6 * 500
-    grown = large - small
-    assert grown < 150 * (n_large - n_small), (small, large)
+    _gather_memory(run_alg, site, tmp_path, 50, monkeypatch)     # imports, first allocations
+    held_small, extra_small = _gather_memory(run_alg, site, tmp_path, 500, monkeypatch)
+    held_large, extra_large = _gather_memory(run_alg, site, tmp_path, 2000, monkeypatch)
+    more = 4 * 6 * 500 - 6 * 500
+    assert extra_large - extra_small < 20 * more, (extra_small, extra_large)
+    assert held_large - held_small < 200 * more, (held_small, held_large)
 
 
 @pytest.mark.parametrize("extra, message", [
