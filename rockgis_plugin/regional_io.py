@@ -82,7 +82,9 @@ def regional_parameters():
             "polygons come from the merged grid of stops per cell. Needs MAX_RUNOUT, a DEM "
             "file the workers can read, one repetition, GeoTIFF raster outputs, and no "
             "trajectories, barriers, evaluation lines, forest or convergence batches. The same "
-            "seed gives the same stops and raster values as an ordinary run.")),
+            "seed gives the same stops and raster values as an ordinary run, except on DEMs "
+            "with nodata holes: a window cannot tell a hole from the DEM's outline, so "
+            "pieces that reach one end as left_dem, not nodata.")),
         (folder, tr(
             "Regional runs: a folder this computer and every Dask worker can read and write "
             "(a shared file system for a remote cluster), for the stop files of the tasks and "
@@ -511,9 +513,11 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
         if feedback.isCanceled():
             raise alg.cancelled()
         n_stops = result.stops.count
+        done = [0]
 
         def step(count=0):
-            feedback.setProgress(85.0 + 15.0 * min(1.0, count / max(n_stops, 1)))
+            done[0] += count
+            feedback.setProgress(85.0 + 15.0 * min(1.0, done[0] / max(n_stops, 1)))
             return feedback.isCanceled()
 
         trees = False
