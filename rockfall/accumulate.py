@@ -192,6 +192,21 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     return result
 
 
+def sparse_summaries(summaries, shape):
+    """The per-cell summaries (SUMMARY_FIELDS, 2-D or flat over a window of ``shape``) of
+    the passed cells only: {"cells": flat indices into the window, "shape", and each field at
+    those cells; e_hist / h_hist as they are}. What a distributed task sends: a window holds
+    mostly cells no piece passed (RasterMerge.add takes either form, with the same sums)."""
+    passage = np.asarray(summaries["passage"]).ravel()
+    cells = np.flatnonzero(passage)
+    out = {"cells": cells, "shape": (int(shape[0]), int(shape[1]))}
+    for key in ("passage", "reach", "e_max", "h_max", "e_sum", "h_sum", "hist_row"):
+        out[key] = np.asarray(summaries[key]).ravel()[cells]
+    out["e_hist"] = summaries["e_hist"]
+    out["h_hist"] = summaries["h_hist"]
+    return out
+
+
 class RasterMerge:
     """Exact sum of per-cell summaries of windows into a grid of ``shape`` whose first cell
     is (row0, col0) of the whole grid (the whole grid itself, or one output tile).
@@ -215,7 +230,11 @@ class RasterMerge:
 
     def add(self, row0, col0, part):
         """Add the summaries ``part`` (SUMMARY_FIELDS; 2-D window arrays, or flat with
-        part['shape']) of the window starting at (row0, col0) of the whole grid."""
+        part['shape']; or sparse, sparse_summaries) of the window starting at (row0, col0) of
+        the whole grid."""
+        if "cells" in part:
+            self._add_sparse(row0, col0, part)
+            return
         w_rows, w_cols = part["passage"].shape
         # overlap of the window with this grid, in whole-grid rows and columns
         r_a, r_b = max(row0, self.row0), min(row0 + w_rows, self.row0 + self.shape[0])
@@ -238,6 +257,31 @@ class RasterMerge:
             return
         src = p_rows[wr, wc]
         cells = (wr + (r_a - self.row0)) * self.shape[1] + (wc + (c_a - self.col0))
+        self._add_hist(cells, src, part)
+
+    def _add_sparse(self, row0, col0, part):
+        """add() of a sparse part: the passed cells of its window only."""
+        w_cols = int(part["shape"][1])
+        rows = part["cells"] // w_cols + (row0 - self.row0)
+        cols = part["cells"] % w_cols + (col0 - self.col0)
+        sel = np.flatnonzero((rows >= 0) & (rows < self.shape[0])
+                             & (cols >= 0) & (cols < self.shape[1]))
+        if not sel.size:
+            return
+        own = rows[sel] * self.shape[1] + cols[sel]
+        s = self.s
+        # one entry per cell: fancy-index additions have no repeated indices
+        for key in ("passage", "reach", "e_sum", "h_sum"):
+            s[key][own] += part[key][sel]
+        for key in ("e_max", "h_max"):
+            s[key][own] = np.maximum(s[key][own], part[key][sel])
+        p_rows = part["hist_row"][sel]
+        has = p_rows >= 0
+        if has.any():
+            self._add_hist(own[has], p_rows[has], part)
+
+    def _add_hist(self, cells, src, part):
+        """The histogram rows ``src`` of the part into those of this grid's ``cells``."""
         rows = self.s["hist_row"][cells]
         new = rows < 0
         n_new = int(new.sum())

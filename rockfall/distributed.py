@@ -42,7 +42,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .accumulate import (STOP_FIELDS, RasterMerge, assemble, derived_rasters, piece_bases,
-                         stop_records)
+                         sparse_summaries, stop_records)
 from .barriers import RAW_FIELDS, RECORD_FIELDS
 from .coverage import CoverageTable
 from .params import Params
@@ -465,12 +465,14 @@ def result_part(res, index, window, root_ids, reruns=0, cut=None, trajectories=F
         "stops": raw, "root": np.asarray(st["root_id"], np.int64),
         "root_ids": np.asarray(root_ids, np.int64),
         "pieces_per_root": res.pieces_per_root,
-        "summaries": {"passage": res.passage, "reach": res.reach,
-                      "e_max": res.energy_max.astype(np.float32),
-                      "h_max": res.height_max.astype(np.float32),
-                      "e_sum": res.sums["e_sum"], "h_sum": res.sums["h_sum"],
-                      "hist_row": res.sums["hist_row"], "e_hist": res.sums["e_hist"],
-                      "h_hist": res.sums["h_hist"]},
+        # the passed cells only (a window is mostly cells no piece passed)
+        "summaries": sparse_summaries(
+            {"passage": res.passage, "reach": res.reach,
+             "e_max": res.energy_max.astype(np.float32),
+             "h_max": res.height_max.astype(np.float32),
+             "e_sum": res.sums["e_sum"], "h_sum": res.sums["h_sum"],
+             "hist_row": res.sums["hist_row"], "e_hist": res.sums["e_hist"],
+             "h_hist": res.sums["h_hist"]}, res.passage.shape),
         "breakages": res.summary["breakages"], "capped": res.summary["capped_breakages"],
         "lines": lines, "crossings": crossings, "forested": bool(res.tree_impacts),
         "seconds": _time.perf_counter() - t0 if t0 is not None else 0.0,
@@ -480,10 +482,17 @@ def result_part(res, index, window, root_ids, reruns=0, cut=None, trajectories=F
 # ---------------------------------------------------------------------------------------------
 # the client side
 
-def plan_tasks(releases, grid, n_tasks, halo_m):
+#: Most neighbouring bins (of the halo's size, along a row of bins) one task of
+#: ``blocks_per_task`` may take: its window then spans at most this many bins plus the halo.
+MAX_BINS_PER_TASK = 4
+
+
+def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None):
     """Lists of global block indices, one per task. With a halo, blocks are grouped by
     their position (bins of the halo's size, row by row), so a task's window stays small;
-    the result does not depend on the split."""
+    with ``blocks_per_task`` too, a task never takes blocks of more than MAX_BINS_PER_TASK
+    neighbouring bins of one row (nor more than that many blocks), so its window is bounded
+    by the halo whatever the region's size. The result does not depend on the split."""
     n = len(releases)
     n_tasks = max(1, min(int(n_tasks), n))
     if halo_m is None:
@@ -494,7 +503,27 @@ def plan_tasks(releases, grid, n_tasks, halo_m):
         bx = np.floor((releases.x - x0) / size).astype(np.int64)
         by = np.floor((y0 - releases.y) / size).astype(np.int64)
         order = np.lexsort((np.arange(n), bx, by))
+        if blocks_per_task:
+            return _bin_tasks(order, bx[order], by[order], int(blocks_per_task))
     return [np.sort(part) for part in np.array_split(order, n_tasks) if part.size]
+
+
+def _bin_tasks(order, bx, by, per_task):
+    """Tasks of at most ``per_task`` blocks from the bin-ordered blocks ``order`` (their bins
+    bx, by): neighbouring bins of a row share a task while it has room and spans at most
+    MAX_BINS_PER_TASK bins; a bin with more blocks is split."""
+    tasks, start = [], 0
+    first_bx = bx[0] if bx.size else 0
+    for i in range(1, order.size + 1):
+        end = i == order.size
+        if not end and by[i] == by[start] and bx[i] - first_bx < MAX_BINS_PER_TASK \
+                and i - start < per_task:
+            continue
+        tasks.append(np.sort(order[start:i]))
+        start = i
+        if not end:
+            first_bx = bx[i]
+    return tasks
 
 
 def _client(distributed, client, scheduler, n_workers, threads_per_worker):
@@ -621,7 +650,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             n_tasks = math.ceil(len(releases) / int(blocks_per_task))
         else:
             n_tasks = tasks or TASKS_PER_THREAD * n_threads
-        plan = plan_tasks(releases, grid, n_tasks, max_runout_m)
+        plan = plan_tasks(releases, grid, n_tasks, max_runout_m, blocks_per_task)
         # the code archive once to every worker, not with every task (it is ~150 kB: with
         # many tasks the client would hold one copy per task it has not sent yet)
         code_ref = cl.scatter([code], broadcast=True, hash=False)[0]

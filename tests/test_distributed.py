@@ -29,14 +29,19 @@ def case():
     return terr, rel, params, run(terr, rel, params, seed=7)
 
 
-def assert_same(local, other):
+def assert_same(local, other, summed=False):
+    """Every stop, raster value and summary figure equal; ``summed``: the volumes of a run
+    whose stops stayed with the tasks are sums of the tasks' sums (equal to rounding)."""
     assert set(local.stops) <= set(other.stops)
     for key in local.stops:
         np.testing.assert_array_equal(other.stops[key], local.stops[key], err_msg=key)
     for name in RASTERS:
         np.testing.assert_array_equal(getattr(other, name), getattr(local, name), err_msg=name)
     for key in SUMMARY:
-        assert other.summary[key] == local.summary[key], key
+        if summed and key.endswith("_volume"):
+            assert other.summary[key] == pytest.approx(local.summary[key], rel=1e-12), key
+        else:
+            assert other.summary[key] == local.summary[key], key
 
 
 @pytest.fixture(scope="module")
@@ -214,7 +219,7 @@ def test_a_worker_killed_mid_run_changes_nothing(per_task, tmp_path):
         # one whole file per task (a write cut by the kill leaves only a .tmp beside it)
         assert len([n for n in os.listdir(tmp_path / "stops") if n.endswith(".npz")]) == 40
         res.stops = _gathered(res.stops)
-    assert_same(local, res)
+    assert_same(local, res, summed=per_task)
 
 
 def test_cancel_through_progress(case, clusters):
@@ -311,3 +316,25 @@ def test_stops_per_task_refuse_what_goes_with_the_stops(case, tmp_path):
     with pytest.raises(ValueError, match="stop_folder.*trajectories"):
         simulate_distributed(terr, rel, params, seed=7, client=object(), trajectories=True,
                              stop_folder=tmp_path)
+
+
+def test_tasks_of_a_regional_run_stay_within_a_few_bins():
+    """plan_tasks with blocks_per_task: every block in exactly one task, no task over its
+    count, and each task's blocks within MAX_BINS_PER_TASK bins of one row (so its window is
+    bounded by the halo, not by the region's width)."""
+    from types import SimpleNamespace
+
+    from rockgis.rockfall.distributed import MAX_BINS_PER_TASK, plan_tasks
+
+    class Blocks(SimpleNamespace):
+        def __len__(self):
+            return self.x.size
+
+    rng = np.random.default_rng(1)
+    blocks = Blocks(x=rng.uniform(0.0, 20000.0, 10000), y=rng.uniform(-20000.0, 0.0, 10000))
+    plan = plan_tasks(blocks, (10000, 10000, 0.0, 0.0, 2.0, 2.0), 4, 500.0, 300)
+    np.testing.assert_array_equal(np.sort(np.concatenate(plan)), np.arange(10000))
+    assert max(p.size for p in plan) <= 300
+    for p in plan:
+        assert np.ptp(np.floor(blocks.x[p] / 500.0)) < MAX_BINS_PER_TASK
+        assert np.ptp(np.floor(-blocks.y[p] / 500.0)) == 0
