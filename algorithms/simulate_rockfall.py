@@ -41,7 +41,8 @@ from ..rockfall.statistics import deposit_runout
 from ..rockgis_plugin.compat import (GEOMETRY_LINESTRING_Z, GEOMETRY_NONE, GEOMETRY_POINT_Z,
                                      QT_TRANSLATE_NOOP, SOURCE_LINE, SOURCE_POINT, SOURCE_POLYGON,
                                      SOURCE_VECTOR, check_dependencies)
-from ..rockgis_plugin.density import density_polygons, parse_percentages, write_density_polygons
+from ..rockgis_plugin.density import (StageFeedback, density_polygons, parse_percentages,
+                                      write_density_polygons)
 from ..rockgis_plugin.outputs import check_destinations, remove_outputs
 from ..rockgis_plugin.phase_times import PhaseTimes, clock_line, mark
 from ..rockgis_plugin.simulation_inputs import (add_simulation_parameters, check_inputs,
@@ -61,20 +62,6 @@ WRITE_BATCH = 256
 
 #: The fields of the DENSITY_POLYGONS output (rockgis_plugin.density.DENSITY_FIELDS).
 DENSITY_POLYGON_FIELDS = ("percent", "area_m2")
-
-
-class _StageFeedback:
-    """The part of a feedback a stage uses (isCanceled, setProgress), with the stage's 0-100 %
-    mapped onto [start, start + share] of the whole progress bar."""
-
-    def __init__(self, feedback, start, share):
-        self.feedback, self.start, self.share = feedback, start, share
-
-    def isCanceled(self):
-        return self.feedback.isCanceled()
-
-    def setProgress(self, percent):
-        self.feedback.setProgress(self.start + self.share * min(max(percent, 0.0), 100.0) / 100.0)
 
 
 class SimulateRockfallAlgorithm(RockGISAlgorithm):
@@ -654,8 +641,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         if xs.size:
             polygons = density_polygons(xs, ys, None, grid.crs_wkt, cell,
                                         DENSITY_BANDWIDTH_CELLS * cell, percentages,
-                                        feedback=_StageFeedback(feedback, SIMULATION_SHARE,
-                                                                DENSITY_SHARE))
+                                        feedback=StageFeedback(feedback, SIMULATION_SHARE,
+                                                               DENSITY_SHARE))
         if feedback.isCanceled():
             raise self.cancelled()
         times.lap("density polygons")

@@ -19,6 +19,20 @@ from .compat import GEOMETRY_MULTIPOLYGON, make_fields
 from ..rockfall.density import density_regions
 
 
+class StageFeedback:
+    """The part of a feedback a stage uses (isCanceled, setProgress), with the stage's 0-100 %
+    mapped onto [start, start + share] of the whole progress bar."""
+
+    def __init__(self, feedback, start, share):
+        self.feedback, self.start, self.share = feedback, start, share
+
+    def isCanceled(self):
+        return self.feedback.isCanceled()
+
+    def setProgress(self, percent):
+        self.feedback.setProgress(self.start + self.share * min(max(percent, 0.0), 100.0) / 100.0)
+
+
 def trace_mask(mask, geotransform, crs_wkt):
     """Polygons of the cells where ``mask`` is 1, as a list of QgsGeometry (GDAL Polygonize).
 

@@ -418,7 +418,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
     from ..rockfall import Cancelled
     from ..rockfall import distributed as dist
     from ..rockfall.streams import derive_seed
-    from .density import parse_percentages, write_density_polygons
+    from .density import StageFeedback, parse_percentages, write_density_polygons
     from .gdal_window import GdalWindowReader
     from .outputs import check_destinations, remove_outputs
     from .phase_times import PhaseTimes
@@ -508,7 +508,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
         bandwidth_cells, density_fields = density
         polygons = tiled_density_polygons(writer.count_path, bandwidth_cells * cell,
                                           percentages, work, tile=max(tile, 256),
-                                          feedback=None)
+                                          feedback=StageFeedback(feedback, 80.0, 5.0))
         times.lap("density polygons")
         if feedback.isCanceled():
             raise alg.cancelled()

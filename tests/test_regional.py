@@ -9,7 +9,7 @@ import tracemalloc
 import numpy as np
 import pytest
 from osgeo import gdal
-from qgis.core import QgsGeometry, QgsProcessingException
+from qgis.core import QgsGeometry, QgsProcessingException, QgsProcessingFeedback
 
 from rockgis_dev import simulate_data as data
 
@@ -176,3 +176,36 @@ def test_regional_coverage_class_missing_from_the_table(run_alg, site, tmp_path)
     with pytest.raises(QgsProcessingException, match="COVERAGE: class.*1.*not in the coverage"):
         run_alg("simulaterockfall", params(site, tmp_path, "cls", COVERAGE_TABLE=str(table),
                                            **REGIONAL))
+
+
+class _Cancel(QgsProcessingFeedback):
+    """Cancels at the first progress report for which ``when(percent)`` is true."""
+
+    def __init__(self, when):
+        super().__init__()
+        self.when = when
+        self.percent = None
+        self.progressChanged.connect(self._progress)
+
+    def _progress(self, percent):
+        if self.percent is None and self.when(percent):
+            self.percent = percent
+            self.cancel()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("when, words", [
+    (lambda p: 0.0 < p < 80.0, "nothing was written"),
+    (lambda p: p > 85.0, "written so far were removed"),
+])
+def test_a_cancelled_regional_run_leaves_no_output(registry, processing_context, site,
+                                                   tmp_path, when, words, monkeypatch):
+    from rockgis.rockgis_plugin import regional_io
+    monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 500)     # 36 tasks: progress
+    p = params(site, tmp_path, "out", N_BLOCKS=3000, FRAGMENTATION=False, **REGIONAL)
+    alg = registry.createAlgorithmById("rockgis:simulaterockfall")
+    feedback = _Cancel(when)
+    with pytest.raises(QgsProcessingException, match="Cancelled by the user") as err:
+        alg.run(p, processing_context, feedback, catchExceptions=False)
+    assert feedback.percent is not None and words in str(err.value)
+    assert not [n for n in os.listdir(tmp_path) if n.startswith("out") or n.startswith(".")]
