@@ -39,6 +39,9 @@ OUTPUT_FIELDS = [("n_blocks", "int"), ("volume", "double"), ("height", "double")
 #: Cells read at a time (a strip of whole thinning blocks of about this many cells).
 STRIP_CELLS = 4_000_000
 
+#: GDAL block cache while sourceareas runs (restored after it).
+GDAL_CACHE_BYTES = 128 * 1024 * 1024
+
 #: Creation options of the temporary slope and mask rasters.
 _TILED = ["TILED=YES", "COMPRESS=DEFLATE", "BIGTIFF=IF_SAFER", "SPARSE_OK=TRUE"]
 
@@ -61,7 +64,9 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         "Sci. 9, 1643-1653: about 40-50 "
         "degrees depending on the DEM): a default to adapt to the DEM's "
         "resolution, steeper thresholds for finer DEMs. The DEM must be in a projected CRS in "
-        "metres.")
+        "metres. The cells of the DEM's outer ring are never sources (a release point needs "
+        "the cells around it). The DEM is read strip by strip, so regional DEMs of hundreds "
+        "of millions of cells need no more memory than a strip.")
 
     DEM = "DEM"
     SLOPE_THRESHOLD = "SLOPE_THRESHOLD"
@@ -169,10 +174,15 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         check_destinations(self, parameters, context, [self.OUTPUT])
 
         work = tempfile.mkdtemp(prefix="rockgis-sources-")
+        cache = gdal.GetCacheMax()
         try:
+            # GDAL's block cache (5 % of the RAM by default) would fill with the slope's and
+            # the masks' blocks: a strip's worth is enough
+            gdal.SetCacheMax(min(cache, GDAL_CACHE_BYTES))
             grid, n_steep, cells, (rows, cols, slopes) = self._source_cells(
                 layer, threshold, spacing, masks, context, feedback, work)
         finally:
+            gdal.SetCacheMax(cache)
             shutil.rmtree(work, ignore_errors=True)
         summary = {"cells": cells, "area_m2": float(cells * grid.cell_w * grid.cell_h),
                    "n_points": int(rows.size)}
@@ -251,6 +261,13 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
                 max_slope = max(max_slope, float(np.nanmax(slope)))
             steep = ~bad & (slope > threshold)
             n_steep += int(steep.sum())
+            # the DEM's outer ring is never a source: a release point needs the cells around
+            # it (simulaterockfall's ground is bilinear between cell centres)
+            steep[:, 0] = steep[:, -1] = False
+            if r0 == 0:
+                steep[0] = False
+            if r0 + nr == grid.height:
+                steep[-1] = False
             for ds, inside in burnt:
                 mask = ds.GetRasterBand(1).ReadAsArray(0, r0, grid.width, nr) == 1
                 steep &= mask if inside else ~mask

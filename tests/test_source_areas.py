@@ -16,6 +16,9 @@ ROWS, COLS = 60, 50
 #: average 10 and 60 degrees (about 44 degrees, below the 45 of the default).
 BAND = (21, 38)
 N_BAND_ROWS = BAND[1] - BAND[0] + 1
+#: Columns of the band that may hold a point: the DEM's outer ring never does (a release
+#: point needs the cells around it).
+INNER_COLS = range(1, COLS - 1)
 
 
 def band_dem():
@@ -85,7 +88,8 @@ def test_points_only_in_the_band_at_the_spacing(run_alg, tmp_path, feedback):
     for *_rc, attrs in points:
         assert attrs["n_blocks"] == 10 and attrs["volume"] == 1.0 and attrs["height"] == 1.0
         assert attrs["slope_deg"] == pytest.approx(60.0, abs=0.01)
-    assert results["SOURCE_AREA_M2"] == pytest.approx(N_BAND_ROWS * COLS * CELL * CELL)
+    assert results["SOURCE_AREA_M2"] == pytest.approx(N_BAND_ROWS * len(INNER_COLS) * CELL
+                                                      * CELL)
     assert "release points" in feedback.text()
 
 
@@ -93,8 +97,8 @@ def test_spacing_of_one_cell_keeps_the_band(run_alg, tmp_path):
     results, path = run_sources(run_alg, tmp_path, SPACING=CELL, N_BLOCKS=3, BLOCK_VOLUME=2.5,
                                 RELEASE_HEIGHT=0.0)
     _names, points = rows_cols(path)
-    assert len(points) == N_BAND_ROWS * COLS == results["N_POINTS"]
-    band = {(r, c) for r in range(BAND[0], BAND[1] + 1) for c in range(COLS)}
+    assert len(points) == N_BAND_ROWS * len(INNER_COLS) == results["N_POINTS"]
+    band = {(r, c) for r in range(BAND[0], BAND[1] + 1) for c in INNER_COLS}
     assert {(r, c) for r, c, *_ in points} == band
     attrs = points[0][4]
     assert (attrs["n_blocks"], attrs["volume"], attrs["height"]) == (3, 2.5, 0.0)
@@ -116,7 +120,7 @@ def test_exclude_removes_the_points_inside(run_alg, tmp_path):
     results, path = run_sources(run_alg, tmp_path, EXCLUDE=exclude, SPACING=CELL)
     _names, points = rows_cols(path)
     assert points and not any(10 <= c <= 29 for _r, c, *_ in points)
-    assert results["SOURCE_AREA_M2"] == pytest.approx(N_BAND_ROWS * 30 * CELL * CELL)
+    assert results["SOURCE_AREA_M2"] == pytest.approx(N_BAND_ROWS * 28 * CELL * CELL)
 
 
 def test_mask_in_another_crs_is_reprojected(run_alg, tmp_path, feedback):
@@ -210,3 +214,16 @@ def test_a_mask_that_misses_the_dem_is_refused(run_alg, tmp_path):
                          data.X0 + 5100.0, data.Y0 + 5100.0)
     with pytest.raises(QgsProcessingException, match="MASK/EXCLUDE: none of the"):
         run_sources(run_alg, tmp_path, MASK=mask)
+
+
+def test_no_point_on_the_outer_ring(run_alg, tmp_path):
+    """A DEM steep everywhere: points everywhere but on the first and last rows and columns,
+    which simulaterockfall refuses as release points."""
+    z = 500.0 - np.arange(ROWS)[:, None] * CELL * 2.0 + 0.0 * np.arange(COLS)[None, :]
+    path = data.write_raster(str(tmp_path / "steep.tif"), z.astype(np.float32))
+    results, out = run_sources(run_alg, tmp_path, DEM=path, SPACING=CELL)
+    _names, points = rows_cols(out)
+    rows = {r for r, *_ in points}
+    cols = {c for _r, c, *_ in points}
+    assert rows == set(range(1, ROWS - 1)) and cols == set(INNER_COLS)
+    assert results["N_POINTS"] == (ROWS - 2) * (COLS - 2)
