@@ -12,6 +12,10 @@ import numpy as np
 from osgeo import gdal
 
 
+#: The most GDAL may cache per worker process once a reader opens its files (bytes).
+CACHE_BYTES = 256 * 1024 * 1024
+
+
 class GdalWindowReader:
     """Windows of a DEM file (band ``band``) and optionally of a coverage class raster on
     exactly the DEM's grid (same size and geotransform; resample it first otherwise).
@@ -43,6 +47,10 @@ class GdalWindowReader:
 
     def _open(self):
         if self._ds is None:
+            # a worker reads windows once each: GDAL's block cache (5 % of the RAM by default,
+            # per process) would only hold blocks no task reads again
+            if gdal.GetCacheMax() > CACHE_BYTES:
+                gdal.SetCacheMax(CACHE_BYTES)
             ds = gdal.Open(self.dem_path)
             if ds is None:
                 raise ValueError(f"DEM {self.dem_path}: cannot be opened by GDAL")

@@ -49,6 +49,9 @@ TILED_GTIFF = ["TILED=YES", "COMPRESS=DEFLATE", "BIGTIFF=YES", "SPARSE_OK=TRUE"]
 #: task's stop file at a time (and a worker's records), whatever the number of blocks.
 BLOCKS_PER_TASK = 20000
 
+#: GDAL's block cache in the client during a regional run (bytes).
+GDAL_CACHE_BYTES = 256 * 1024 * 1024
+
 #: Cells per side of the blocks in which the client reads a file (coverage checks).
 SCAN_BLOCK = 2048
 
@@ -454,6 +457,10 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
     work = tempfile.mkdtemp(prefix="rockgis-regional-", dir=work_root or None)
     writer = None
     written = []
+    cache = gdal.GetCacheMax()
+    # GDAL's block cache (5 % of the RAM by default) would fill with the tiles written: a
+    # few tiles' worth is enough (restored at the end)
+    gdal.SetCacheMax(min(cache, GDAL_CACHE_BYTES))
     try:
         cover = prepare_cover(alg.parameterAsRasterLayer(parameters, "COVERAGE", context),
                               grid, table, default_class, work, feedback)
@@ -559,6 +566,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
         remove_outputs(written, context)
         raise
     finally:
+        gdal.SetCacheMax(cache)
         shutil.rmtree(work, ignore_errors=True)
 
 
