@@ -53,6 +53,10 @@ from .terrain import nodata_codes
 #: tasks per worker thread, so a lost worker costs little and the load stays balanced.
 TASKS_PER_THREAD = 4
 
+#: Tasks queued or running per worker thread at a time (they are submitted in their order as
+#: others finish).
+IN_FLIGHT_PER_THREAD = 2
+
 #: Seconds between checks for cancellation while tasks run.
 POLL_S = 0.1
 
@@ -669,23 +673,20 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                 "barriers": barriers.to_dict() if barriers is not None else None,
                 "forest": stand,
                 "stop_folder": None if stop_folder is None else str(stop_folder)}
-        futures = []
-        windows = []
-        for k, ids in enumerate(plan):
+        windows = [window_for(releases.x[ids], releases.y[ids],
+                              max_halo_m if tiled else max_runout_m, grid) for ids in plan]
+
+        def submit(k):
+            ids = plan[k]
             task = dict(base, index=k, root_ids=ids, releases={
                 name: getattr(releases, name)[ids] for name in releases.FIELDS})
-            windows.append(window_for(releases.x[ids], releases.y[ids],
-                                      max_halo_m if tiled else max_runout_m, grid))
-            futures.append(cl.submit(remote.call, code_ref,
-                                     ("rockfall", "distributed", "run_task"),
-                                     task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}"))
+            return cl.submit(remote.call, code_ref, ("rockfall", "distributed", "run_task"),
+                             task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}")
+
         merged = _Merge(shape, len(releases), tile_size if tiled else None, tile_writer,
                         windows, streamed=stop_folder is not None)
-        try:
-            _collect(distributed, futures, merged, progress)
-        except BaseException:
-            cl.cancel(futures)
-            raise
+        _collect(distributed, cl, submit, len(plan), IN_FLIGHT_PER_THREAD * n_threads + 2,
+                 merged, progress)
         n_workers_seen = len(cl.nthreads())
     finally:
         for thing in to_close:
@@ -698,21 +699,36 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     return result
 
 
-def _collect(distributed, futures, merged, progress):
-    """Merge the task results as they finish; between them, ask ``progress`` (every
-    POLL_S seconds) whether to cancel."""
+def _collect(distributed, cl, submit, n_tasks, in_flight, merged, progress):
+    """Run the tasks ``submit(0..n_tasks-1)`` (in their order, at most ``in_flight`` at a
+    time, so the tiles of a regional run are finished in order and only a front of them is
+    open) and merge their results as they finish; between them, ask ``progress`` (every
+    POLL_S seconds) whether to cancel. On any error or a cancel, the tasks still running are
+    cancelled."""
+    live = [submit(k) for k in range(min(in_flight, n_tasks))]
+    next_k = len(live)
     done = 0
-    ready = distributed.as_completed(futures)
-    while not ready.is_empty():
-        batch = ready.next_batch(block=False)
-        for fut in batch:
-            merged.add(fut.result())
-            fut.release()
-            done += 1
-        if progress is not None and progress(done / len(futures)):
-            raise Cancelled("cancelled by the user")
-        if not batch:
-            _time.sleep(POLL_S)
+    ready = distributed.as_completed(live)
+    try:
+        while not ready.is_empty():
+            batch = ready.next_batch(block=False)
+            for fut in batch:
+                merged.add(fut.result())
+                live.remove(fut)
+                fut.release()
+                done += 1
+                if next_k < n_tasks:
+                    new = submit(next_k)
+                    next_k += 1
+                    live.append(new)
+                    ready.add(new)
+            if progress is not None and progress(done / n_tasks):
+                raise Cancelled("cancelled by the user")
+            if not batch:
+                _time.sleep(POLL_S)
+    except BaseException:
+        cl.cancel(live)
+        raise
 
 
 class _Merge:
