@@ -232,10 +232,14 @@ def check_points(grid, x, y, fid):
 
     ds = grid.dataset()
     band = ds.GetRasterBand(1)
-    # the centre to the north-west of the point: the bilinear patch's first node
-    c = np.floor((np.asarray(x) - grid.x_min) / grid.cell_w - 0.5).astype(np.int64)
-    r = np.floor((grid.y_max - np.asarray(y)) / grid.cell_h - 0.5).astype(np.int64)
-    bad = (c < 0) | (r < 0) | (c + 1 >= grid.width) | (r + 1 >= grid.height)
+    # positions in cell-centre units: the usable area is [0, width - 1] x [0, height - 1]
+    # (half a cell inside the edge, as rockfall.Terrain.height); the node to the north-west
+    # of the point is the bilinear patch's first, the last patch also holds the last centre
+    u = (np.asarray(x, np.float64) - grid.x_min) / grid.cell_w - 0.5
+    v = (grid.y_max - np.asarray(y, np.float64)) / grid.cell_h - 0.5
+    bad = ~((u >= 0) & (u <= grid.width - 1) & (v >= 0) & (v <= grid.height - 1))
+    c = np.minimum(np.floor(np.where(bad, 0, u)), grid.width - 2).astype(np.int64)
+    r = np.minimum(np.floor(np.where(bad, 0, v)), grid.height - 2).astype(np.int64)
     for i in np.flatnonzero(~bad):
         values = band.ReadAsArray(int(c[i]), int(r[i]), 2, 2).astype(np.float64)
         bad[i] = grid.nodata_of(values).any()

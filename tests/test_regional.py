@@ -209,3 +209,22 @@ def test_a_cancelled_regional_run_leaves_no_output(registry, processing_context,
         alg.run(p, processing_context, feedback, catchExceptions=False)
     assert feedback.percent is not None and words in str(err.value)
     assert not [n for n in os.listdir(tmp_path) if n.startswith("out") or n.startswith(".")]
+
+
+def test_release_points_on_the_last_cell_centres_are_accepted(tmp_path):
+    """The usable area of a regional run's check is the ordinary run's (rockfall.Terrain):
+    up to the centres of the first and last rows and columns, not beyond."""
+    from rockgis.rockfall import Terrain
+    from rockgis.rockgis_plugin.regional_io import FileGrid, check_points
+    site = write_site(tmp_path)
+    grid = FileGrid(site["DEM"])
+    xs = np.array([X0 + CELL / 2, X0 + (COLS - 0.5) * CELL, X0 + 100.0])
+    ys = np.array([Y0 - CELL / 2, Y0 - (ROWS - 0.5) * CELL, Y0 - (ROWS - 0.5) * CELL])
+    check_points(grid, xs, ys, np.arange(3))
+    z = gdal.Open(site["DEM"]).ReadAsArray().astype(float)
+    terrain = Terrain.from_geotransform(z, (X0, CELL, 0.0, Y0, 0.0, -CELL))
+    assert np.isfinite(terrain.height(xs, ys)).all()
+    for x, y in ((X0 + CELL / 2 - 0.01, Y0 - 10.0), (X0 + 100.0, Y0 - (ROWS - 0.5) * CELL - 0.01)):
+        with pytest.raises(QgsProcessingException, match="feature"):
+            check_points(grid, np.array([x]), np.array([y]), np.array([7]))
+        assert not np.isfinite(terrain.height(np.array([x]), np.array([y]))).all()
