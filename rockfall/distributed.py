@@ -36,6 +36,7 @@ import os
 import sys
 import time as _time
 import uuid
+import warnings
 import zipfile
 from dataclasses import asdict
 
@@ -610,6 +611,10 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     blocks cut by their final window; 0 means the result equals the local run), window_reruns.
     """
     distributed = import_distributed()
+    # a task carries its blocks' release records (about 1 MB for 20,000 blocks), meant so:
+    # not the "large object in the task graph" Dask warns of (the serializer may run in
+    # Dask's own thread, so the filter stays)
+    warnings.filterwarnings("ignore", message="Large object of size", category=UserWarning)
     t_start = _time.perf_counter()
     params, table = check_inputs(releases, params, table)
     if max_runout_m is not None and not (max_runout_m > 0):

@@ -497,9 +497,9 @@ def usable_points(sources, dem, folder):
     return path, kept, total - kept
 
 
-def simulation_params(folder, dem, cover, sources, fragmentation, out_folder):
+def simulation_params(folder, dem, cover, sources, fragmentation, out_folder, tile=1024):
     os.makedirs(out_folder, exist_ok=True)
-    params = dict(DEM=dem, COVERAGE=cover, SOURCES=sources, ENGINE=1, TILE_SIZE=1024,
+    params = dict(DEM=dem, COVERAGE=cover, SOURCES=sources, ENGINE=1, TILE_SIZE=tile,
                   MAX_RUNOUT=500.0, FRAGMENTATION=fragmentation, SEED=1,
                   WORK_FOLDER=folder)
     for key, name in OUTPUTS:
@@ -715,6 +715,8 @@ def main():
     p.add_argument("--spacing", type=float, default=10.0,
                    help="SPACING of sourceareas (m), default 10")
     p.add_argument("--fragmentation", action="store_true", help="FRAGMENTATION on")
+    p.add_argument("--tile-size", type=int, default=1024,
+                   help="TILE_SIZE of the regional run (cells), default 1024")
     p.add_argument("--small", action="store_true",
                    help="2,000 x 2,000 cells and about 50,000 blocks (make bench)")
     p.add_argument("--map", default=None,
@@ -781,10 +783,10 @@ def main():
     if not a.no_warmup:
         warm_up(h, folder, dem, cover, sources, a.fragmentation, out)
     params = simulation_params(folder, dem, cover, sources, a.fragmentation,
-                               os.path.join(folder, "outputs"))
-    out("simulaterockfall: ENGINE 1 (dask, LocalCluster), TILE_SIZE 1024, MAX_RUNOUT 500 m, "
+                               os.path.join(folder, "outputs"), a.tile_size)
+    out("simulaterockfall: ENGINE 1 (dask, LocalCluster), TILE_SIZE {}, MAX_RUNOUT 500 m, "
         "FRAGMENTATION {}, SEED 1 ... (memory sampled every {:g} s)".format(
-            "on" if a.fragmentation else "off", SAMPLE_S))
+            a.tile_size, "on" if a.fragmentation else "off", SAMPLE_S))
     sim = h.run("simulaterockfall", "simulaterockfall", **params)
     out("  load average after it: {:.2f}, {:.2f}, {:.2f}".format(*os.getloadavg()))
     res = sim["results"]
