@@ -14,10 +14,11 @@ What differs from an ordinary run (the same seed gives the same stops and raster
   STOP_POINTS one task at a time (``rockfall.distributed.StreamedStops``), and the density
   polygons come from the merged grid of stops per cell (``rockgis_plugin.tiled_density``).
 
-The client's memory is then bounded by a tile, a task's window and the release points, not by
-the region. What the regional path does not do (refused before any work, naming the
-parameter): repetitions, trajectories, barriers and evaluation lines, forests, convergence
-batches, and raster formats other than GeoTIFF.
+The client then holds the release records and a front of open tiles across the region (its
+width times about two task windows: docs/scaling.md), never the whole grid or every stop; a
+worker holds its task's window. What the regional path does not do (refused before any work,
+naming the parameter): repetitions, trajectories, barriers and evaluation lines, forests,
+convergence batches, and raster formats other than GeoTIFF.
 """
 
 import math
