@@ -126,7 +126,9 @@ def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, mon
     """Four times the blocks (and stops), in tasks of at most 500 blocks: what gathering the
     stops into STOP_POINTS adds to the client's memory does not grow (the stop records would
     take about 150 bytes each as arrays, several times that as the writer's columns), and
-    what the client holds grows only by the release records and a few ids per block."""
+    what the client holds grows only by the release records, a few ids per block and what
+    Dask's scheduler (in this process) keeps of each finished task: about 100 bytes per
+    block with QGIS 3.22's Debian 12, 350-380 with Debian 13's Dask."""
     from rockgis.rockgis_plugin import regional_io
     monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 500)
     _gather_memory(run_alg, site, tmp_path, 50, monkeypatch)     # imports, first allocations
@@ -134,7 +136,7 @@ def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, mon
     held_large, extra_large = _gather_memory(run_alg, site, tmp_path, 2000, monkeypatch)
     more = 4 * 6 * 500 - 6 * 500
     assert extra_large - extra_small < 20 * more, (extra_small, extra_large)
-    assert held_large - held_small < 200 * more, (held_small, held_large)
+    assert held_large - held_small < 600 * more, (held_small, held_large)
 
 
 @pytest.mark.parametrize("extra, message", [
