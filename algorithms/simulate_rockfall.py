@@ -524,13 +524,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
         closers = []
         if self.ENGINES[engine] == "dask":
             from ..rockfall import distributed as dist
-            try:
-                client, closers = dist.connect(scheduler or None)
-            except (OSError, ValueError) as err:
-                raise QgsProcessingException("DASK_SCHEDULER: cannot connect to '{}': {}"
-                                             .format(scheduler, err)) from err
-            feedback.pushInfo("Dask: {} worker thread(s) at {}.".format(
-                sum(client.nthreads().values()), scheduler or "a local cluster"))
+            from ..rockgis_plugin.simulation_io import connect_dask
+            client, closers = connect_dask(scheduler, feedback)
 
             max_runout = getattr(self, "_regional", (None,))[0]
 
@@ -968,11 +963,8 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
 def _deposited(stops):
     """The pieces that came to rest on the slope: stopped, held by a barrier or by a tree."""
-    from ..rockfall import STATUS_NAMES
-    status = stops["status"]
-    return ((status == STATUS_NAMES.index("stopped"))
-            | (status == STATUS_NAMES.index("barrier"))
-            | (status == STATUS_NAMES.index("tree")))
+    from ..rockfall.simulate import DEPOSITED_STATUS
+    return np.isin(stops["status"], DEPOSITED_STATUS)
 
 
 def _line_text(row):

@@ -29,7 +29,7 @@ from ..rockgis_plugin.compat import (GEOMETRY_POINT, NUMBER_DOUBLE, NUMBER_INTEG
                                      make_fields)
 from ..rockgis_plugin.crs_scale import require_metric_crs
 from ..rockgis_plugin.outputs import check_destinations
-from ..rockgis_plugin.raster_io import _open
+from ..rockgis_plugin.raster_io import FileGrid, _open
 from .base import RockGISAlgorithm
 
 #: The fields of OUTPUT; n_blocks, volume and height are those simulaterockfall's SOURCES read.
@@ -225,7 +225,7 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         (rockfall.sources.block_candidates), spaced at the end (spaced_points). Returns
         (grid, steep cells, source cells, (rows, cols, slopes) of the points)."""
         dem = _open(layer, "DEM")
-        grid = _FileGrid(dem, layer)
+        grid = FileGrid(dem, "DEM", layer.crs().toWkt())
         slope_ds = self._slope(dem, os.path.join(work, "slope.tif"))
         feedback.setProgress(30.0)
         if feedback.isCanceled():
@@ -249,7 +249,7 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         found = []
         for r0 in range(0, grid.height, strip):
             nr = min(strip, grid.height - r0)
-            on_dem = ~_nodata_cells(dem_band, r0, nr, grid.width)
+            on_dem = ~grid.nodata_cells(dem_band, r0, 0, nr, grid.width)
             slope = slope_band.ReadAsArray(0, r0, grid.width, nr).astype(np.float64)
             bad = ~on_dem | ~np.isfinite(slope) | (slope < 0.0)
             if slope_nodata is not None:
@@ -343,32 +343,3 @@ class SourceAreasAlgorithm(RockGISAlgorithm):
         gdal.RasterizeLayer(target, [1], ogr_layer, burn_values=[1])
         target.FlushCache()
         return target
-
-
-class _FileGrid:
-    """What sourceareas needs of the DEM's grid, read from its dataset (not its cells)."""
-
-    def __init__(self, ds, layer):
-        gt = ds.GetGeoTransform(can_return_null=True)
-        if gt is None or gt[2] != 0 or gt[4] != 0 or not (gt[1] > 0 and gt[5] < 0):
-            raise QgsProcessingException(
-                "DEM: not a north-up grid (geotransform {}); warp it first (gdalwarp)."
-                .format(gt))
-        self.geotransform = tuple(float(v) for v in gt)
-        self.width, self.height = ds.RasterXSize, ds.RasterYSize
-        self.x_min, self.cell_w = self.geotransform[0], self.geotransform[1]
-        self.y_max, self.cell_h = self.geotransform[3], -self.geotransform[5]
-        self.crs_wkt = ds.GetProjection() or layer.crs().toWkt()
-
-
-def _nodata_cells(band, row0, rows, cols):
-    """True on the DEM cells of rows row0.. without data: the band's nodata value, its mask
-    band, NaN or infinities (as raster_io.read_raster)."""
-    values = band.ReadAsArray(0, row0, cols, rows).astype(np.float64)
-    bad = ~np.isfinite(values)
-    nodata = band.GetNoDataValue()
-    if nodata is not None:
-        bad |= values == nodata
-    if not band.GetMaskFlags() & gdal.GMF_ALL_VALID:
-        bad |= band.GetMaskBand().ReadAsArray(0, row0, cols, rows) == 0
-    return bad

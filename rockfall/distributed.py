@@ -47,7 +47,8 @@ from .accumulate import (STOP_FIELDS, RasterMerge, assemble, derived_rasters, pi
 from .barriers import RAW_FIELDS, RECORD_FIELDS
 from .coverage import CoverageTable
 from .params import Params
-from .simulate import Cancelled, SimulationResult, check_inputs, fragment_cap
+from .simulate import (DEPOSITED_STATUS, STATUS_NAMES, Cancelled, SimulationResult,
+                       check_inputs, fragment_cap)
 from .terrain import nodata_codes
 
 #: Released blocks per task when neither ``tasks`` nor ``blocks_per_task`` is given: a few
@@ -338,13 +339,8 @@ def run_task(resolve, task):
     return part
 
 
-#: Status codes of the pieces that came to rest on the slope (stopped, held by a barrier or by
-#: a tree): what the density polygons count.
-DEPOSITED_STATUS = (0, 4, 5)
-
-#: Status codes counted apart in a run's summary (rockfall.STATUS_NAMES: stopped, left_dem,
-#: limit, nodata, barrier, tree).
-N_STATUS = 6
+#: Status codes counted apart in a run's summary (rockfall.STATUS_NAMES).
+N_STATUS = len(STATUS_NAMES)
 
 
 def stop_part_path(folder, index):

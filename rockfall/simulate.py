@@ -27,6 +27,10 @@ from .params import Params
 #: (rockfall.barriers).
 STATUS_NAMES = ("stopped", "left_dem", "limit", "nodata", "barrier", "tree")
 
+#: Status codes of the pieces that came to rest on the slope (stopped, held by a barrier or by
+#: a tree): what the density polygons count.
+DEPOSITED_STATUS = tuple(STATUS_NAMES.index(name) for name in ("stopped", "barrier", "tree"))
+
 
 class Cancelled(Exception):
     """Raised when the progress callback asks to stop."""

@@ -188,6 +188,56 @@ def _open(source, name):
     return ds
 
 
+class FileGrid:
+    """The grid of a raster (band 1) read from its dataset, without its cells: for work done
+    window by window on rasters too large for memory (rockgis:sourceareas, regional runs).
+
+    ``source``: a gdal.Dataset or the path of one (opened read-only); ``crs_wkt``: the CRS to
+    take when the file has none. Raises QgsProcessingException naming ``name`` for a grid
+    that is not north-up."""
+
+    def __init__(self, source, name="DEM", crs_wkt=""):
+        ds = gdal.Open(source, gdal.GA_ReadOnly) if isinstance(source, str) else source
+        gt = ds.GetGeoTransform(can_return_null=True)
+        if gt is None or gt[2] != 0 or gt[4] != 0 or not (gt[1] > 0 and gt[5] < 0):
+            raise QgsProcessingException(
+                "{}: not a north-up grid (geotransform {}); warp it first (gdalwarp)."
+                .format(name, gt))
+        self.path = source if isinstance(source, str) else ds.GetDescription()
+        self.width, self.height = ds.RasterXSize, ds.RasterYSize
+        self.geotransform = tuple(float(v) for v in gt)
+        self.x_min, self.cell_w = self.geotransform[0], self.geotransform[1]
+        self.y_max, self.cell_h = self.geotransform[3], -self.geotransform[5]
+        self.crs_wkt = ds.GetProjection() or crs_wkt
+        self.nodata = ds.GetRasterBand(1).GetNoDataValue()
+
+    @property
+    def shape(self):
+        return (self.height, self.width)
+
+    def extent(self):
+        return (self.x_min, self.y_max - self.height * self.cell_h,
+                self.x_min + self.width * self.cell_w, self.y_max)
+
+    def dataset(self):
+        return gdal.Open(self.path, gdal.GA_ReadOnly)
+
+    def nodata_of(self, values):
+        """True where ``values`` (read from band 1) are NaN, infinite or the nodata value."""
+        bad = ~np.isfinite(values)
+        if self.nodata is not None:
+            bad |= values == self.nodata
+        return bad
+
+    def nodata_cells(self, band, row0, col0, rows, cols):
+        """True on the cells of the window without data: nodata_of, and the band's mask band
+        (as read_raster)."""
+        bad = self.nodata_of(band.ReadAsArray(col0, row0, cols, rows).astype(np.float64))
+        if not band.GetMaskFlags() & gdal.GMF_ALL_VALID:
+            bad |= band.GetMaskBand().ReadAsArray(col0, row0, cols, rows) == 0
+        return bad
+
+
 def read_raster(source, band=1, name="DEM"):
     """Read band ``band`` of ``source`` (path or QgsRasterLayer) into a :class:`RasterGrid`.
 

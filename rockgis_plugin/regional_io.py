@@ -35,6 +35,7 @@ from qgis.core import (QgsCoordinateReferenceSystem, QgsProcessingException,
 from qgis.PyQt.QtCore import QCoreApplication
 
 from .compat import NUMBER_DOUBLE, NUMBER_INTEGER
+from .raster_io import FileGrid
 
 MAX_RUNOUT = "MAX_RUNOUT"
 TILE_SIZE = "TILE_SIZE"
@@ -164,50 +165,6 @@ def refuse_unsupported(alg, parameters, context, inputs_table, repetitions):
                 "file name (got '{}').".format(key, path))
 
 
-class FileGrid:
-    """The grid of a DEM file, read without its cells: what a regional run needs of it."""
-
-    def __init__(self, path, name="DEM"):
-        ds = gdal.Open(path, gdal.GA_ReadOnly) if path else None
-        if ds is None:
-            raise QgsProcessingException(
-                "{}: a regional run (TILE_SIZE > 0) needs a raster file the workers can read "
-                "with GDAL; '{}' cannot be opened. Save the layer as a GeoTIFF first."
-                .format(name, path))
-        gt = ds.GetGeoTransform(can_return_null=True)
-        if gt is None or gt[2] != 0 or gt[4] != 0 or not (gt[1] > 0 and gt[5] < 0):
-            raise QgsProcessingException(
-                "{}: not a north-up grid (geotransform {}); warp it first (gdalwarp)."
-                .format(name, gt))
-        self.path = path
-        self.width, self.height = ds.RasterXSize, ds.RasterYSize
-        if self.width < 2 or self.height < 2:
-            raise QgsProcessingException("{} has {} x {} cells; at least 2 x 2 are needed."
-                                         .format(name, self.width, self.height))
-        self.geotransform = tuple(float(v) for v in gt)
-        self.x_min, self.cell_w = self.geotransform[0], self.geotransform[1]
-        self.y_max, self.cell_h = self.geotransform[3], -self.geotransform[5]
-        self.crs_wkt = ds.GetProjection()
-        self.nodata = ds.GetRasterBand(1).GetNoDataValue()
-
-    @property
-    def shape(self):
-        return (self.height, self.width)
-
-    def extent(self):
-        return (self.x_min, self.y_max - self.height * self.cell_h,
-                self.x_min + self.width * self.cell_w, self.y_max)
-
-    def dataset(self):
-        return gdal.Open(self.path, gdal.GA_ReadOnly)
-
-    def nodata_of(self, values):
-        bad = ~np.isfinite(values)
-        if self.nodata is not None:
-            bad |= values == self.nodata
-        return bad
-
-
 def dem_grid(alg, parameters, context):
     """The FileGrid of the DEM and its QgsCoordinateReferenceSystem, after the CRS check."""
     from .simulation_io import check_dem_crs
@@ -217,7 +174,15 @@ def dem_grid(alg, parameters, context):
         raise QgsProcessingException(alg.invalidRasterError(parameters, "DEM"))
     check_dem_crs(layer.crs(), "DEM", layer.extent())
     path = layer.source() if layer.providerType() == "gdal" else ""
+    ds = gdal.Open(path, gdal.GA_ReadOnly) if path else None
+    if ds is None:
+        raise QgsProcessingException(
+            "DEM: a regional run (TILE_SIZE > 0) needs a raster file the workers can read "
+            "with GDAL; '{}' cannot be opened. Save the layer as a GeoTIFF first.".format(path))
     grid = FileGrid(path)
+    if grid.width < 2 or grid.height < 2:
+        raise QgsProcessingException("DEM has {} x {} cells; at least 2 x 2 are needed."
+                                     .format(grid.width, grid.height))
     crs = QgsCoordinateReferenceSystem.fromWkt(grid.crs_wkt)
     if not crs.isValid():
         crs = layer.crs()
@@ -262,12 +227,10 @@ def prepare_cover(layer, grid, table, default_class, folder, feedback):
     tiled GeoTIFF in ``folder``, checked block by block: its path, or None without a
     COVERAGE (then DEFAULT_CLASS must be in the table)."""
     from .raster_io import _layer_crs_wkt, _open
+    from .simulation_io import check_default_class, check_uncovered
 
     if layer is None:
-        try:
-            table.index_of(default_class)
-        except ValueError as err:
-            raise QgsProcessingException("DEFAULT_CLASS: {}".format(err)) from err
+        check_default_class(table, default_class)
         return None
     src = _open(layer, "COVERAGE")
     src_wkt = src.GetProjection() or _layer_crs_wkt(layer)
@@ -303,21 +266,7 @@ def prepare_cover(layer, grid, table, default_class, folder, feedback):
             "{}); add them to COVERAGE_TABLE.".format(
                 ", ".join(str(c) for c in missing),
                 ", ".join(str(int(c)) for c in table.codes)))
-    if uncovered and uncovered == dem_cells:
-        raise QgsProcessingException(
-            "COVERAGE does not overlap the DEM (or holds only nodata over it): no DEM cell "
-            "gets a class from it. Check its extent and CRS, or leave COVERAGE empty.")
-    if uncovered:
-        try:
-            table.index_of(default_class)
-        except ValueError as err:
-            raise QgsProcessingException(
-                "COVERAGE: {:.1f} % of the DEM cells lie outside the coverage, and they would "
-                "get DEFAULT_CLASS, but {}".format(100.0 * uncovered / dem_cells, err)) from err
-        feedback.pushWarning(
-            "COVERAGE: {:.2f} % of the DEM cells ({} of {}) lie outside the coverage raster "
-            "or on its nodata; they get DEFAULT_CLASS {}.".format(
-                100.0 * uncovered / dem_cells, uncovered, dem_cells, default_class))
+    check_uncovered(layer, uncovered, dem_cells, table, default_class, feedback)
     return path
 
 
@@ -431,7 +380,8 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
     from .outputs import check_destinations, remove_outputs
     from .phase_times import PhaseTimes
     from .simulation_inputs import (SimulationInputs, read_ibsd, read_params, read_table)
-    from .simulation_io import read_sources, stop_fields
+    from .simulation_io import (connect_dask, read_sources, stop_columns, stop_features,
+                                stop_fields)
     from .tiled_density import tiled_density_polygons
 
     max_runout, tile, work_root = regional
@@ -485,13 +435,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
                 outputs[key] = (path, names, dtype, nodata)
         writer = DestinationTiles(grid, outputs, os.path.join(work, "stop_count.tif"),
                                   len(releases), grid.nodata)
-        try:
-            client, closers = dist.connect(scheduler or None)
-        except (OSError, ValueError) as err:
-            raise QgsProcessingException("DASK_SCHEDULER: cannot connect to '{}': {}"
-                                         .format(scheduler, err)) from err
-        feedback.pushInfo("Dask: {} worker thread(s) at {}.".format(
-            sum(client.nthreads().values()), scheduler or "a local cluster"))
+        client, closers = connect_dask(scheduler, feedback)
 
         def progress(fraction):
             feedback.setProgress(80.0 * fraction)
@@ -532,12 +476,11 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
             feedback.setProgress(85.0 + 15.0 * min(1.0, done[0] / max(n_stops, 1)))
             return feedback.isCanceled()
 
-        trees = False
         dest = alg._write_points(
-            parameters, alg.STOP_POINTS, context, stop_fields(trees), dem_crs,
+            parameters, alg.STOP_POINTS, context, stop_fields(), dem_crs,
             _PartRuns(result.stops, seed_r), written, step,
-            lambda res, run: (res.stops, _stop_columns(res.stops, run)),
-            lambda res, run, fields: _stop_features(res.stops, run, fields))
+            lambda res, run: (res.stops, stop_columns(res.stops, run)),
+            lambda res, run, fields: stop_features(res.stops, run, fields))
         if dest is None:
             raise alg.cancelled("Cancelled by the user while writing: the outputs written so "
                                 "far were removed; nothing was written.")
@@ -575,24 +518,15 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
         shutil.rmtree(work, ignore_errors=True)
 
 
-def _stop_columns(stops, run):
-    from .simulation_io import stop_columns
-    return stop_columns(stops, run)
-
-
-def _stop_features(stops, run, fields):
-    from .simulation_io import stop_features
-    return stop_features(stops, run, fields)
-
-
 def _report(feedback, result, releases, params):
     """The run's log line (as an ordinary run's), the c.o.g. from the tasks' sums."""
+    from ..rockfall.statistics import weighted_centre
+
     s = result.summary
     m, mx, my = s["deposit_cog"]
     cog = "no block stopped on the DEM"
     if m > 0:
-        w = releases.volume
-        rx, ry = float((w * releases.x).sum() / w.sum()), float((w * releases.y).sum() / w.sum())
+        rx, ry = weighted_centre(releases.x, releases.y, releases.volume)
         cx, cy = mx / m, my / m
         cog = ("c.o.g. of the deposit (mass-weighted) at ({:.1f}, {:.1f}), runout {:.1f} m "
                "from the release centroid".format(cx, cy, math.hypot(cx - rx, cy - ry)))

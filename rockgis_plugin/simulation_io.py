@@ -378,6 +378,58 @@ def read_ibsd_file(path, layer_name="IBSD"):
 
 # --- coverage -----------------------------------------------------------------------------------
 
+def check_default_class(table, default_class):
+    """Raise naming DEFAULT_CLASS unless ``table`` has that class (the class of a DEM without
+    a ground cover)."""
+    try:
+        table.index_of(default_class)
+    except ValueError as err:
+        raise QgsProcessingException("DEFAULT_CLASS: {}".format(err)) from err
+
+
+def check_uncovered(layer, uncovered, dem_cells, table, default_class, feedback=None,
+                    name="COVERAGE"):
+    """The DEM cells the ground cover ``layer`` leaves without a class (``uncovered`` of
+    ``dem_cells``): none at all is refused (almost surely another site or a wrongly assigned
+    CRS); some get DEFAULT_CLASS, which the table must have, with a warning of their share."""
+    if not uncovered:
+        return
+    if uncovered == dem_cells:
+        # Almost surely a mistake (another site, or a CRS assigned wrongly), not a choice.
+        raise QgsProcessingException(
+            "{} does not overlap the DEM (or holds only nodata over it): no DEM cell gets a "
+            "class from it. Check its extent and CRS ({}), or leave {} empty to use "
+            "DEFAULT_CLASS everywhere.".format(
+                name, layer.crs().authid() or layer.crs().description() or "none", name))
+    share = 100.0 * uncovered / max(dem_cells, 1)
+    try:
+        table.index_of(default_class)
+    except ValueError as err:
+        raise QgsProcessingException(
+            "{}: {:.1f} % of the DEM cells lie outside the coverage or on its nodata, and "
+            "they would get DEFAULT_CLASS, but {}".format(name, share, err)) from err
+    if feedback is not None:
+        feedback.pushWarning(
+            "{}: {:.2f} % of the DEM cells ({} of {}) lie outside the coverage raster or on "
+            "its nodata; they get DEFAULT_CLASS {}.".format(
+                name, share, uncovered, dem_cells, default_class))
+
+
+def connect_dask(scheduler, feedback):
+    """(client, things to close) of the Dask scheduler at ``scheduler`` (empty: a local
+    cluster started for the run), said on ``feedback``; QgsProcessingException naming
+    DASK_SCHEDULER when it cannot be reached."""
+    from ..rockfall import distributed as dist
+    try:
+        client, closers = dist.connect(scheduler or None)
+    except (OSError, ValueError) as err:
+        raise QgsProcessingException("DASK_SCHEDULER: cannot connect to '{}': {}"
+                                     .format(scheduler, err)) from err
+    feedback.pushInfo("Dask: {} worker thread(s) at {}.".format(
+        sum(client.nthreads().values()), scheduler or "a local cluster"))
+    return client, closers
+
+
 def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COVERAGE"):
     """Coverage classes on the DEM grid (float array, NaN where uncovered) after the checks.
 
@@ -389,34 +441,13 @@ def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COV
     from .raster_io import warp_to_grid
 
     if layer is None:
-        try:
-            table.index_of(default_class)
-        except ValueError as err:
-            raise QgsProcessingException("DEFAULT_CLASS: {}".format(err)) from err
+        check_default_class(table, default_class)
         return None
     classes, valid = warp_to_grid(layer, grid, resample="near", name=name)
     dem_cells = ~grid.nodata_mask
     uncovered = dem_cells & ~valid
-    if uncovered.all():
-        # Almost surely a mistake (another site, or a CRS assigned wrongly), not a choice.
-        raise QgsProcessingException(
-            "{} does not overlap the DEM (or holds only nodata over it): no DEM cell gets a "
-            "class from it. Check its extent and CRS ({}), or leave {} empty to use "
-            "DEFAULT_CLASS everywhere.".format(
-                name, layer.crs().authid() or layer.crs().description() or "none", name))
-    if uncovered.any():
-        share = 100.0 * uncovered.sum() / max(dem_cells.sum(), 1)
-        try:
-            table.index_of(default_class)
-        except ValueError as err:
-            raise QgsProcessingException(
-                "{}: {:.1f} % of the DEM cells lie outside the coverage or on its nodata, and "
-                "they would get DEFAULT_CLASS, but {}".format(name, share, err)) from err
-        if feedback is not None:
-            feedback.pushWarning(
-                "{}: {:.2f} % of the DEM cells ({} of {}) lie outside the coverage raster or on "
-                "its nodata; they get DEFAULT_CLASS {}.".format(
-                    name, share, int(uncovered.sum()), int(dem_cells.sum()), default_class))
+    check_uncovered(layer, int(uncovered.sum()), int(dem_cells.sum()), table, default_class,
+                    feedback, name)
     try:
         table.index_raster(classes, valid=valid & dem_cells, default_class=default_class)
     except ValueError as err:
