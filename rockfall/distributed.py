@@ -33,7 +33,9 @@ import inspect
 import io
 import math
 import os
+import shutil
 import sys
+import tempfile
 import time as _time
 import uuid
 import warnings
@@ -50,6 +52,7 @@ from .params import Params
 from .simulate import (DEPOSITED_STATUS, STATUS_NAMES, Cancelled, SimulationResult,
                        check_inputs, fragment_cap)
 from .terrain import nodata_codes
+from .tile_store import OpenTiles
 
 #: Released blocks per task when neither ``tasks`` nor ``blocks_per_task`` is given: a few
 #: tasks per worker thread, so a lost worker costs little and the load stays balanced.
@@ -488,12 +491,15 @@ def result_part(res, index, window, root_ids, reruns=0, cut=None, trajectories=F
 MAX_BINS_PER_TASK = 4
 
 
-def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None):
+def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None, tile_size=None):
     """Lists of global block indices, one per task. With a halo, blocks are grouped by
     their position (bins of the halo's size, row by row), so a task's window stays small;
     with ``blocks_per_task`` too, a task never takes blocks of more than MAX_BINS_PER_TASK
     neighbouring bins of one row (nor more than that many blocks), so its window is bounded
-    by the halo whatever the region's size. The result does not depend on the split."""
+    by the halo whatever the region's size. With ``tile_size`` (cells) too, the bins go
+    tile by tile (row by row of tiles, then row by row of bins within each): a tile then sees
+    its tasks in three bursts (from the tile row above, its own, the one below) rather than one
+    per row of bins. The result does not depend on the split."""
     n = len(releases)
     n_tasks = max(1, min(int(n_tasks), n))
     if halo_m is None:
@@ -503,7 +509,12 @@ def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None):
         size = max(float(halo_m), cw, ch)
         bx = np.floor((releases.x - x0) / size).astype(np.int64)
         by = np.floor((y0 - releases.y) / size).astype(np.int64)
-        order = np.lexsort((np.arange(n), bx, by))
+        keys = (np.arange(n), bx, by)
+        if tile_size and blocks_per_task:
+            tx = np.floor((releases.x - x0) / (tile_size * cw)).astype(np.int64)
+            ty = np.floor((y0 - releases.y) / (tile_size * ch)).astype(np.int64)
+            keys = keys + (tx, ty)
+        order = np.lexsort(keys)
         if blocks_per_task:
             return _bin_tasks(order, bx[order], by[order], int(blocks_per_task))
     return [np.sort(part) for part in np.array_split(order, n_tasks) if part.size]
@@ -517,7 +528,7 @@ def _bin_tasks(order, bx, by, per_task):
     first_bx = bx[0] if bx.size else 0
     for i in range(1, order.size + 1):
         end = i == order.size
-        if not end and by[i] == by[start] and bx[i] - first_bx < MAX_BINS_PER_TASK \
+        if not end and by[i] == by[start] and 0 <= bx[i] - first_bx < MAX_BINS_PER_TASK \
                 and i - start < per_task:
             continue
         tasks.append(np.sort(order[start:i]))
@@ -551,7 +562,6 @@ def _fix_spawn_executable():
     """Inside QGIS sys.executable is the QGIS binary, which multiprocessing would start as a
     worker; point it at the Python interpreter that runs this code."""
     import multiprocessing
-    import shutil
 
     exe = sys.executable or ""
     inside = os.path.realpath(exe).startswith(os.path.realpath(sys.exec_prefix) + os.sep)
@@ -572,7 +582,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                          blocks_per_task=None, max_runout_m=None, max_halo_m=None,
                          threads=1, progress=None, trajectories=False, default_class=None,
                          tile_size=None, tile_writer=None, check_versions=True,
-                         barriers=None, forest=None, stop_folder=None):
+                         barriers=None, forest=None, stop_folder=None, tile_memory_mb=None,
+                         tile_folder=None):
     """Simulate on a dask.distributed cluster; the same result as ``rockfall.simulate`` for
     the same seed (every stop record and raster value), for any number of workers or tasks.
 
@@ -592,7 +603,13 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
         tile: tile_writer(row0, col0, rasters) is called with the derived rasters of every
         tile of tile_size x tile_size cells as soon as no task can touch it any more (needs
         max_runout_m; the window growth is then capped at max_halo_m, default 2 x
-        max_runout_m); the result then has no raster attributes.
+        max_runout_m); the result then has no raster attributes. The tasks then go tile by
+        tile (plan_tasks).
+    tile_memory_mb, tile_folder: with tile_writer, the open tiles held in the client's memory
+        are kept within tile_memory_mb (MB; None: no limit) by moving those touched longest
+        ago to tile_folder (default: a temporary folder) until a task touches them again
+        (rockfall.tile_store: the same values bit for bit). The client's memory is then
+        bounded by this budget, not by the region's width.
     barriers: rockfall.barriers.Barriers or None (as rockfall.simulate).
     forest: rockfall.forest.ForestRasters on the whole grid, or None (as rockfall.simulate;
         the rasters go to every worker once, each task takes its window).
@@ -629,6 +646,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             raise ValueError("tile_writer: needs max_runout_m and tile_size")
         if max_halo_m is None:
             max_halo_m = 2.0 * max_runout_m
+        if tile_memory_mb is not None and not (tile_memory_mb > 0):
+            raise ValueError(f"tile_memory_mb: must be > 0 MB, got {tile_memory_mb}")
     reader = source if hasattr(source, "read") else ArrayReader.from_terrain(source, coverage)
     grid = reader.grid()
     shape = (int(grid[0]), int(grid[1]))
@@ -647,6 +666,7 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
     code = code_archive([extra] if extra else [])
     remote = _remote()
     cl, to_close = _client(distributed, client, scheduler, n_workers, 1)
+    to_remove = []
     try:
         if check_versions:
             check_worker_versions(cl, getattr(reader, "REQUIRES", ()))
@@ -655,7 +675,8 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             n_tasks = math.ceil(len(releases) / int(blocks_per_task))
         else:
             n_tasks = tasks or TASKS_PER_THREAD * n_threads
-        plan = plan_tasks(releases, grid, n_tasks, max_runout_m, blocks_per_task)
+        plan = plan_tasks(releases, grid, n_tasks, max_runout_m, blocks_per_task,
+                          tile_size if tiled else None)
         # the code archive once to every worker, not with every task (it is ~150 kB: with
         # many tasks the client would hold one copy per task it has not sent yet)
         code_ref = cl.scatter([code], broadcast=True, hash=False)[0]
@@ -684,18 +705,37 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             return cl.submit(remote.call, code_ref, ("rockfall", "distributed", "run_task"),
                              task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}")
 
+        budget = None
+        if tiled and tile_memory_mb is not None:
+            budget = int(tile_memory_mb * 2 ** 20)
+            if tile_folder is None:
+                tile_folder = tempfile.mkdtemp(prefix="rockgis-tiles-")
+                to_remove.append(tile_folder)
+            os.makedirs(str(tile_folder), exist_ok=True)
         merged = _Merge(shape, len(releases), tile_size if tiled else None, tile_writer,
-                        windows, streamed=stop_folder is not None)
-        _collect(distributed, cl, submit, len(plan), IN_FLIGHT_PER_THREAD * n_threads + 2,
-                 merged, progress)
+                        windows, streamed=stop_folder is not None, tile_memory=budget,
+                        tile_folder=None if tile_folder is None else str(tile_folder))
+        try:
+            _collect(distributed, cl, submit, len(plan), IN_FLIGHT_PER_THREAD * n_threads + 2,
+                     merged, progress)
+        finally:
+            if tiled:
+                merged.tiles.close()
         n_workers_seen = len(cl.nthreads())
     finally:
         for thing in to_close:
             thing.close()
+        for folder in to_remove:
+            shutil.rmtree(folder, ignore_errors=True)
     result = merged.result(releases, params, warning, seed, t_start)
     result.summary.update({"engine": "dask", "tasks": len(plan), "workers": n_workers_seen,
                            "window_edge_blocks": int(merged.cut.size),
                            "window_reruns": merged.reruns})
+    if tiled:
+        store = merged.tiles
+        result.summary.update({"tile_memory_peak_mb": store.peak_bytes / 2 ** 20,
+                               "tiles_moved_to_disk": store.spills,
+                               "tiles_read_back": store.reads})
     result.window_edge_roots = merged.cut
     return result
 
@@ -735,7 +775,8 @@ def _collect(distributed, cl, submit, n_tasks, in_flight, merged, progress):
 class _Merge:
     """The client's running merge of task results (rasters whole or by tiles, stops)."""
 
-    def __init__(self, shape, n_released, tile_size, writer, windows, streamed=False):
+    def __init__(self, shape, n_released, tile_size, writer, windows, streamed=False,
+                 tile_memory=None, tile_folder=None):
         self.shape = shape
         # stops written per task (spill_stops): their files and sums, counts per cell
         self.streamed = streamed
@@ -760,7 +801,7 @@ class _Merge:
             return
         self.whole = None
         self.tile = int(tile_size)
-        self.tiles = {}
+        self.tiles = OpenTiles(shape, self.tile, tile_memory, tile_folder)
         self.pending = {}
         self.task_tiles = []
         for r0, c0, wr, wc in windows:
@@ -773,19 +814,14 @@ class _Merge:
         for tr in range(math.ceil(shape[0] / self.tile)):
             for tc in range(math.ceil(shape[1] / self.tile)):
                 if (tr, tc) not in self.pending:
-                    self._write(tr, tc, self._tile_merge(tr, tc))
+                    self._write(self.tiles.empty((tr, tc)))
 
-    def _tile_merge(self, tr, tc):
-        r0, c0 = tr * self.tile, tc * self.tile
-        return RasterMerge((min(self.tile, self.shape[0] - r0),
-                            min(self.tile, self.shape[1] - c0)), r0, c0)
-
-    def _write(self, tr, tc, acc):
+    def _write(self, tile):
+        acc = tile.acc
         rasters = derived_rasters(acc.shape, self.n, acc.summaries())
         if self.streamed:
-            count = self.counts.pop((tr, tc), None)
-            rasters["stop_count"] = (np.zeros(acc.shape, np.int32) if count is None
-                                     else count.reshape(acc.shape))
+            rasters["stop_count"] = (np.zeros(acc.shape, np.int32) if tile.count is None
+                                     else tile.count.reshape(acc.shape))
         self.writer(acc.row0, acc.col0, rasters)
 
     def _add_counts(self, part):
@@ -800,14 +836,12 @@ class _Merge:
         keys = (rows // self.tile) * (self.shape[1] // self.tile + 1) + cols // self.tile
         for key in np.unique(keys):
             sel = keys == key
-            tr, tc = int(rows[sel][0] // self.tile), int(cols[sel][0] // self.tile)
-            r0, c0 = tr * self.tile, tc * self.tile
-            t_cols = min(self.tile, self.shape[1] - c0)
-            if (tr, tc) not in self.counts:
-                self.counts[(tr, tc)] = np.zeros(min(self.tile, self.shape[0] - r0) * t_cols,
-                                                 np.int32)
-            np.add.at(self.counts[(tr, tc)], (rows[sel] - r0) * t_cols + (cols[sel] - c0),
-                      counts[sel])
+            tile_key = (int(rows[sel][0] // self.tile), int(cols[sel][0] // self.tile))
+            tile = self.tiles.get(tile_key)
+            t_cols = tile.acc.shape[1]
+            tile.add_counts((rows[sel] - tile.acc.row0) * t_cols + (cols[sel] - tile.acc.col0),
+                            counts[sel])
+            self.tiles.touched(tile_key)
 
     def add(self, part):
         r0, c0 = part["window"][:2]
@@ -817,13 +851,17 @@ class _Merge:
         if self.whole is not None:
             self.whole.add(r0, c0, part["summaries"])
         else:
-            for key in self.task_tiles[part["index"]]:
-                if key not in self.tiles:
-                    self.tiles[key] = self._tile_merge(*key)
-                self.tiles[key].add(r0, c0, part["summaries"])
+            keys = self.task_tiles[part["index"]]
+            for j, key in enumerate(keys):
+                tile = self.tiles.get(key)
+                tile.acc.add(r0, c0, part["summaries"])
+                self.tiles.touched(key)
                 self.pending[key] -= 1
                 if self.pending[key] == 0:
-                    self._write(key[0], key[1], self.tiles.pop(key))
+                    self._write(self.tiles.pop(key))
+                # tiles over the memory budget to disk, those touched longest ago first
+                # (not the ones this part has still to add to)
+                self.tiles.trim(keep=keys[j + 1:])
         if self.streamed:
             self.stop_files[part["index"]] = part["stop_file"]
             sums = part["stop_sums"]

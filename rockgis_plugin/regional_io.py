@@ -14,11 +14,15 @@ What differs from an ordinary run (the same seed gives the same stops and raster
   STOP_POINTS one task at a time (``rockfall.distributed.StreamedStops``), and the density
   polygons come from the merged grid of stops per cell (``rockgis_plugin.tiled_density``).
 
-The client then holds the release records and a front of open tiles across the region (its
-width times about two task windows: docs/scaling.md), never the whole grid or every stop; a
-worker holds its task's window. What the regional path does not do (refused before any work,
-naming the parameter): repetitions, trajectories, barriers and evaluation lines, forests,
-convergence batches, and raster formats other than GeoTIFF.
+- The tasks go tile by tile, and the open tiles (those a task still to finish may touch) are
+  held in the client's memory up to TILE_MEMORY; beyond it, the ones touched longest ago go
+  to the work folder until a task touches them again (``rockfall.tile_store``).
+
+The client then holds the release records and at most TILE_MEMORY of open tiles (plus the
+tiles of the task it is merging), never the whole grid or every stop, whatever the region's
+width; a worker holds its task's window. What the regional path does not do (refused before
+any work, naming the parameter): repetitions, trajectories, barriers and evaluation lines,
+forests, convergence batches, and raster formats other than GeoTIFF.
 """
 
 import math
@@ -40,6 +44,10 @@ from .raster_io import FileGrid
 MAX_RUNOUT = "MAX_RUNOUT"
 TILE_SIZE = "TILE_SIZE"
 WORK_FOLDER = "WORK_FOLDER"
+TILE_MEMORY = "TILE_MEMORY"
+
+#: Default of TILE_MEMORY (MB).
+TILE_MEMORY_MB = 1024
 
 #: Nodata of the ground cover resampled onto the DEM's grid (no class code can be this).
 COVER_NODATA = -2147483648
@@ -68,6 +76,9 @@ def regional_parameters():
                                           NUMBER_DOUBLE, 0.0, minValue=0.0)
     tile = QgsProcessingParameterNumber(TILE_SIZE, tr("Tile size of a regional run (cells)"),
                                         NUMBER_INTEGER, 0, minValue=0)
+    memory = QgsProcessingParameterNumber(TILE_MEMORY,
+                                          tr("Memory for open tiles of a regional run (MB)"),
+                                          NUMBER_INTEGER, TILE_MEMORY_MB, minValue=1)
     folder = QgsProcessingParameterFile(WORK_FOLDER, tr("Work folder of a regional run"),
                                         behavior=QgsProcessingParameterFile.Folder,
                                         optional=True)
@@ -90,20 +101,30 @@ def regional_parameters():
             "seed gives the same stops and raster values as an ordinary run, except on DEMs "
             "with nodata holes: a window cannot tell a hole from the DEM's outline, so "
             "pieces that reach one end as left_dem, not nodata.")),
+        (memory, tr(
+            "Regional runs only (TILE_SIZE > 0). The client keeps a tile in memory while a "
+            "task still to finish may touch it; such open tiles beyond this many megabytes "
+            "(those touched longest ago first) go to WORK_FOLDER and are read back when a task "
+            "touches them again, with the same values. This bounds the client's memory "
+            "whatever the region's width. A tile costs about 40 bytes per cell plus 676 per "
+            "cell a piece passed (a 1024-cell tile: 42 MB and more); the tiles of the task "
+            "being merged are always held.")),
         (folder, tr(
             "Regional runs: a folder this computer and every Dask worker can read and write "
-            "(a shared file system for a remote cluster), for the stop files of the tasks and "
-            "the ground cover resampled onto the DEM grid; a sub-folder is made and removed "
+            "(a shared file system for a remote cluster), for the stop files of the tasks, "
+            "the ground cover resampled onto the DEM grid and the open tiles over "
+            "TILE_MEMORY; a sub-folder is made and removed "
             "at the end. Empty: a temporary folder on this computer (enough for the local "
             "cluster).")),
     ]
 
 
 def read_regional(alg, parameters, context, engine):
-    """(max_runout_m or None, tile size or 0, work folder or "") after their checks;
-    QgsProcessingException naming the parameter at fault."""
+    """(max_runout_m or None, tile size or 0, work folder or "", tile memory in MB) after
+    their checks; QgsProcessingException naming the parameter at fault."""
     runout = alg.parameterAsDouble(parameters, MAX_RUNOUT, context)
     tile = alg.parameterAsInt(parameters, TILE_SIZE, context)
+    memory = alg.parameterAsInt(parameters, TILE_MEMORY, context)
     folder = (alg.parameterAsFile(parameters, WORK_FOLDER, context) or "").strip()
     if engine != "dask":
         for key, value in ((MAX_RUNOUT, runout), (TILE_SIZE, tile)):
@@ -111,7 +132,7 @@ def read_regional(alg, parameters, context, engine):
                 raise QgsProcessingException(
                     "{}: applies to the dask engine only (ENGINE is local); set ENGINE to 1 "
                     "(dask) or {} to 0.".format(key, key))
-        return None, 0, ""
+        return None, 0, "", memory
     if tile and tile < 256:
         raise QgsProcessingException(
             "TILE_SIZE: {} cells is too small for a regional run (at least 256; 0 for an "
@@ -123,7 +144,11 @@ def read_regional(alg, parameters, context, engine):
             "you expect.")
     if folder and not os.path.isdir(folder):
         raise QgsProcessingException("WORK_FOLDER: '{}' is not a folder.".format(folder))
-    return (runout or None), tile, folder
+    if memory < 1:
+        raise QgsProcessingException(
+            "TILE_MEMORY: {} MB is too little for the open tiles of a regional run (at least "
+            "1; default {}).".format(memory, TILE_MEMORY_MB))
+    return (runout or None), tile, folder, memory
 
 
 def refuse_unsupported(alg, parameters, context, inputs_table, repetitions):
@@ -384,7 +409,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
                                 stop_fields)
     from .tiled_density import tiled_density_polygons
 
-    max_runout, tile, work_root = regional
+    max_runout, tile, work_root, tile_memory = regional
     times = PhaseTimes()
     percentages = parse_percentages(alg.parameterAsString(parameters, "DENSITY_PERCENTAGES",
                                                           context), "DENSITY_PERCENTAGES")
@@ -447,6 +472,7 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
                 seed=seed_r, client=client, max_runout_m=max_runout, tile_size=tile,
                 blocks_per_task=BLOCKS_PER_TASK,
                 tile_writer=writer, stop_folder=os.path.join(work, "stops"),
+                tile_memory_mb=tile_memory, tile_folder=os.path.join(work, "tiles"),
                 default_class=default_class, progress=progress)
         except Cancelled:
             raise alg.cancelled() from None
@@ -537,6 +563,10 @@ def _report(feedback, result, releases, params):
             s["released_blocks"], s["final_blocks"], s["breakages"], s["released_volume"],
             s["deposited_volume"], s["left_dem_volume"], cog, s["tasks"], s["workers"],
             s["window_reruns"], s["wall_time_s"]))
+    feedback.pushInfo(
+        "Open tiles: at most {:.0f} MB held in memory; {} moved to the work folder and {} "
+        "read back (TILE_MEMORY).".format(s["tile_memory_peak_mb"], s["tiles_moved_to_disk"],
+                                          s["tiles_read_back"]))
     if s.get("window_edge_blocks"):
         feedback.pushWarning(
             "MAX_RUNOUT: {} released block(s) reached the edge of their task's window even at "

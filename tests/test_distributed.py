@@ -286,20 +286,39 @@ def test_stops_written_per_task_are_the_local_runs(case, clusters, tmp_path):
     assert not list((tmp_path / "stops").iterdir())
 
 
-def test_stops_per_task_with_windows_and_tiles(case, clusters, tmp_path):
+@pytest.mark.parametrize("budget", [None, "tiny", "tiny, tile order"])
+def test_stops_per_task_with_windows_and_tiles(case, clusters, tmp_path, budget):
     """The regional path: windows from a GeoTIFF, rasters and stop counts by tiles, stops
-    per task; together the local run."""
+    per task; together the local run. With a tiny memory budget for the open tiles, every
+    tile a task is not adding to goes to disk and is read back (the values unchanged); with
+    blocks_per_task the tasks go tile by tile."""
     terr, rel, params, local = case
     path = tmp_path / "dem.tif"
     _geotiff(path, terr)
     tiles = {}
 
     def writer(row0, col0, rasters):
+        assert (row0, col0) not in tiles
         tiles[(row0, col0)] = rasters
 
+    split = {"blocks_per_task": 40} if budget == "tiny, tile order" else {"tasks": 6}
     res = simulate_distributed(GdalWindowReader(path), rel, params, seed=7, client=clusters(2),
-                               tasks=6, max_runout_m=6.0, max_halo_m=480.0, tile_size=32,
-                               tile_writer=writer, stop_folder=tmp_path / "stops")
+                               max_runout_m=6.0, max_halo_m=480.0, tile_size=32,
+                               tile_writer=writer, stop_folder=tmp_path / "stops",
+                               tile_memory_mb=None if budget is None else 1e-6,
+                               tile_folder=tmp_path / "open", **split)
+    if budget is None:
+        assert res.summary["tiles_moved_to_disk"] == 0
+    else:
+        assert res.summary["tiles_moved_to_disk"] > 0
+        assert res.summary["tiles_read_back"] > 0
+        assert not list((tmp_path / "open").iterdir())
+    for name in RASTERS:
+        whole = np.zeros(local.passage.shape)
+        for (r0, c0), rasters in tiles.items():
+            block = rasters[name]
+            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
     got = _gathered(res.stops)
     for key in local.stops:
         np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)

@@ -60,11 +60,25 @@ def by_block(path):
 
 
 @pytest.mark.slow
-def test_regional_run_equals_the_local_run(run_alg, site, tmp_path, feedback):
+@pytest.mark.parametrize("memory", [None, 1])
+def test_regional_run_equals_the_local_run(run_alg, site, tmp_path, feedback, memory,
+                                           monkeypatch):
+    """With the default TILE_MEMORY every open tile stays in memory; with 1 MB, the open
+    tiles a task is not adding to go to the work folder and come back: the same values
+    (tasks of 40 blocks here, so that the run has several)."""
+    from rockgis.rockgis_plugin import regional_io
+    monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 40)
     local = run_alg("simulaterockfall", params(site, tmp_path, "local"))
-    regional = run_alg("simulaterockfall", params(site, tmp_path, "regional", **REGIONAL),
+    extra = dict(REGIONAL) if memory is None else dict(REGIONAL, TILE_MEMORY=memory)
+    regional = run_alg("simulaterockfall", params(site, tmp_path, "regional", **extra),
                        feedback=feedback)
     assert any("Regional run" in line for line in feedback.infos)
+    moved = [line for line in feedback.infos if line.startswith("Open tiles:")]
+    assert len(moved) == 1
+    if memory is None:
+        assert "; 0 moved to the work folder and 0 read back" in moved[0]
+    else:
+        assert "; 0 moved" not in moved[0] and " 0 read back" not in moved[0]
     assert regional["BREAKAGES"] == local["BREAKAGES"] > 0
     for key in ("RELEASED_BLOCKS", "FINAL_BLOCKS", "BREAKAGES"):
         assert regional[key] == local[key], key
