@@ -92,7 +92,9 @@ def stop_records(raw_stops, stop_release, piece_base, root_key, source_id, rock_
     (released block, piece) order: block_id, parent_id from ``piece_base`` (piece_bases of the
     whole run), root_id (``root_key``), source_id, mass_kg, release_index. Used for a whole
     run (assemble) and for one part of a run whose stops were written per task
-    (rockfall.distributed.read_stop_part)."""
+    (rockfall.distributed.read_stop_part). ``piece_base`` and ``source_id`` are indexed by
+    release index (arrays, or objects such as rockfall.distributed.SparseBases); ``root_key``
+    None: the release index is the root id."""
     root = np.asarray(stop_release, dtype=np.int64)
     # (released block, piece) is unique: one deterministic order whatever the merge order
     order = np.lexsort((np.asarray(raw_stops["piece"]), root))
@@ -102,8 +104,9 @@ def stop_records(raw_stops, stop_release, piece_base, root_key, source_id, rock_
     piece = stops.pop("piece").astype(np.int64)
     stops["block_id"] = piece_base[root] + piece
     stops["parent_id"] = np.where(parent < 0, -1, piece_base[root] + parent)
-    stops["root_id"] = np.asarray(root_key, dtype=np.int64)[root]
-    stops["source_id"] = np.asarray(source_id)[root]
+    stops["root_id"] = root.copy() if root_key is None else np.asarray(root_key, np.int64)[root]
+    # source_id: an array, or anything indexed by block ids (PointReleases.source_id)
+    stops["source_id"] = np.asarray(source_id[root])
     stops["generation"] = stops["generation"].astype(np.int64)
     stops["impacts"] = stops["impacts"].astype(np.int64)
     stops["status"] = stops["status"].astype(np.int64)
@@ -172,7 +175,7 @@ def assemble(result, shape, releases, params, root_key, raw_stops, stop_release,
     result.summary = {
         "released_blocks": n,
         "final_blocks": int(vol.size),
-        "released_volume": float(releases.volume.sum()),
+        "released_volume": releases.total_volume,
         "deposited_volume": float(vol[status == 0].sum()),
         "left_dem_volume": float(vol[status == 1].sum()),
         "limit_volume": float(vol[status == 2].sum()),

@@ -287,7 +287,8 @@ def assemble_crossings(raw, release_index, piece_base, root_key, source_id, dens
     out["block_id"] = base + p
     out["parent_id"] = np.where(parent < 0, -1, base + parent)
     out["root_id"] = np.asarray(root_key, np.int64)[r]
-    out["source_id"] = np.asarray(source_id)[r]
+    # source_id: an array, or anything indexed by release index (PointReleases.source_id)
+    out["source_id"] = np.asarray(source_id[r])
     out["generation"] = np.asarray(raw["generation"]).astype(np.int64)[order]
     out["volume_m3"] = np.asarray(raw["volume_m3"], np.float64)[order]
     out["mass_kg"] = out["volume_m3"] * density

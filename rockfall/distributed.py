@@ -44,7 +44,7 @@ from dataclasses import asdict
 
 import numpy as np
 
-from .accumulate import (STOP_FIELDS, RasterMerge, assemble, derived_rasters, piece_bases,
+from .accumulate import (STOP_FIELDS, RasterMerge, assemble, derived_rasters,
                          sparse_summaries, stop_records)
 from .barriers import RAW_FIELDS, RECORD_FIELDS
 from .coverage import CoverageTable
@@ -299,6 +299,11 @@ def run_task(resolve, task):
     reader = resolve(*task["reader"])(**task["reader_kwargs"])
     grid = reader.grid()
     rel = task["releases"]
+    if "repeat" in rel:
+        # the task's release points and how many blocks each (PointReleases)
+        rel = {name: np.repeat(rel[name], rel["repeat"]) for name in Releases.FIELDS}
+        task = dict(task, root_ids=np.concatenate(
+            [np.arange(a, a + n, dtype=np.int64) for a, n in task["root_ranges"]]))
     releases = Releases(rel["x"], rel["y"], rel["height"], rel["volume"], rel["vx"], rel["vy"],
                         rel["vz"], rel["source_id"])
     params = Params(**task["params"])
@@ -388,26 +393,47 @@ def spill_stops(part, folder, grid, rock_density):
 
 def read_stop_part(path, piece_base, root_key, source_id, rock_density):
     """The published stop records (as SimulationResult.stops) of one task's file, numbered
-    within the whole run: ``piece_base``, ``root_key`` and ``source_id`` are the run's
-    (StreamedStops holds them)."""
+    within the whole run: ``piece_base``, ``root_key`` (None: the block ids) and
+    ``source_id`` are the run's (StreamedStops holds them)."""
     with np.load(path) as data:
         raw = {name: data[name] for name in STOP_FIELDS}
         root = data["root"]
     return stop_records(raw, root, piece_base, root_key, source_id, rock_density)
 
 
+class SparseBases:
+    """piece_bases of a run from the blocks that broke only: ``broken`` = (block ids, their
+    pieces) or None; every other block has one piece. Index it with block ids."""
+
+    def __init__(self, broken=None):
+        if broken is None:
+            self.roots = np.empty(0, np.int64)
+            self.extra = np.zeros(1, np.int64)
+            return
+        roots, pieces = (np.asarray(a, np.int64) for a in broken)
+        order = np.argsort(roots, kind="stable")
+        self.roots = roots[order]
+        # the pieces beyond one of the broken blocks before each
+        self.extra = np.concatenate(([0], np.cumsum(pieces[order] - 1)))
+
+    def __getitem__(self, root):
+        root = np.asarray(root, np.int64)
+        return root + self.extra[np.searchsorted(self.roots, root, side="left")]
+
+
 class StreamedStops:
     """The stop records of a run whose tasks wrote them to files (simulate_distributed with
     ``stop_folder``): ``parts`` the files in task order, ``count`` the records in all. Iterate
     to get them one task at a time (a dict as SimulationResult.stops, in (released block,
-    piece) order within the task), so no process ever holds them all."""
+    piece) order within the task), so no process ever holds them all. ``piece_base`` and
+    ``source_id`` are indexed by block id (SparseBases, an array or PointReleases.source_id);
+    the root ids are the block ids."""
 
-    def __init__(self, parts, count, pieces_per_root, root_key, source_id, rock_density):
+    def __init__(self, parts, count, piece_base, source_id, rock_density):
         self.parts = list(parts)
         self.count = int(count)
-        self.piece_base = piece_bases(pieces_per_root)
-        self.root_key = np.asarray(root_key, np.int64)
-        self.source_id = np.asarray(source_id)
+        self.piece_base = piece_base
+        self.source_id = source_id
         self.rock_density = float(rock_density)
 
     def __len__(self):
@@ -415,7 +441,7 @@ class StreamedStops:
 
     def __iter__(self):
         for path in self.parts:
-            yield read_stop_part(path, self.piece_base, self.root_key, self.source_id,
+            yield read_stop_part(path, self.piece_base, None, self.source_id,
                                  self.rock_density)
 
     def remove(self):
@@ -492,7 +518,8 @@ MAX_BINS_PER_TASK = 4
 
 
 def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None, tile_size=None):
-    """Lists of global block indices, one per task. With a halo, blocks are grouped by
+    """Lists of global block indices, one per task (for a rockfall.PointReleases, a
+    PointTask each: ranges of block ids of its points). With a halo, blocks are grouped by
     their position (bins of the halo's size, row by row), so a task's window stays small;
     with ``blocks_per_task`` too, a task never takes blocks of more than MAX_BINS_PER_TASK
     neighbouring bins of one row (nor more than that many blocks), so its window is bounded
@@ -502,22 +529,80 @@ def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None, tile_size=
     per row of bins. The result does not depend on the split."""
     n = len(releases)
     n_tasks = max(1, min(int(n_tasks), n))
+    if hasattr(releases, "n_blocks"):
+        return _point_tasks(releases, grid, halo_m, int(blocks_per_task or -(-n // n_tasks)),
+                            tile_size if blocks_per_task else None)
     if halo_m is None:
         order = np.arange(n)
     else:
-        rows, cols, x0, y0, cw, ch = grid
-        size = max(float(halo_m), cw, ch)
-        bx = np.floor((releases.x - x0) / size).astype(np.int64)
-        by = np.floor((y0 - releases.y) / size).astype(np.int64)
-        keys = (np.arange(n), bx, by)
-        if tile_size and blocks_per_task:
-            tx = np.floor((releases.x - x0) / (tile_size * cw)).astype(np.int64)
-            ty = np.floor((y0 - releases.y) / (tile_size * ch)).astype(np.int64)
-            keys = keys + (tx, ty)
+        keys, bx, by = _bins(releases.x, releases.y, grid, halo_m,
+                             tile_size if blocks_per_task else None)
         order = np.lexsort(keys)
         if blocks_per_task:
             return _bin_tasks(order, bx[order], by[order], int(blocks_per_task))
     return [np.sort(part) for part in np.array_split(order, n_tasks) if part.size]
+
+
+def _bins(x, y, grid, halo_m, tile_size):
+    """The sort keys (lexsort's, last first) of positions x, y: bins of the halo's size row
+    by row, within tiles of tile_size cells row by row (when given); and (bx, by)."""
+    rows, cols, x0, y0, cw, ch = grid
+    size = max(float(halo_m), cw, ch)
+    bx = np.floor((x - x0) / size).astype(np.int64)
+    by = np.floor((y0 - y) / size).astype(np.int64)
+    keys = (np.arange(x.size), bx, by)
+    if tile_size:
+        keys = keys + (np.floor((x - x0) / (tile_size * cw)).astype(np.int64),
+                       np.floor((y0 - y) / (tile_size * ch)).astype(np.int64))
+    return keys, bx, by
+
+
+class PointTask:
+    """A task's blocks of a PointReleases run: (point, first block id, blocks) ranges, in
+    block id order; ``ids()`` the block ids."""
+
+    def __init__(self, ranges):
+        ranges = sorted(ranges, key=lambda r: r[1])
+        self.points = np.array([r[0] for r in ranges], np.int64)
+        self.starts = np.array([r[1] for r in ranges], np.int64)
+        self.counts = np.array([r[2] for r in ranges], np.int64)
+        self.size = int(self.counts.sum())
+
+    def ids(self):
+        return np.concatenate([np.arange(a, a + n, dtype=np.int64)
+                               for a, n in zip(self.starts, self.counts)])
+
+
+def _point_tasks(releases, grid, halo_m, per_task, tile_size):
+    """plan_tasks of a PointReleases: the same grouping (bins of a row, at most
+    MAX_BINS_PER_TASK of them and per_task blocks a task) over the release points, a point
+    with more blocks than a task's room split between tasks. A list of PointTask."""
+    p = releases.points
+    if halo_m is None:
+        order = np.arange(p.x.size)
+        bx = by = np.zeros(p.x.size, np.int64)
+    else:
+        keys, bx, by = _bins(p.x, p.y, grid, halo_m, tile_size)
+        order = np.lexsort(keys)
+    tasks, cur, room = [], [], per_task
+    cur_by = first_bx = 0
+    for i in order.tolist():
+        left, start = int(releases.n_blocks[i]), int(releases.first[i])
+        while left:
+            if cur and not (by[i] == cur_by and 0 <= bx[i] - first_bx < MAX_BINS_PER_TASK
+                            and room):
+                tasks.append(PointTask(cur))
+                cur, room = [], per_task
+            if not cur:
+                cur_by, first_bx = by[i], bx[i]
+            take = min(left, room)
+            cur.append((i, start, take))
+            room -= take
+            start += take
+            left -= take
+    if cur:
+        tasks.append(PointTask(cur))
+    return tasks
 
 
 def _bin_tasks(order, bx, by, per_task):
@@ -648,6 +733,10 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
             max_halo_m = 2.0 * max_runout_m
         if tile_memory_mb is not None and not (tile_memory_mb > 0):
             raise ValueError(f"tile_memory_mb: must be > 0 MB, got {tile_memory_mb}")
+    by_point = hasattr(releases, "n_blocks")
+    if by_point and stop_folder is None:
+        raise ValueError("releases: PointReleases are for runs whose stops are written per "
+                         "task (stop_folder); give Releases otherwise")
     reader = source if hasattr(source, "read") else ArrayReader.from_terrain(source, coverage)
     grid = reader.grid()
     shape = (int(grid[0]), int(grid[1]))
@@ -695,13 +784,28 @@ def simulate_distributed(source, releases, params=None, coverage=None, table=Non
                 "barriers": barriers.to_dict() if barriers is not None else None,
                 "forest": stand,
                 "stop_folder": None if stop_folder is None else str(stop_folder)}
-        windows = [window_for(releases.x[ids], releases.y[ids],
-                              max_halo_m if tiled else max_runout_m, grid) for ids in plan]
+        halo = max_halo_m if tiled else max_runout_m
+        if by_point:
+            pts = releases.points
+            windows = [window_for(pts.x[t.points], pts.y[t.points], halo, grid) for t in plan]
+        else:
+            windows = [window_for(releases.x[ids], releases.y[ids], halo, grid)
+                       for ids in plan]
 
         def submit(k):
-            ids = plan[k]
-            task = dict(base, index=k, root_ids=ids, releases={
-                name: getattr(releases, name)[ids] for name in releases.FIELDS})
+            if by_point:
+                # the points and their block counts, not an array per block (run_task
+                # expands them)
+                t = plan[k]
+                rel = {name: getattr(releases.points, name)[t.points]
+                       for name in releases.FIELDS}
+                rel["repeat"] = t.counts
+                task = dict(base, index=k, releases=rel,
+                            root_ranges=list(zip(t.starts.tolist(), t.counts.tolist())))
+            else:
+                ids = plan[k]
+                task = dict(base, index=k, root_ids=ids, releases={
+                    name: getattr(releases, name)[ids] for name in releases.FIELDS})
             return cl.submit(remote.call, code_ref, ("rockfall", "distributed", "run_task"),
                              task, key=f"rockgis-task-{k}-{uuid.uuid4().hex}")
 
@@ -785,7 +889,10 @@ class _Merge:
         self.counts = {}
         self.n = n_released
         self.stops = []
-        self.pieces = np.zeros(n_released, np.int64)
+        # pieces of every released block; with stops written per task, only those of the
+        # blocks that broke (the others have one), so nothing is held per released block
+        self.pieces = None if streamed else np.zeros(n_released, np.int64)
+        self.broken = []
         self.breakages = 0
         self.capped = 0
         self.reruns = 0
@@ -870,7 +977,12 @@ class _Merge:
             self.stop_sums["cog"] += sums["cog"]
         else:
             self.stops.append((part["root"], part["stops"]))
-        self.pieces[part["root_ids"]] = part["pieces_per_root"]
+        if self.pieces is None:
+            many = part["pieces_per_root"] != 1
+            if many.any():
+                self.broken.append((part["root_ids"][many], part["pieces_per_root"][many]))
+        else:
+            self.pieces[part["root_ids"]] = part["pieces_per_root"]
         self.breakages += int(part["breakages"])
         self.capped += int(part["capped"])
         self.reruns += int(part["reruns"])
@@ -901,8 +1013,12 @@ class _Merge:
             crossings = ({name: np.concatenate([c[name] for c in self.crossings])
                           for name in RAW_FIELDS},
                          np.concatenate([c["root"] for c in self.crossings]))
-        result = assemble(SimulationResult(), shape, releases, params,
-                          np.arange(len(releases), dtype=np.int64), raw, root, self.pieces,
+        # with stops written per task, nothing per released block: the stops are numbered
+        # by StreamedStops (root_key, pieces are then empty stand-ins)
+        keys = (np.empty(0, np.int64) if self.streamed
+                else np.arange(len(releases), dtype=np.int64))
+        pieces = np.empty(0, np.int64) if self.streamed else self.pieces
+        result = assemble(SimulationResult(), shape, releases, params, keys, raw, root, pieces,
                           summaries, self.breakages, self.capped, warning, seed, t_start,
                           lines=sorted(self.lines, key=lambda t: t[0])
                           if self.lines else None, crossings=crossings,
@@ -918,10 +1034,12 @@ class _Merge:
     def _streamed_result(self, result, releases, params):
         """Stops that stayed in their files: the StreamedStops, counts and the summary."""
         sums = self.stop_sums
+        broken = (np.concatenate([r for r, _p in self.broken]),
+                  np.concatenate([p for _r, p in self.broken])) if self.broken else None
         result.stops = StreamedStops([self.stop_files[k] for k in sorted(self.stop_files)],
-                                     sums["count"], self.pieces,
-                                     np.arange(len(releases), dtype=np.int64),
-                                     releases.source_id, params.rock_density)
+                                     sums["count"], SparseBases(broken), releases.source_id,
+                                     params.rock_density)
+        result.pieces_per_root = None
         result.stop_count = (self.counts[None].reshape(self.shape) if self.whole is not None
                              else None)
         vol = sums["volume"]

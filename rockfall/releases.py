@@ -117,3 +117,73 @@ class Releases:
 
         return cls(x[pick], np.asarray(y, dtype=np.float64).ravel()[pick], take(height),
                    volumes, take(vx), take(vy), take(vz), sid[pick])
+
+
+class PointReleases:
+    """The blocks of release points that each release ``n_blocks`` blocks of their own
+    volume (``Releases.from_sources``), held per point: a run of many blocks from few
+    points (a regional run) then holds no array per block. Block ids run point by point, as
+    in ``Releases.from_sources``, whose Releases ``subset`` gives for any block ids.
+
+    len() is the number of blocks; ``points`` the points as Releases (one block each);
+    ``first`` the id of every point's first block.
+    """
+
+    FIELDS = Releases.FIELDS
+
+    def __init__(self, x, y, height, volume, n_blocks, vx=None, vy=None, vz=None,
+                 source_id=None):
+        n_blocks = np.asarray(n_blocks, dtype=np.int64).ravel()
+        x = np.atleast_1d(np.asarray(x, dtype=np.float64)).ravel()
+        if n_blocks.size == 1:
+            n_blocks = np.full(x.size, int(n_blocks[0]))
+        if n_blocks.size != x.size:
+            raise ValueError(f"releases: n_blocks has {n_blocks.size} values for {x.size} "
+                             "release points")
+        if np.any(n_blocks < 1):
+            bad = np.flatnonzero(n_blocks < 1)
+            raise ValueError("releases: the number of blocks must be >= 1; release point(s) "
+                             + ", ".join(map(str, bad[:10])) + f" have {n_blocks[bad[0]]}")
+        try:
+            self.points = Releases(x, y, height, volume, vx, vy, vz, source_id)
+        except ValueError as err:
+            raise ValueError(str(err).replace("block(s)", "release point(s)")
+                             .replace(" blocks", " release points")) from None
+        self.n_blocks = n_blocks
+        self.first = np.concatenate(([0], np.cumsum(n_blocks)[:-1])).astype(np.int64)
+        self._n = int(n_blocks.sum())
+
+    def __len__(self):
+        return self._n
+
+    @property
+    def total_volume(self):
+        return float(np.dot(self.points.volume, self.n_blocks.astype(np.float64)))
+
+    def point_of(self, index):
+        """The release point of every block id in ``index``."""
+        return np.searchsorted(self.first, np.asarray(index, np.int64), side="right") - 1
+
+    def subset(self, index):
+        """The blocks ``index`` as Releases (the same values as from_sources' subset)."""
+        return self.points.subset(self.point_of(index))
+
+    @property
+    def source_id(self):
+        """source_id by block id, without an array per block: index it with block ids."""
+        return _ByBlock(self, self.points.source_id)
+
+
+class _ByBlock:
+    """A per-point array indexed by block ids (PointReleases)."""
+
+    def __init__(self, releases, per_point):
+        self.releases = releases
+        self.per_point = per_point
+
+    def __getitem__(self, index):
+        return self.per_point[self.releases.point_of(index)]
+
+    def __array__(self, *args, **kwargs):
+        # not a sequence of every block (that is what it avoids): index it with block ids
+        raise TypeError("PointReleases.source_id: index it with block ids")

@@ -445,7 +445,8 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
         cover = prepare_cover(alg.parameterAsRasterLayer(parameters, "COVERAGE", context),
                               grid, table, default_class, work, feedback)
         seed_r = derive_seed(seed, 0)
-        releases = inputs.releases(seed_r)
+        # held per release point, not per block (an IBSD is a list of blocks already)
+        releases = inputs.releases(seed_r, by_point=True)
         feedback.pushInfo(
             "Regional run: DEM {} x {} cells ({:.1f} million), {:,} released block(s) from "
             "{:,} point(s), tiles of {} cells, task windows of {:g} m around their release "
@@ -552,7 +553,11 @@ def _report(feedback, result, releases, params):
     m, mx, my = s["deposit_cog"]
     cog = "no block stopped on the DEM"
     if m > 0:
-        rx, ry = weighted_centre(releases.x, releases.y, releases.volume)
+        if hasattr(releases, "n_blocks"):
+            pts = releases.points
+            rx, ry = weighted_centre(pts.x, pts.y, pts.volume * releases.n_blocks)
+        else:
+            rx, ry = weighted_centre(releases.x, releases.y, releases.volume)
         cx, cy = mx / m, my / m
         cog = ("c.o.g. of the deposit (mass-weighted) at ({:.1f}, {:.1f}), runout {:.1f} m "
                "from the release centroid".format(cx, cy, math.hypot(cx - rx, cy - ry)))

@@ -255,13 +255,19 @@ class SimulationInputs:
         """Blocks released by one run."""
         return int(self.ibsd.size if self.ibsd is not None else self.points["n_blocks"].sum())
 
-    def releases(self, seed):
+    def releases(self, seed, by_point=False):
         """The rockfall.Releases of a run with ``seed`` (the IBSD blocks are assigned to the
-        release points anew for every seed; without an IBSD the seed plays no part)."""
+        release points anew for every seed; without an IBSD the seed plays no part). With
+        ``by_point`` and no IBSD: the same blocks as a rockfall.releases.PointReleases, which
+        holds no array per block (a regional run)."""
         from ..rockfall import Releases
+        from ..rockfall.releases import PointReleases
 
         p = self.points
         try:
+            if by_point and self.ibsd is None:
+                return PointReleases(p["x"], p["y"], p["height"], p["volume"], p["n_blocks"],
+                                     p["vx"], p["vy"], p["vz"], p["source_id"])
             if self.ibsd is not None:
                 return Releases.from_ibsd(self.ibsd, p["x"], p["y"], p["height"], seed,
                                           p["vx"], p["vy"], p["vz"], p["source_id"])

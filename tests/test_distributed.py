@@ -330,6 +330,56 @@ def test_stops_per_task_with_windows_and_tiles(case, clusters, tmp_path, budget)
     assert res.stop_count is None
 
 
+def test_blocks_held_by_release_point_give_the_local_run(case, clusters, tmp_path):
+    """A PointReleases (the regional run's blocks, held per point) split into tasks that cut
+    points apart, windows, tiles within a tiny memory budget, stops per task: every stop
+    (numbered from the broken blocks only) and raster value of the local run of the same
+    blocks as Releases.from_sources."""
+    from rockgis.rockfall import Releases
+    from rockgis.rockfall.releases import PointReleases
+
+    terr, _rel, params, _local = case
+    pts = dict(x=[50.0, 75.0, 90.0, 118.0],
+               y=[terr.y_max - 8.0, terr.y_max - 15.0, terr.y_max - 11.0, terr.y_max - 19.0],
+               height=10.0, volume=[3.0, 12.0, 0.8, 25.0], n_blocks=[5, 9, 3, 7])
+    local = run(terr, Releases.from_sources(**pts), params, seed=7)
+    assert local.summary["breakages"] > 0
+    path = tmp_path / "dem.tif"
+    _geotiff(path, terr)
+    tiles = {}
+
+    def writer(row0, col0, rasters):
+        tiles[(row0, col0)] = rasters
+
+    res = simulate_distributed(GdalWindowReader(path), PointReleases(**pts), params, seed=7,
+                               client=clusters(2), blocks_per_task=4, max_runout_m=6.0,
+                               max_halo_m=480.0, tile_size=32, tile_writer=writer,
+                               stop_folder=tmp_path / "stops", tile_memory_mb=1e-6)
+    assert res.summary["tasks"] >= 24 // 4 and res.pieces_per_root is None
+    got = _gathered(res.stops)
+    for key in local.stops:
+        np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)
+    for name in RASTERS:
+        whole = np.zeros(local.passage.shape)
+        for (r0, c0), rasters in tiles.items():
+            block = rasters[name]
+            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
+    for key in SUMMARY:
+        if key.endswith("_volume"):
+            assert res.summary[key] == pytest.approx(local.summary[key], rel=1e-12), key
+        else:
+            assert res.summary[key] == local.summary[key], key
+
+
+def test_blocks_held_by_release_point_need_stops_per_task(case):
+    from rockgis.rockfall.releases import PointReleases
+    terr, _rel, params, _local = case
+    with pytest.raises(ValueError, match="stop_folder"):
+        simulate_distributed(terr, PointReleases([50.0], [terr.y_max - 8.0], 10.0, 1.0, 3),
+                             params, client=object())
+
+
 def test_stops_per_task_refuse_what_goes_with_the_stops(case, tmp_path):
     terr, rel, params, _local = case
     with pytest.raises(ValueError, match="stop_folder.*trajectories"):

@@ -110,17 +110,22 @@ def test_regional_run_equals_the_local_run(run_alg, site, tmp_path, feedback, me
 
 
 def _gather_memory(run_alg, site, folder, n_blocks, monkeypatch):
-    """(held, extra) of the client's Python memory (tracemalloc) when the simulation ends:
-    what it holds then (the release records, a few ids per block), and the most the rest of
-    the run (gathering the stops, the density polygons, the rasters) adds to it."""
+    """(held, extra, ours) of the client's Python memory (tracemalloc): what it holds when
+    the simulation ends (the release points, what Dask keeps of each finished task), the
+    most the rest of the run (gathering the stops, the density polygons, the rasters) adds
+    to it, and of what it holds, what was allocated by RockGIS's own code."""
     from rockgis.rockfall import distributed as dist
     simulate = dist.simulate_distributed
-    held = []
+    held, ours = [], []
 
     def simulated(*args, **kwargs):
         result = simulate(*args, **kwargs)
         tracemalloc.reset_peak()
         held.append(tracemalloc.get_traced_memory()[0])
+        ours.append(sum(stat.size for stat in tracemalloc.take_snapshot().filter_traces(
+            [tracemalloc.Filter(True, "*{}rockfall{}*".format(os.sep, os.sep)),
+             tracemalloc.Filter(True, "*{}rockgis_plugin{}*".format(os.sep, os.sep))])
+            .statistics("filename")))
         return result
 
     monkeypatch.setattr(dist, "simulate_distributed", simulated)
@@ -129,7 +134,7 @@ def _gather_memory(run_alg, site, folder, n_blocks, monkeypatch):
         run_alg("simulaterockfall", params(site, folder, "n{}".format(n_blocks),
                                            N_BLOCKS=n_blocks, FRAGMENTATION=False,
                                            **REGIONAL))
-        return held[0], tracemalloc.get_traced_memory()[1] - held[0]
+        return held[0], tracemalloc.get_traced_memory()[1] - held[0], ours[0]
     finally:
         tracemalloc.stop()
         monkeypatch.setattr(dist, "simulate_distributed", simulate)
@@ -137,20 +142,23 @@ def _gather_memory(run_alg, site, folder, n_blocks, monkeypatch):
 
 @pytest.mark.slow
 def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, monkeypatch):
-    """Four times the blocks (and stops), in tasks of at most 500 blocks: what gathering the
-    stops into STOP_POINTS adds to the client's memory does not grow (the stop records would
-    take about 150 bytes each as arrays, several times that as the writer's columns), and
-    what the client holds grows only by the release records, a few ids per block and what
-    Dask's scheduler (in this process) keeps of each finished task: about 100 bytes per
-    block with QGIS 3.22's Debian 12, 350-380 with Debian 13's Dask."""
+    """Four times the blocks (and stops), in tasks of at most 500 blocks:
+    - what RockGIS's code holds in the client when the simulation ends does not grow at
+      all: the blocks are held by release point (PointReleases), the pieces only of the
+      blocks that broke; before, the release records alone took 64 bytes per block;
+    - what gathering the stops into STOP_POINTS adds does not grow (the stop records would
+      take about 150 bytes each as arrays, several times that as the writer's columns);
+    - all the client holds grows only by what Dask's scheduler (in this process) keeps of
+      each finished task (here one per 500 blocks; a regional run has one per 20,000)."""
     from rockgis.rockgis_plugin import regional_io
     monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 500)
     _gather_memory(run_alg, site, tmp_path, 50, monkeypatch)     # imports, first allocations
-    held_small, extra_small = _gather_memory(run_alg, site, tmp_path, 500, monkeypatch)
-    held_large, extra_large = _gather_memory(run_alg, site, tmp_path, 2000, monkeypatch)
+    small = _gather_memory(run_alg, site, tmp_path, 500, monkeypatch)
+    large = _gather_memory(run_alg, site, tmp_path, 2000, monkeypatch)
     more = 4 * 6 * 500 - 6 * 500
-    assert extra_large - extra_small < 20 * more, (extra_small, extra_large)
-    assert held_large - held_small < 600 * more, (held_small, held_large)
+    assert large[2] - small[2] < 1 * more, (small, large)
+    assert large[1] - small[1] < 20 * more, (small, large)
+    assert large[0] - small[0] < 600 * more, (small, large)
 
 
 @pytest.mark.parametrize("extra, message", [

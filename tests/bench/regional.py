@@ -497,11 +497,14 @@ def usable_points(sources, dem, folder):
     return path, kept, total - kept
 
 
-def simulation_params(folder, dem, cover, sources, fragmentation, out_folder, tile=1024):
+def simulation_params(folder, dem, cover, sources, fragmentation, out_folder, tile=1024,
+                      tile_memory=None):
     os.makedirs(out_folder, exist_ok=True)
     params = dict(DEM=dem, COVERAGE=cover, SOURCES=sources, ENGINE=1, TILE_SIZE=tile,
                   MAX_RUNOUT=500.0, FRAGMENTATION=fragmentation, SEED=1,
                   WORK_FOLDER=folder)
+    if tile_memory is not None:
+        params["TILE_MEMORY"] = tile_memory
     for key, name in OUTPUTS:
         params[key] = os.path.join(out_folder, name)
         _remove(params[key])
@@ -717,6 +720,8 @@ def main():
     p.add_argument("--fragmentation", action="store_true", help="FRAGMENTATION on")
     p.add_argument("--tile-size", type=int, default=1024,
                    help="TILE_SIZE of the regional run (cells), default 1024")
+    p.add_argument("--tile-memory", type=int, default=None,
+                   help="TILE_MEMORY of the regional run (MB), default the algorithm's")
     p.add_argument("--small", action="store_true",
                    help="2,000 x 2,000 cells and about 50,000 blocks (make bench)")
     p.add_argument("--map", default=None,
@@ -783,10 +788,11 @@ def main():
     if not a.no_warmup:
         warm_up(h, folder, dem, cover, sources, a.fragmentation, out)
     params = simulation_params(folder, dem, cover, sources, a.fragmentation,
-                               os.path.join(folder, "outputs"), a.tile_size)
-    out("simulaterockfall: ENGINE 1 (dask, LocalCluster), TILE_SIZE {}, MAX_RUNOUT 500 m, "
-        "FRAGMENTATION {}, SEED 1 ... (memory sampled every {:g} s)".format(
-            a.tile_size, "on" if a.fragmentation else "off", SAMPLE_S))
+                               os.path.join(folder, "outputs"), a.tile_size, a.tile_memory)
+    out("simulaterockfall: ENGINE 1 (dask, LocalCluster), TILE_SIZE {}, TILE_MEMORY {}, "
+        "MAX_RUNOUT 500 m, FRAGMENTATION {}, SEED 1 ... (memory sampled every {:g} s)".format(
+            a.tile_size, "default" if a.tile_memory is None else "{} MB".format(a.tile_memory),
+            "on" if a.fragmentation else "off", SAMPLE_S))
     sim = h.run("simulaterockfall", "simulaterockfall", **params)
     out("  load average after it: {:.2f}, {:.2f}, {:.2f}".format(*os.getloadavg()))
     res = sim["results"]
@@ -826,7 +832,7 @@ def main():
             ", ".join("{} {:,}".format(k, v) for k, v in sorted(status.items())),
             *(pct if pct is not None else [float("nan")] * 4)))
     out("  log lines of the run:")
-    keep = ("Regional run:", "Dask:", "Run 1/1", "Time by phase:", "Done in")
+    keep = ("Regional run:", "Dask:", "Run 1/1", "Open tiles:", "Time by phase:", "Done in")
     for line in sim["info"]:
         if line.startswith(keep):
             out("    " + line)
