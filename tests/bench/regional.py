@@ -14,7 +14,8 @@ EPSG:32632):
 2. ``rockgis:sourceareas`` (SLOPE_THRESHOLD 45, ``--spacing``, ``--n-blocks``): wall time,
    points, source area, peak memory.
 3. ``rockgis:simulaterockfall`` with ENGINE 1 (dask, a LocalCluster of one single-threaded
-   worker process per core inside qgis_process), TILE_SIZE 1024, MAX_RUNOUT 500 m, SEED 1,
+   worker process per core inside qgis_process), TILE_SIZE 1024 (``--tile-size``),
+   TILE_MEMORY the algorithm's default (``--tile-memory`` MB), MAX_RUNOUT 500 m, SEED 1,
    fragmentation off (``--fragmentation``: on), every output into the folder. psutil samples
    every 0.25 s the resident memory of qgis_process (the client, which also hosts the dask
    scheduler and the nannies) and of each of its descendant processes (the workers), and
@@ -30,6 +31,7 @@ EPSG:32632):
 
     /usr/bin/python3 tests/bench/regional.py [--small] [--size 10000] [--cell 2.0]
         [--folder DIR] [--n-blocks N] [--spacing M] [--fragmentation] [--map PATH]
+        [--tile-size CELLS] [--tile-memory MB]
 
 ``--small`` (2,000 x 2,000 cells, about 50,000 blocks) takes one to two minutes (``make
 bench``); the default size (about 1,150,000 blocks) takes 10-30 minutes on 2 cores (4 of
@@ -681,13 +683,17 @@ def estimate(fig, out=print, others=()):
         sa_s, sa_s / 60.0, sa_peak / 2 ** 30, how,
         "within this machine's 24 GB" if sa_peak < 20 * 2 ** 30
         else "more than this machine's 24 GB: split the region"))
-    if other is not None:
-        client, per_cell = _linear(fig, other, "client_peak", cells)
-        out("  simulaterockfall's client peak on the line through the two runs: {:.1f} GB "
-            "({:.1f} bytes per cell; it also grows with the blocks and points): {}".format(
-                client / 2 ** 30, per_cell,
-                "within this machine's 24 GB" if client < 20 * 2 ** 30
-                else "more than this machine's 24 GB: split the region"))
+    # the client holds the open tiles within TILE_MEMORY, nothing per released block, and
+    # per release point its record and its range in the task plan
+    points_there = fig["points"] * scale
+    client = fig["client_peak"] + (points_there - fig["points"]) * CLIENT_BYTES_PER_POINT
+    out("  simulaterockfall's client peak: {:.1f} GB, this run's {:.0f} MB (its open tiles "
+        "held within TILE_MEMORY, {:.0f} MB at most here; nothing held per released block) "
+        "plus {} bytes per further release point ({:.3g} points): {}".format(
+            client / 2 ** 30, _mb(fig["client_peak"]), fig.get("tile_peak_mb") or 0,
+            CLIENT_BYTES_PER_POINT, points_there,
+            "within this machine's 24 GB" if client < 20 * 2 ** 30
+            else "more than this machine's 24 GB: split the region"))
     out("  outputs: {:.1f} GB of files ({:.1f} GB of stop points for {:.3g} pieces)".format(
         fig["output_bytes"] * scale / 2 ** 30, fig["stop_bytes"] * scale / 2 ** 30,
         fig["final"] * scale))
@@ -696,6 +702,20 @@ def estimate(fig, out=print, others=()):
         "{:.0f}: {:.3g} points)".format(
             _mb(fig["client_peak"]), _mb(max(fig["worker_peaks"] or [0])), fig["points"],
             scale, fig["points"] * scale))
+
+
+#: What the client of a regional run holds per release point (bytes): the point's record
+#: (rockfall.releases.PointReleases, 10 numbers) and its range in the task plan (3), with
+#: numpy's and the plan's overhead rounded up.
+CLIENT_BYTES_PER_POINT = 150
+
+
+def _tile_peak_mb(info):
+    """The open tiles' peak (MB) from the run's "Open tiles:" log line, or None."""
+    for line in info:
+        if line.startswith("Open tiles: at most "):
+            return float(line.split("at most ")[1].split(" MB")[0])
+    return None
 
 
 def _phase(info, name):
@@ -863,7 +883,8 @@ def main():
                simulation_phase_s=sim_s, client_peak=smp.client_peak,
                worker_peaks=[w for _p, w, _s in workers], total_peak=smp.total_peak,
                output_bytes=sum(sizes.values()), stop_bytes=sizes["STOP_POINTS"],
-               fragmentation=a.fragmentation, size=size)
+               fragmentation=a.fragmentation, size=size, tile_memory_mb=a.tile_memory,
+               tile_peak_mb=_tile_peak_mb(sim["info"]))
     with open(os.path.join(folder, "results.json"), "w", encoding="utf-8") as handle:
         json.dump(fig, handle, indent=1)
     rows = _kept_runs(folder)
