@@ -143,9 +143,11 @@ def _gather_memory(run_alg, site, folder, n_blocks, monkeypatch):
 @pytest.mark.slow
 def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, monkeypatch):
     """Four times the blocks (and stops), in tasks of at most 500 blocks:
-    - what RockGIS's code holds in the client when the simulation ends does not grow at
-      all: the blocks are held by release point (PointReleases), the pieces only of the
-      blocks that broke; before, the release records alone took 64 bytes per block;
+    - what RockGIS's code holds in the client when the simulation ends grows by nothing per
+      block, at most a kilobyte or two per task (its stop file's name, its tiles; 0-1.2 kB
+      measured on Debian 12 and 13): the blocks are held by release point (PointReleases),
+      the pieces only of the blocks that broke; before, the release records alone took 64
+      bytes per block (15 times this bound here);
     - what gathering the stops into STOP_POINTS adds does not grow (the stop records would
       take about 150 bytes each as arrays, several times that as the writer's columns);
     - all the client holds grows only by what Dask's scheduler (in this process) keeps of
@@ -156,7 +158,8 @@ def test_client_memory_does_not_grow_with_the_stops(run_alg, site, tmp_path, mon
     small = _gather_memory(run_alg, site, tmp_path, 500, monkeypatch)
     large = _gather_memory(run_alg, site, tmp_path, 2000, monkeypatch)
     more = 4 * 6 * 500 - 6 * 500
-    assert large[2] - small[2] < 1 * more, (small, large)
+    more_tasks = more // 500
+    assert large[2] - small[2] < 2048 * more_tasks, (small, large)
     assert large[1] - small[1] < 20 * more, (small, large)
     assert large[0] - small[0] < 600 * more, (small, large)
 
