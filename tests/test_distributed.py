@@ -187,9 +187,10 @@ def test_windows_that_may_not_grow_report_the_cut_blocks(case, clusters):
     np.testing.assert_array_equal(res.stops["x"][keep], local.stops["x"][~cut])
 
 
-@pytest.mark.parametrize("per_task", [False, True])
+@pytest.mark.parametrize("per_task", [False, True, "regional"])
 def test_a_worker_killed_mid_run_changes_nothing(per_task, tmp_path):
-    """Also with the stops written per task: a task run again rewrites its whole file."""
+    """Also with the stops written per task: a task run again rewrites its whole file; and
+    on the regional path (blocks held by point, windows, tiles moved to disk and back)."""
     # enough work (40 tasks of 1000 blocks) that the run is still going when a task is done
     terr, rel, params = slope_run(n=40000, fragmentation=False)
     local = run(terr, rel, params, seed=7)
@@ -207,17 +208,38 @@ def test_a_worker_killed_mid_run_changes_nothing(per_task, tmp_path):
             killed.append((pid, fraction))
         return False
 
+    tiles = {}
+    extra = {"tasks": 40}
+    if per_task == "regional":
+        from rockgis.rockfall.releases import PointReleases
+
+        def writer(row0, col0, rasters):
+            tiles[(row0, col0)] = rasters
+
+        rel = PointReleases(rel.x, rel.y, rel.height, rel.volume, 1)
+        extra = {"blocks_per_task": 1000, "max_runout_m": 6.0, "max_halo_m": 480.0,
+                 "tile_size": 32, "tile_writer": writer, "tile_memory_mb": 1e-6}
     try:
-        res = simulate_distributed(terr, rel, params, seed=7, client=client, tasks=40,
+        res = simulate_distributed(terr, rel, params, seed=7, client=client,
                                    progress=progress,
-                                   stop_folder=tmp_path / "stops" if per_task else None)
+                                   stop_folder=tmp_path / "stops" if per_task else None,
+                                   **extra)
     finally:
         client.close()
         cluster.close()
     assert killed and killed[0][1] < 1.0
+    if per_task == "regional":
+        assert res.summary["tiles_moved_to_disk"] > 0 and res.summary["tasks"] >= 40
+        for name in RASTERS:
+            whole = np.zeros(local.passage.shape)
+            for (r0, c0), rasters in tiles.items():
+                block = rasters[name]
+                whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+            setattr(res, name, whole)
     if per_task:
         # one whole file per task (a write cut by the kill leaves only a .tmp beside it)
-        assert len([n for n in os.listdir(tmp_path / "stops") if n.endswith(".npz")]) == 40
+        assert len([n for n in os.listdir(tmp_path / "stops")
+                    if n.endswith(".npz")]) == res.summary["tasks"]
         res.stops = _gathered(res.stops)
     assert_same(local, res, summed=per_task)
 
