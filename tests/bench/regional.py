@@ -672,17 +672,21 @@ def estimate(fig, out=print, others=()):
     other = max((o for o in others if o["cells"] != fig["cells"] and o["cell"] == fig["cell"]),
                 key=lambda o: abs(o["cells"] - fig["cells"]), default=None)
     if other is None:
-        sa_s, sa_peak = fig["sourceareas_s"] * scale, fig["sourceareas_peak"] * scale
-        how = "in proportion to the cells (one grid size measured: an upper bound)"
+        sa_s = fig["sourceareas_s"] * scale
+        how = "in proportion to the cells (one grid size measured)"
     else:
         sa_s = _linear(fig, other, "sourceareas_s", cells)[0]
-        sa_peak, per_cell = _linear(fig, other, "sourceareas_peak", cells)
-        how = ("on the line through this run and the one of {:,} cells ({:.0f} bytes per "
-               "DEM cell)".format(other["cells"], per_cell))
-    out("  sourceareas: {:,.0f} s ({:.0f} min) and a peak memory of {:.1f} GB, {}: {}".format(
-        sa_s, sa_s / 60.0, sa_peak / 2 ** 30, how,
-        "within this machine's 24 GB" if sa_peak < 20 * 2 ** 30
-        else "more than this machine's 24 GB: split the region"))
+        how = "on the line through this run and the one of {:,} cells".format(other["cells"])
+    # sourceareas holds a strip of the DEM (STRIP_CELLS) and GDAL's cache (capped), and per
+    # thinning block with a source cell its candidate: this run's peak plus the candidates
+    sa_peak = fig["sourceareas_peak"] + (fig["points"] * scale - fig["points"]) \
+        * SOURCEAREAS_BYTES_PER_POINT
+    out("  sourceareas: {:,.0f} s ({:.0f} min), {}; a peak memory of {:.1f} GB (a strip of "
+        "the DEM and GDAL's capped cache, as here, plus {} bytes per further release point "
+        "for the candidates of the thinning): {}".format(
+            sa_s, sa_s / 60.0, how, sa_peak / 2 ** 30, SOURCEAREAS_BYTES_PER_POINT,
+            "within this machine's 24 GB" if sa_peak < 20 * 2 ** 30
+            else "more than this machine's 24 GB: split the region"))
     # the client holds the open tiles within TILE_MEMORY, nothing per released block, and
     # per release point its record and its range in the task plan
     points_there = fig["points"] * scale
@@ -708,6 +712,10 @@ def estimate(fig, out=print, others=()):
 #: (rockfall.releases.PointReleases, 10 numbers) and its range in the task plan (3), with
 #: numpy's and the plan's overhead rounded up.
 CLIENT_BYTES_PER_POINT = 150
+
+#: What rockgis:sourceareas holds per release point it makes (bytes): the candidates of the
+#: thinning blocks (row, col, slope: 24 bytes each, a few per point kept) and the point.
+SOURCEAREAS_BYTES_PER_POINT = 150
 
 
 def _tile_peak_mb(info):
