@@ -8,7 +8,8 @@ What differs from an ordinary run (the same seed gives the same stops and raster
   windows of both files (``rockgis_plugin.gdal_window.GdalWindowReader``).
 - Each task's window is its release points plus MAX_RUNOUT (grown up to twice that where
   blocks reach its edge; blocks still cut are reported).
-- The rasters are written tile by tile straight into the destination GeoTIFFs
+- The rasters are written tile by tile straight into the destination GeoTIFFs, or for a .vrt
+  destination into GeoTIFF tiles of their own beside it and a VRT over them
   (:class:`DestinationTiles`), as the run finishes each tile.
 - Each task writes its stop records into the work folder; they are gathered into
   STOP_POINTS one task at a time (``rockfall.distributed.StreamedStops``), and the density
@@ -22,7 +23,7 @@ The client then holds the release records and at most TILE_MEMORY of open tiles 
 tiles of the task it is merging), never the whole grid or every stop, whatever the region's
 width; a worker holds its task's window. What the regional path does not do (refused before
 any work, naming the parameter): repetitions, trajectories, barriers and evaluation lines,
-forests, convergence batches, and raster formats other than GeoTIFF.
+forests, convergence batches, and raster formats other than GeoTIFF (or a VRT of tiles).
 """
 
 import math
@@ -91,16 +92,17 @@ def regional_parameters():
             "DEM. Choose a little more than the longest runout you expect.")),
         (tile, tr(
             "Dask engine only; 0 (the default) is an ordinary run. A value of 256 or more makes "
-            "a regional run for DEMs too large for memory: the workers read their windows "
-            "of the DEM and ground-cover files, the rasters are written tile by tile (tiles "
-            "of this many cells) into the destination GeoTIFFs, each task writes its stop "
-            "points into WORK_FOLDER and they are gathered from there, and the density "
-            "polygons come from the merged grid of stops per cell. Needs MAX_RUNOUT, a DEM "
-            "file the workers can read, one repetition, GeoTIFF raster outputs, and no "
-            "trajectories, barriers, evaluation lines, forest or convergence batches. The same "
-            "seed gives the same stops and raster values as an ordinary run, except on DEMs "
-            "with nodata holes: a window cannot tell a hole from the DEM's outline, so "
-            "pieces that reach one end as left_dem, not nodata.")),
+            "a regional run for DEMs too large for memory: the workers read their windows of the"
+            " DEM and ground-cover files, the rasters are written tile by tile (tiles of this "
+            "many cells) into the destination GeoTIFFs (a .vrt destination such as energy.vrt: "
+            "one GeoTIFF per tile in the folder energy_tiles beside it, and the VRT over them), "
+            "each task writes its stop points into WORK_FOLDER and they are gathered from there,"
+            " and the density polygons come from the merged grid of stops per cell. Needs "
+            "MAX_RUNOUT, a DEM file the workers can read, one repetition, GeoTIFF or VRT raster "
+            "outputs, and no trajectories, barriers, evaluation lines, forest or convergence "
+            "batches. The same seed gives the same stops and raster values as an ordinary run, "
+            "except on DEMs with nodata holes: a window cannot tell a hole from the DEM's "
+            "outline, so pieces that reach one end as left_dem, not nodata.")),
         (memory, tr(
             "Regional runs only (TILE_SIZE > 0). The client keeps a tile in memory while a "
             "task still to finish may touch it; such open tiles beyond this many megabytes "
@@ -184,10 +186,12 @@ def refuse_unsupported(alg, parameters, context, inputs_table, repetitions):
             "to 0.")
     for key in alg.RASTER_LAYOUTS:
         path = alg.parameterAsOutputLayer(parameters, key, context)
-        if path and os.path.splitext(path)[1].lower() not in (".tif", ".tiff"):
+        if path and os.path.splitext(path)[1].lower() not in (".tif", ".tiff", ".vrt"):
             raise QgsProcessingException(
-                "{}: a regional run writes its rasters tile by tile as GeoTIFF; give a .tif "
-                "file name (got '{}').".format(key, path))
+                "{}: a regional run writes its rasters tile by tile, as a GeoTIFF or as a VRT "
+                "of GeoTIFF tiles; give a .tif or .vrt file name (got '{}').".format(key, path))
+        if path and is_vrt(path):
+            _VrtOutput.check(key, path)
 
 
 def dem_grid(alg, parameters, context):
@@ -295,11 +299,113 @@ def prepare_cover(layer, grid, table, default_class, folder, feedback):
     return path
 
 
+class _GeoTiffOutput:
+    """One raster output of a regional run written tile by tile into one tiled GeoTIFF
+    (under a temporary name next to ``path`` until finish)."""
+
+    def __init__(self, writer, path, names, dtype, nodata):
+        self.path, self.nodata = path, nodata
+        self.tmp = os.path.join(os.path.dirname(os.path.abspath(path)),
+                                ".{}.{}.tmp.tif".format(os.path.basename(path),
+                                                        uuid.uuid4().hex))
+        self.ds = writer.create(self.tmp, len(names), dtype)
+        for i, name in enumerate(names, start=1):
+            self.ds.GetRasterBand(i).SetDescription(str(name))
+            self.ds.GetRasterBand(i).SetNoDataValue(float(nodata))
+
+    def write(self, row0, col0, bands):
+        for i, data in enumerate(bands, start=1):
+            self.ds.GetRasterBand(i).WriteArray(data, int(col0), int(row0))
+
+    def close(self):
+        if self.ds is not None:
+            self.ds.FlushCache()
+        self.ds = None
+
+    def finish(self):
+        os.replace(self.tmp, self.path)
+
+    def discard(self):
+        self.ds = None
+        if os.path.exists(self.tmp):
+            os.remove(self.tmp)
+
+
+class _VrtOutput:
+    """One raster output of a regional run as a VRT of tiles: every tile a GeoTIFF of its
+    own in the folder ``<name>_tiles`` next to the .vrt ``path`` (a temporary folder until
+    finish), and the VRT built over them by gdal.BuildVRT at the end."""
+
+    def __init__(self, writer, path, names, dtype, nodata):
+        self.writer, self.path, self.names = writer, path, list(names)
+        self.dtype, self.nodata = dtype, nodata
+        folder, base = os.path.split(os.path.abspath(path))
+        self.tiles_dir = os.path.join(folder, os.path.splitext(base)[0] + "_tiles")
+        self.tmp_dir = os.path.join(folder, ".{}.{}.tmp".format(
+            os.path.basename(self.tiles_dir), uuid.uuid4().hex))
+        os.makedirs(self.tmp_dir)
+        self.tiles = []
+
+    @staticmethod
+    def check(key, path):
+        """Refuse a .vrt destination whose tiles folder holds other files than tiles."""
+        folder, base = os.path.split(os.path.abspath(path))
+        tiles_dir = os.path.join(folder, os.path.splitext(base)[0] + "_tiles")
+        if os.path.exists(tiles_dir):
+            other = [n for n in os.listdir(tiles_dir) if not n.startswith("tile_")] \
+                if os.path.isdir(tiles_dir) else [tiles_dir]
+            if other:
+                raise QgsProcessingException(
+                    "{}: the tiles of '{}' go into the folder '{}', which holds other files "
+                    "({}); choose another file name or empty that folder.".format(
+                        key, path, tiles_dir, ", ".join(sorted(other)[:3])))
+
+    def write(self, row0, col0, bands):
+        name = "tile_{:06d}_{:06d}.tif".format(int(row0), int(col0))
+        rows, cols = bands[0].shape
+        ds = self.writer.create(os.path.join(self.tmp_dir, name), len(bands), self.dtype,
+                                (int(row0), int(col0), rows, cols))
+        for i, data in enumerate(bands, start=1):
+            band = ds.GetRasterBand(i)
+            band.SetDescription(str(self.names[i - 1]))
+            band.SetNoDataValue(float(self.nodata))
+            band.WriteArray(data)
+        ds.FlushCache()
+        ds = None
+        self.tiles.append(name)
+
+    def close(self):
+        pass
+
+    def finish(self):
+        if os.path.isdir(self.tiles_dir):
+            shutil.rmtree(self.tiles_dir)
+        os.replace(self.tmp_dir, self.tiles_dir)
+        tmp = os.path.join(os.path.dirname(os.path.abspath(self.path)),
+                           ".{}.{}.tmp.vrt".format(os.path.basename(self.path),
+                                                   uuid.uuid4().hex))
+        vrt = gdal.BuildVRT(tmp, [os.path.join(self.tiles_dir, n) for n in sorted(self.tiles)])
+        if vrt is None:
+            raise QgsProcessingException("Cannot build the VRT '{}': {}".format(
+                self.path, gdal.GetLastErrorMsg()))
+        for i, name in enumerate(self.names, start=1):
+            vrt.GetRasterBand(i).SetDescription(str(name))
+            vrt.GetRasterBand(i).SetNoDataValue(float(self.nodata))
+        vrt.FlushCache()
+        vrt = None
+        os.replace(tmp, self.path)
+
+    def discard(self):
+        shutil.rmtree(self.tmp_dir, ignore_errors=True)
+
+
 class DestinationTiles:
     """The tile_writer of a regional run: the rasters of every finished tile go into the
-    destination GeoTIFFs (temporary names next to them until :meth:`finish` renames them), with
-    the bands, names, types and nodata of an ordinary run (the same arithmetic:
-    rockfall.accumulate.RunRasters on the tile); the stops per cell into ``count_path``."""
+    destinations (a tiled GeoTIFF, under a temporary name next to it until :meth:`finish`
+    renames it; or, for a .vrt destination, a GeoTIFF per tile in the folder ``<name>_tiles``
+    and the VRT over them), with the bands, names, types and nodata of an ordinary run (the
+    same arithmetic: rockfall.accumulate.RunRasters on the tile); the stops per cell into
+    ``count_path``."""
 
     def __init__(self, grid, outputs, count_path, n_released, nodata_value):
         """outputs: {key: (path, [band names], GDAL type, nodata)} of the asked rasters."""
@@ -309,26 +415,29 @@ class DestinationTiles:
         self.outputs = {}
         self.dem_ds = grid.dataset()   # kept: GDAL frees a band with its dataset
         self.dem = self.dem_ds.GetRasterBand(1)
-        for key, (path, names, dtype, nodata) in outputs.items():
-            tmp = os.path.join(os.path.dirname(os.path.abspath(path)),
-                               ".{}.{}.tmp.tif".format(os.path.basename(path), uuid.uuid4().hex))
-            ds = self._create(tmp, len(names), dtype)
-            for i, name in enumerate(names, start=1):
-                ds.GetRasterBand(i).SetDescription(str(name))
-                ds.GetRasterBand(i).SetNoDataValue(float(nodata))
-            self.outputs[key] = (path, tmp, ds, nodata)
-        self.count_path = count_path
-        self.count = self._create(count_path, 1, gdal.GDT_Int32)
+        try:
+            for key, (path, names, dtype, nodata) in outputs.items():
+                kind = _VrtOutput if is_vrt(path) else _GeoTiffOutput
+                self.outputs[key] = kind(self, path, names, dtype, nodata)
+            self.count_path = count_path
+            self.count = self.create(count_path, 1, gdal.GDT_Int32)
+        except BaseException:
+            self.discard()
+            raise
 
-    def _create(self, path, bands, dtype):
+    def create(self, path, bands, dtype, window=None):
+        """A tiled GeoTIFF of the DEM's grid, or of ``window`` (row0, col0, rows, cols)."""
         folder = os.path.dirname(os.path.abspath(path))
         os.makedirs(folder, exist_ok=True)
-        ds = gdal.GetDriverByName("GTiff").Create(path, self.grid.width, self.grid.height,
-                                                  bands, dtype, TILED_GTIFF)
+        r0, c0, rows, cols = window or (0, 0, self.grid.height, self.grid.width)
+        ds = gdal.GetDriverByName("GTiff").Create(path, cols, rows, bands, dtype, TILED_GTIFF)
         if ds is None:
             raise QgsProcessingException("Cannot create the raster '{}': {}".format(
                 path, gdal.GetLastErrorMsg()))
-        ds.SetGeoTransform(self.grid.geotransform)
+        gt = list(self.grid.geotransform)
+        gt[0] += c0 * gt[1] + r0 * gt[2]
+        gt[3] += c0 * gt[4] + r0 * gt[5]
+        ds.SetGeoTransform(gt)
         if self.grid.crs_wkt:
             ds.SetProjection(self.grid.crs_wkt)
         return ds
@@ -352,32 +461,33 @@ class DestinationTiles:
         bad = self.grid.nodata_of(self.dem.ReadAsArray(int(col0), int(row0), cols, rows)
                                   .astype(np.float64))
         bands = self.bands(rasters)
-        for key, (_path, _tmp, ds, nodata) in self.outputs.items():
-            for i, data in enumerate(bands[key], start=1):
-                data = np.where(bad | ~np.isfinite(data), nodata, data)
-                ds.GetRasterBand(i).WriteArray(data, int(col0), int(row0))
+        for key, out in self.outputs.items():
+            out.write(row0, col0, [np.where(bad | ~np.isfinite(data), out.nodata, data)
+                                   for data in bands[key]])
 
     def close(self):
-        for _path, _tmp, ds, _nodata in self.outputs.values():
-            ds.FlushCache()
-        self.count.FlushCache()
-        self.outputs = {key: (path, tmp, None, nodata)
-                        for key, (path, tmp, _ds, nodata) in self.outputs.items()}
+        for out in self.outputs.values():
+            out.close()
+        if self.count is not None:
+            self.count.FlushCache()
         self.count = None
         self.dem = self.dem_ds = None
 
     def finish(self):
-        """Rename the finished rasters into place: {key: path}."""
+        """Move the finished rasters into place: {key: path}."""
         done = {}
-        for key, (path, tmp, _ds, _nodata) in self.outputs.items():
-            os.replace(tmp, path)
-            done[key] = path
+        for key, out in self.outputs.items():
+            out.finish()
+            done[key] = out.path
         return done
 
     def discard(self):
-        for _path, tmp, _ds, _nodata in self.outputs.values():
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        for out in self.outputs.values():
+            out.discard()
+
+
+def is_vrt(path):
+    return os.path.splitext(str(path))[1].lower() == ".vrt"
 
 
 class _PartRuns:
@@ -402,7 +512,8 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
     from ..rockfall.streams import derive_seed
     from .density import StageFeedback, parse_percentages, write_density_polygons
     from .gdal_window import GdalWindowReader
-    from .outputs import check_destinations, remove_outputs
+    from .outputs import (check_destination, check_destinations, given_destination,
+                          remove_outputs)
     from .phase_times import PhaseTimes
     from .simulation_inputs import (SimulationInputs, read_ibsd, read_params, read_table)
     from .simulation_io import (connect_dask, read_sources, stop_columns, stop_features,
@@ -431,9 +542,15 @@ def run_regional(alg, parameters, context, feedback, regional, scheduler, t_star
     ibsd = read_ibsd(alg, parameters, context, feedback)
     inputs = SimulationInputs(params, table, default_class, seed, 1, grid, dem_crs, None,
                               points, used_fields, defaults, ibsd)
+    # a .vrt of tiles is written as GeoTIFF tiles: its path is checked, not VRT's format
+    vrts = [key for key in alg.RASTER_LAYOUTS
+            if is_vrt(alg.parameterAsOutputLayer(parameters, key, context) or "")]
     check_destinations(alg, parameters, context,
-                       [alg.STOP_POINTS, alg.DENSITY_POLYGONS] + list(alg.RASTER_LAYOUTS),
+                       [alg.STOP_POINTS, alg.DENSITY_POLYGONS]
+                       + [key for key in alg.RASTER_LAYOUTS if key not in vrts],
                        rasters=alg.RASTER_LAYOUTS)
+    for key in vrts:
+        check_destination(given_destination(parameters, key, context), key, True)
     work = tempfile.mkdtemp(prefix="rockgis-regional-", dir=work_root or None)
     writer = None
     written = []

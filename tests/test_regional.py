@@ -3,6 +3,7 @@ windows of the DEM and ground-cover files, the rasters are written tile by tile,
 writes its stop points and the client gathers them; the outputs equal an ordinary local run's
 (every stop, every raster value, the density polygons), and the client's memory does not grow
 with the stops."""
+import math
 import os
 import tracemalloc
 
@@ -70,8 +71,17 @@ def test_regional_run_equals_the_local_run(run_alg, site, tmp_path, feedback, me
     monkeypatch.setattr(regional_io, "BLOCKS_PER_TASK", 40)
     local = run_alg("simulaterockfall", params(site, tmp_path, "local"))
     extra = dict(REGIONAL) if memory is None else dict(REGIONAL, TILE_MEMORY=memory)
+    if memory is not None:
+        # two of the rasters as VRTs of GeoTIFF tiles
+        for key, name in (("KINETIC_ENERGY", "energy"), ("REACH_PROBABILITY", "reach")):
+            extra[key] = str(tmp_path / "regional_{}.vrt".format(name))
     regional = run_alg("simulaterockfall", params(site, tmp_path, "regional", **extra),
                        feedback=feedback)
+    if memory is not None:
+        tiles = sorted(os.listdir(tmp_path / "regional_energy_tiles"))
+        assert len(tiles) == math.ceil(ROWS / 256) * math.ceil(COLS / 256), tiles
+        assert all(n.startswith("tile_") and n.endswith(".tif") for n in tiles)
+        assert regional["KINETIC_ENERGY"].endswith(".vrt")
     assert any("Regional run" in line for line in feedback.infos)
     moved = [line for line in feedback.infos if line.startswith("Open tiles:")]
     assert len(moved) == 1
@@ -178,6 +188,19 @@ def test_regional_refusals(run_alg, site, tmp_path, extra, message):
             p[key] = str(tmp_path / value)
     with pytest.raises(QgsProcessingException, match=message):
         run_alg("simulaterockfall", p)
+
+
+def test_a_vrt_whose_tiles_folder_holds_other_files_is_refused(run_alg, site, tmp_path):
+    """The tiles of a .vrt destination go into <name>_tiles, replaced at the end: a folder
+    of that name holding anything but tiles is refused before any work."""
+    (tmp_path / "energy_tiles").mkdir()
+    (tmp_path / "energy_tiles" / "notes.txt").write_text("mine")
+    p = params(site, tmp_path, "bad", **REGIONAL)
+    p["KINETIC_ENERGY"] = str(tmp_path / "energy.vrt")
+    with pytest.raises(QgsProcessingException, match="KINETIC_ENERGY: the tiles of .*notes.txt"):
+        run_alg("simulaterockfall", p)
+    assert (tmp_path / "energy_tiles" / "notes.txt").exists()
+    assert not (tmp_path / "energy.vrt").exists()
 
 
 def test_max_runout_needs_the_dask_engine(run_alg, site, tmp_path):
