@@ -539,7 +539,7 @@ def plan_tasks(releases, grid, n_tasks, halo_m, blocks_per_task=None, tile_size=
                              tile_size if blocks_per_task else None)
         order = np.lexsort(keys)
         if blocks_per_task:
-            return _bin_tasks(order, bx[order], by[order], int(blocks_per_task))
+            return _bin_tasks(order, bx, by, int(blocks_per_task))
     return [np.sort(part) for part in np.array_split(order, n_tasks) if part.size]
 
 
@@ -574,9 +574,8 @@ class PointTask:
 
 
 def _point_tasks(releases, grid, halo_m, per_task, tile_size):
-    """plan_tasks of a PointReleases: the same grouping (bins of a row, at most
-    MAX_BINS_PER_TASK of them and per_task blocks a task) over the release points, a point
-    with more blocks than a task's room split between tasks. A list of PointTask."""
+    """plan_tasks of a PointReleases: _group over the release points (a point with more
+    blocks than a task's room split between tasks). A list of PointTask."""
     p = releases.points
     if halo_m is None:
         order = np.arange(p.x.size)
@@ -584,42 +583,41 @@ def _point_tasks(releases, grid, halo_m, per_task, tile_size):
     else:
         keys, bx, by = _bins(p.x, p.y, grid, halo_m, tile_size)
         order = np.lexsort(keys)
-    tasks, cur, room = [], [], per_task
-    cur_by = first_bx = 0
-    for i in order.tolist():
-        left, start = int(releases.n_blocks[i]), int(releases.first[i])
-        while left:
-            if cur and not (by[i] == cur_by and 0 <= bx[i] - first_bx < MAX_BINS_PER_TASK
-                            and room):
-                tasks.append(PointTask(cur))
-                cur, room = [], per_task
-            if not cur:
-                cur_by, first_bx = by[i], bx[i]
-            take = min(left, room)
-            cur.append((i, start, take))
-            room -= take
-            start += take
-            left -= take
-    if cur:
-        tasks.append(PointTask(cur))
-    return tasks
+    return [PointTask([(i, int(releases.first[i]) + offset, take)
+                       for i, offset, take in task])
+            for task in _group(order, bx, by, releases.n_blocks, per_task)]
 
 
 def _bin_tasks(order, bx, by, per_task):
     """Tasks of at most ``per_task`` blocks from the bin-ordered blocks ``order`` (their bins
-    bx, by): neighbouring bins of a row share a task while it has room and spans at most
-    MAX_BINS_PER_TASK bins; a bin with more blocks is split."""
-    tasks, start = [], 0
-    first_bx = bx[0] if bx.size else 0
-    for i in range(1, order.size + 1):
-        end = i == order.size
-        if not end and by[i] == by[start] and 0 <= bx[i] - first_bx < MAX_BINS_PER_TASK \
-                and i - start < per_task:
-            continue
-        tasks.append(np.sort(order[start:i]))
-        start = i
-        if not end:
-            first_bx = bx[i]
+    bx, by, indexed by block): _group with one block per item."""
+    groups = _group(order, bx, by, np.ones(bx.size, np.int64), per_task)
+    return [np.sort(np.array([i for i, _o, _n in task], np.int64)) for task in groups]
+
+
+def _group(order, bx, by, counts, per_task):
+    """The tasks of items ``order`` (in that order; bins bx, by and ``counts`` blocks,
+    indexed by item): neighbouring bins of a row share a task while it has room and spans at
+    most MAX_BINS_PER_TASK bins; an item with more blocks than the room left is split. Each
+    task a list of (item, first block within the item, blocks)."""
+    tasks, cur, room = [], [], per_task
+    cur_by = first_bx = 0
+    for i in np.asarray(order).tolist():
+        left, offset = int(counts[i]), 0
+        while left:
+            if cur and not (by[i] == cur_by and 0 <= bx[i] - first_bx < MAX_BINS_PER_TASK
+                            and room):
+                tasks.append(cur)
+                cur, room = [], per_task
+            if not cur:
+                cur_by, first_bx = by[i], bx[i]
+            take = min(left, room)
+            cur.append((i, offset, take))
+            room -= take
+            offset += take
+            left -= take
+    if cur:
+        tasks.append(cur)
     return tasks
 
 

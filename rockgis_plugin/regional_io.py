@@ -339,18 +339,21 @@ class _VrtOutput:
     def __init__(self, writer, path, names, dtype, nodata):
         self.writer, self.path, self.names = writer, path, list(names)
         self.dtype, self.nodata = dtype, nodata
-        folder, base = os.path.split(os.path.abspath(path))
-        self.tiles_dir = os.path.join(folder, os.path.splitext(base)[0] + "_tiles")
-        self.tmp_dir = os.path.join(folder, ".{}.{}.tmp".format(
+        self.tiles_dir = self.tiles_folder(path)
+        self.tmp_dir = os.path.join(os.path.dirname(self.tiles_dir), ".{}.{}.tmp".format(
             os.path.basename(self.tiles_dir), uuid.uuid4().hex))
         os.makedirs(self.tmp_dir)
         self.tiles = []
 
     @staticmethod
-    def check(key, path):
+    def tiles_folder(path):
+        """The folder of the tiles of the .vrt ``path``: <name>_tiles beside it."""
+        return os.path.splitext(os.path.abspath(path))[0] + "_tiles"
+
+    @classmethod
+    def check(cls, key, path):
         """Refuse a .vrt destination whose tiles folder holds other files than tiles."""
-        folder, base = os.path.split(os.path.abspath(path))
-        tiles_dir = os.path.join(folder, os.path.splitext(base)[0] + "_tiles")
+        tiles_dir = cls.tiles_folder(path)
         if os.path.exists(tiles_dir):
             other = [n for n in os.listdir(tiles_dir) if not n.startswith("tile_")] \
                 if os.path.isdir(tiles_dir) else [tiles_dir]

@@ -137,6 +137,16 @@ def test_a_different_seed_differs(case, clusters):
     assert not np.array_equal(res.stops["x"], local.stops["x"])
 
 
+def _joined(tiles, name, shape, dtype=np.float64):
+    """Raster ``name`` of the whole grid of ``shape`` from the tiles a tile_writer got
+    ({(row0, col0): rasters})."""
+    whole = np.zeros(shape, dtype)
+    for (r0, c0), rasters in tiles.items():
+        block = rasters[name]
+        whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+    return whole
+
+
 def _geotiff(path, terr):
     ds = gdal.GetDriverByName("GTiff").Create(str(path), terr.cols, terr.rows, 1,
                                               gdal.GDT_Float64)
@@ -168,11 +178,8 @@ def test_windows_from_a_geotiff_and_tiles_reproduce_the_untiled_run(case, cluste
     assert res.passage is None                   # rasters went to the writer only
     assert len(tiles) == 4 * 3                   # 120 x 80 cells in tiles of 32
     for name in RASTERS:
-        whole = np.zeros(local.passage.shape)
-        for (r0, c0), rasters in tiles.items():
-            block = rasters[name]
-            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
-        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
+        np.testing.assert_array_equal(_joined(tiles, name, local.passage.shape),
+                                      getattr(local, name), err_msg=name)
 
 
 def test_windows_that_may_not_grow_report_the_cut_blocks(case, clusters):
@@ -231,11 +238,7 @@ def test_a_worker_killed_mid_run_changes_nothing(per_task, tmp_path):
     if per_task == "regional":
         assert res.summary["tiles_moved_to_disk"] > 0 and res.summary["tasks"] >= 40
         for name in RASTERS:
-            whole = np.zeros(local.passage.shape)
-            for (r0, c0), rasters in tiles.items():
-                block = rasters[name]
-                whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
-            setattr(res, name, whole)
+            setattr(res, name, _joined(tiles, name, local.passage.shape))
     if per_task:
         # one whole file per task (a write cut by the kill leaves only a .tmp beside it)
         assert len([n for n in os.listdir(tmp_path / "stops")
@@ -336,18 +339,12 @@ def test_stops_per_task_with_windows_and_tiles(case, clusters, tmp_path, budget)
         assert res.summary["tiles_read_back"] > 0
         assert not list((tmp_path / "open").iterdir())
     for name in RASTERS:
-        whole = np.zeros(local.passage.shape)
-        for (r0, c0), rasters in tiles.items():
-            block = rasters[name]
-            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
-        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
+        np.testing.assert_array_equal(_joined(tiles, name, local.passage.shape),
+                                      getattr(local, name), err_msg=name)
     got = _gathered(res.stops)
     for key in local.stops:
         np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)
-    counts = np.zeros(local.passage.shape, np.int32)
-    for (r0, c0), rasters in tiles.items():
-        block = rasters["stop_count"]
-        counts[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
+    counts = _joined(tiles, "stop_count", local.passage.shape, np.int32)
     np.testing.assert_array_equal(counts, _local_counts(local, local.passage.shape, terr))
     assert res.stop_count is None
 
@@ -382,11 +379,8 @@ def test_blocks_held_by_release_point_give_the_local_run(case, clusters, tmp_pat
     for key in local.stops:
         np.testing.assert_array_equal(got[key], local.stops[key], err_msg=key)
     for name in RASTERS:
-        whole = np.zeros(local.passage.shape)
-        for (r0, c0), rasters in tiles.items():
-            block = rasters[name]
-            whole[r0:r0 + block.shape[0], c0:c0 + block.shape[1]] = block
-        np.testing.assert_array_equal(whole, getattr(local, name), err_msg=name)
+        np.testing.assert_array_equal(_joined(tiles, name, local.passage.shape),
+                                      getattr(local, name), err_msg=name)
     for key in SUMMARY:
         if key.endswith("_volume"):
             assert res.summary[key] == pytest.approx(local.summary[key], rel=1e-12), key
