@@ -491,6 +491,7 @@ def main(argv=None):
     }
     heldout = held_figures(held)
     summary["heldout"] = heldout
+    summary["floors"] = data_floors(obs)
     (docs / "validation.md").write_text(render_markdown(summary), encoding="utf-8")
     consistent = fit["consistent"] and all(h["consistent"] for h in held)
     sys.stdout.write(
@@ -503,6 +504,49 @@ def main(argv=None):
             heldout["cog_median"], fit["shares"][50], fit["shares"][80], fit["shares"][95],
             fit["cog_distance_m"], consistent))
     return 0 if consistent else 1
+
+
+def data_floors(obs, targets=None, draws=200000, seed=0):
+    """What the 18 field stops themselves allow on held-out folds, without any model: the
+    figures a perfect model (one that knew the population the runs are drawn from) would get
+    on average, against the targets.
+
+    * runout error per run: each run's observed runout predicted by the median observed
+      runout of the other folds' runs (the field's own prediction);
+    * c.o.g.: the distance between a fold's observed (volume-weighted) c.o.g. and the other
+      folds' (the field's own prediction, median and largest over the folds), and for stops
+      drawn from a normal distribution with the observed stops' covariance, how far the c.o.g.
+      of a fold's worth of them lies from the population's (median), the chance that it lies
+      within the target, and the chance that every fold's does;
+    * polygons: the chance that n stops of which each lies inside a p % polygon with
+      probability p / 100 give at least the target share (binomial)."""
+    from scipy.stats import binom
+
+    targets = TARGETS if targets is None else targets
+    fold = obs["fold"].astype(int)
+    runout = obs["observed_runout_m"]
+    errors = [abs(float(np.median(runout[fold != f])) - r) / r for f, r in zip(fold, runout)]
+    folds = sorted(set(fold.tolist()))
+    cog = []
+    for f in folds:
+        mine = fold == f
+        a = weighted_cog(obs["x"][mine], obs["y"][mine], obs["volume"][mine])
+        b = weighted_cog(obs["x"][~mine], obs["y"][~mine], obs["volume"][~mine])
+        cog.append(math.hypot(a[0] - b[0], a[1] - b[1]))
+    per_fold = int(round(fold.size / len(folds)))
+    rng = np.random.default_rng(seed)
+    cov = np.cov(np.vstack([obs["x"], obs["y"]]))
+    means = rng.multivariate_normal(np.zeros(2), cov, size=(draws, per_fold)).mean(axis=1)
+    dist = np.hypot(means[:, 0], means[:, 1])
+    within = float(np.mean(dist <= targets["cog_m"]))
+    n = int(fold.size)
+    chance = {p: float(binom.sf(math.ceil(targets["inside_{}".format(p)] * n) - 1, n, p / 100.0))
+              for p in (80, 95)}
+    return {"runout_error": float(np.median(errors)), "cog_median": float(np.median(cog)),
+            "cog_max": float(np.max(cog)), "perfect_cog_median": float(np.median(dist)),
+            "perfect_cog_within": within, "perfect_cog_all_within": within ** len(folds),
+            "inside_chance": chance, "n": n, "per_fold": per_fold, "folds": len(folds),
+            "runout_cv": float(np.std(runout, ddof=1) / np.mean(runout))}
 
 
 def held_figures(held):
@@ -623,7 +667,64 @@ def render_markdown(s):
         ho_err=ho["runout_error"], sim_min=s["sim_q"][0], cog_max=ho["cog_max"],
         short_sim=s["short_sim"], short_obs=s["short_obs"],
         n_close=sum(1 for e in ho["runout_errors"] if e < 0.10),
-        cog_median=ho["cog_median"])
+        cog_median=ho["cog_median"], floors=floors_markdown(s["floors"], ho, held))
+
+
+def floors_markdown(f, ho, held):
+    """The section on what the field stops alone allow (data_floors) against the targets."""
+    lodged = sorted(sid for h in held for sid, o, m, _b, _w in h["per_run"] if m < 0.6 * o)
+    rows = "\n".join([
+        "| median relative runout error per run | < {:.0%} | {:.1%} | - | {:.1%} |".format(
+            TARGETS["runout_error"], f["runout_error"], ho["runout_error"]),
+        "| c.o.g. distance of a fold (median; largest) | <= {:.0f} m | {:.1f} m; {:.1f} m | "
+        "median {:.1f} m; a fold within {:.0f} m with probability {:.0%}, all {} folds with "
+        "{:.0e} | {:.1f} m; {:.1f} m |".format(
+            TARGETS["cog_m"], f["cog_median"], f["cog_max"], f["perfect_cog_median"],
+            TARGETS["cog_m"], f["perfect_cog_within"], f["folds"], f["perfect_cog_all_within"],
+            ho["cog_median"], ho["cog_max"]),
+        "| observed stops inside the 80 % polygon | >= {:.0%} | - | the target reached with "
+        "probability {:.0%} | {:.0%} |".format(TARGETS["inside_80"], f["inside_chance"][80],
+                                               ho["inside"][80]),
+        "| observed stops inside the 95 % polygon | >= {:.0%} | - | the target reached with "
+        "probability {:.0%} | {:.0%} |".format(TARGETS["inside_95"], f["inside_chance"][95],
+                                               ho["inside"][95]),
+    ])
+    return FLOORS_MD.format(
+        rows=rows, n=f["n"], per_fold=f["per_fold"], cv=f["runout_cv"],
+        perfect=f["perfect_cog_median"], all_within=f["perfect_cog_all_within"],
+        folds=f["folds"], err=f["runout_error"], c80=f["inside_chance"][80],
+        c95=f["inside_chance"][95], cog_m=TARGETS["cog_m"],
+        lodged=", ".join(str(sid) for sid in lodged) or "none")
+
+
+FLOORS_MD = """### What {n} field stops can show
+
+The same held-out figures from the field data alone, with no model (`data_floors` in
+`run_validation.py`), say how far each target lies from what a perfect model could reach on
+these folds. *The field's own prediction* predicts each fold from the observed stops of the
+other folds (a run's runout by their median runout, a fold's c.o.g. by theirs). *A perfect
+model* knows the population the runs are drawn from: its polygons hold each stop with the
+polygon's probability (binomial over {n} stops), and the c.o.g. of a fold's {per_fold} stops,
+drawn from a normal distribution with the observed stops' covariance, scatters around the
+population's.
+
+| held out | target | the field's own prediction | a perfect model | this model |
+|---|---|---|---|---|
+{rows}
+
+- **The c.o.g. target cannot be met with {per_fold} stops a fold**, by this model or any
+  other: the c.o.g. of {per_fold} stops lies a median {perfect:.1f} m from the population's,
+  and the chance that all {folds} folds lie within {cog_m:.0f} m is {all_within:.0e}. The
+  model's folds are as close as the field's own prediction, and about as close as a perfect
+  model's. A target the data can test would be the pooled c.o.g. of all held-out stops, or a
+  fold's distance against the perfect model's spread.
+- **The runout error per run can be met** (the field's own prediction: {err:.1%}; the runouts'
+  coefficient of variation is {cv:.2f}, but most runs end at 95-110 m). The model misses it
+  because from some release points most of its blocks lodge early: held-out medians under 60 %
+  of the observed runout for runs {lodged}.
+- **The polygon targets are within reach** of a model as good as the data: a perfect model
+  reaches the 80 % one with probability {c80:.0%} and the 95 % one with {c95:.0%}.
+"""
 
 
 VALIDATION_MD = """# Validation: the Tschamut 2014 rockfall experiments
@@ -666,6 +767,7 @@ three stops a fold, one stop moves a fold's share by a third and its c.o.g. by m
 of metres: these figures are coarse, and the six folds picked {distinct} different sets (see
 the fold table): 15 runs identify a set only loosely.
 
+{floors}
 ## What was run
 
 1. `rockgis:calibrate` on the 18 release points (each with its measured volume, release height

@@ -1,0 +1,68 @@
+"""What the field stops alone allow (run_validation.data_floors), against closed forms."""
+import importlib.util
+import math
+import pathlib
+
+import numpy as np
+import pytest
+from scipy.stats import binom
+
+SCRIPT = (pathlib.Path(__file__).resolve().parents[1] / "resources" / "example" / "tschamut"
+          / "run_validation.py")
+
+
+@pytest.fixture(scope="module")
+def rv():
+    spec = importlib.util.spec_from_file_location("run_validation_under_test", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _obs(x, y, runout, fold, volume=None):
+    n = len(x)
+    return {"x": np.asarray(x, float), "y": np.asarray(y, float),
+            "observed_runout_m": np.asarray(runout, float), "fold": np.asarray(fold, float),
+            "volume": np.ones(n) if volume is None else np.asarray(volume, float)}
+
+
+def test_runout_error_of_the_fields_own_prediction(rv):
+    # two folds; each run is predicted by the median runout of the other fold
+    obs = _obs([0, 1, 2, 3], [0, 0, 0, 0], [100, 100, 50, 200], [1, 1, 2, 2])
+    f = rv.data_floors(obs, draws=1000)
+    # fold 1 predicted by median(50, 200) = 125: errors 0.25, 0.25; fold 2 by 100: 1.0, 0.5
+    assert f["runout_error"] == pytest.approx(np.median([0.25, 0.25, 1.0, 0.5]))
+    same = rv.data_floors(_obs([0, 1, 2, 3], [0, 0, 0, 0], [80] * 4, [1, 1, 2, 2]),
+                          draws=1000)
+    assert same["runout_error"] == 0.0
+
+
+def test_cog_distance_between_a_fold_and_the_others(rv):
+    # fold 1 centred at (0, 0), fold 2 at (3, 4), volume-weighted
+    obs = _obs([-1, 1, 2, 4, 3], [0, 0, 4, 4, 4], [50] * 5, [1, 1, 2, 2, 2],
+               volume=[1, 1, 1, 1, 2])
+    f = rv.data_floors(obs, draws=1000)
+    cx2 = (2 + 4 + 2 * 3) / 4.0
+    assert f["cog_median"] == pytest.approx(math.hypot(cx2, 4.0))
+    assert f["cog_max"] == pytest.approx(math.hypot(cx2, 4.0))
+
+
+def test_perfect_model_cog_scatter_and_polygon_chances(rv):
+    # isotropic stops (sd s per axis), k a fold: the c.o.g.'s distance is Rayleigh with
+    # scale s / sqrt(k), median scale * sqrt(2 ln 2)
+    rng = np.random.default_rng(5)
+    n, k = 3000, 3
+    x = rng.normal(0.0, 10.0, n)
+    y = rng.normal(0.0, 10.0, n)
+    fold = np.repeat(np.arange(n // k), k)
+    f = rv.data_floors(_obs(x, y, np.full(n, 90.0), fold), draws=100000, seed=2)
+    sd = math.sqrt(0.5 * (np.var(x, ddof=1) + np.var(y, ddof=1)))
+    scale = sd / math.sqrt(k)
+    assert f["per_fold"] == k
+    assert f["perfect_cog_median"] == pytest.approx(scale * math.sqrt(2 * math.log(2)),
+                                                    rel=0.03)
+    within = 1.0 - math.exp(-rv.TARGETS["cog_m"] ** 2 / (2 * scale ** 2))
+    assert f["perfect_cog_within"] == pytest.approx(within, abs=0.01)
+    for p in (80, 95):
+        need = math.ceil(rv.TARGETS["inside_{}".format(p)] * n)
+        assert f["inside_chance"][p] == pytest.approx(binom.sf(need - 1, n, p / 100.0))
