@@ -75,7 +75,9 @@ package:
 # Kernel speed against ../shared/bench/minimal_loop.py on the same slope, the paper's
 # 10,000 m3 event with fragmentation (in Python and through qgis_process, with where the
 # qgis_process wall time goes), and a held-out-like event on a 1,600 x 1,600 grid both ways
-# (rolling on and off, 1 and 2 threads, peak memory): printed figures, never a pass/fail.
+# (rolling on and off, 1 and 2 threads, peak memory), the contact phase's cost per half cell
+# on a smooth and a rough plane, and QGIS's own floor (native:buffer through qgis_process):
+# printed figures, never a pass/fail.
 # `make bench BENCH_ARGS=--quick` takes a few minutes. Then a regional run through
 # qgis_process on a generated 4-million-cell DEM (sourceareas, the dask engine with tiles,
 # memory of the client and each worker); the 100-million-cell run of docs/scaling.md is

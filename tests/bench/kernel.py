@@ -6,10 +6,14 @@
    blocks, same threads, in this one run; the kernel in the minimal loop's physics (pure
    bouncing, Rn 0.52, Rt 0.85, 15 % perturbation) and with rolling on, both with their
    rasters; time per trajectory, runouts, impacts per block and flights of no length.
+   Then the contact phase's own cost per half cell crossed, on a 3 km plane, smooth (its
+   steps alone) and with 2 cm of height noise (with the take-offs and landings at the slope
+   breaks between the steps).
 2. The paper's 10,000 m3 event: about 3,000 IBSD blocks on the 1 m example site with the
    paper's Table 1 parameters and fragmentation, in a child process so that its peak
    memory is its own; then the same blocks without fragmentation (impacts per block,
-   flights of no length, c.o.g. runout).
+   flights of no length, c.o.g. runout); the same event through qgis_process, with where its
+   wall time goes, beside QGIS's own floor (native:buffer on one point through qgis_process).
 
     /usr/bin/python3 tests/bench/kernel.py [--blocks 20000] [--threads 2] [--shared DIR]
 
@@ -96,6 +100,63 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
             "left_dem": round(float((s["status"] == 1).mean()), 3),
             # where the time goes: trajectories, raster merge, the rest (set-up, assembly)
             "split_s": {k: round(res.summary[k + "_time_s"], 3) for k in ("kernel", "raster")}}
+
+
+def contact_cost(rf, noise, blocks=2000, threads=1, repeats=3, seed=1):
+    """The contact phase's cost per half cell crossed, on a 0.3 slope (16.7 deg) of 1 m cells,
+    3 km long, rolling on: smooth (noise 0: one contact step per half cell, no flight) and
+    with normal height noise of `noise` m (slope breaks at every patch: take-offs, short
+    flights and landings between the steps). Blocks of 1 m3 released 0.5 m above the ground,
+    mu 0.25; the fastest of `repeats` runs after one that loads the kernels."""
+    rows, cols = 3000, 100
+    dem = 3000.0 - 0.3 * np.arange(rows, dtype=float)[:, None] + np.zeros((1, cols))
+    dem = dem + np.random.default_rng(3).normal(0.0, noise, dem.shape) if noise else dem
+    terr = rf.Terrain(dem, 0.0, float(rows), 1.0, 1.0)
+    rng = np.random.default_rng(seed)
+    x0 = rng.uniform(40.0, 60.0, blocks)
+    y0 = rows - rng.uniform(10.0, 20.0, blocks)
+    table = rf.CoverageTable([1], ["plane"], [0.3], [0.8], [0.25])
+    params = rf.Params(fragmentation=False, rolling=True, size_effect=0.0)
+    rf.simulate(terr, rf.Releases(x0[:3], y0[:3], 0.5, 1.0), params, table=table,
+                threads=threads)
+    best = None
+    for _ in range(repeats):
+        res = rf.simulate(terr, rf.Releases(x0, y0, 0.5, 1.0), params, table=table,
+                          seed=seed, threads=threads)
+        t = res.summary["kernel_time_s"]
+        best = t if best is None else min(best, t)
+    run = float((y0 - res.stops["y"]).sum())
+    return {"noise_m": noise, "kernel_s": round(best, 3), "mean_run_m": round(run / blocks, 1),
+            "impacts_per_km": round(1000.0 * float(res.stops["impacts"].sum()) / run, 1),
+            "ns_per_half_cell": round(1e9 * best * threads / (2.0 * run), 1)}
+
+
+def qgis_process_floor(repeats=3):
+    """QGIS's own fixed cost where users run: ``qgis_process run native:buffer`` on a layer of
+    one point (start-up, all providers, one trivial algorithm, exit), the fastest of
+    `repeats` runs after one; the plugin loaded as in the event's runs."""
+    sys.path.insert(0, str(ROOT / "tests" / "support"))
+    from rockgis_dev.qgis_process_runner import QgisProcess
+    work = tempfile.mkdtemp(prefix="rockgis_floor_")
+    try:
+        qp = QgisProcess(os.path.join(work, "qgis_process"), plugin_source=str(ROOT))
+        qp.enable()
+        point = os.path.join(work, "point.geojson")
+        with open(point, "w", encoding="utf-8") as out:
+            out.write('{"type": "FeatureCollection", "features": [{"type": "Feature", '
+                      '"properties": {}, "geometry": {"type": "Point", '
+                      '"coordinates": [0, 0]}}]}')
+        best = None
+        for k in range(repeats + 1):
+            started = time.perf_counter()
+            qp.run("native:buffer", INPUT=point, DISTANCE=1.0,
+                   OUTPUT=os.path.join(work, "buffer{}.gpkg".format(k)))
+            wall = time.perf_counter() - started
+            if k > 0:
+                best = wall if best is None else min(best, wall)
+        return round(best, 2)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def example_site():
@@ -300,6 +361,14 @@ def main():
               f"{ours['zero_length_flights']} and {full['zero_length_flights']} (must be 0)")
     else:
         print(f"(no {loop}: the yardstick comparison is skipped; pass --shared DIR)")
+    # where the contact phase's time goes: its steps (smooth plane) and the take-offs and
+    # landings at slope breaks between them (the same plane with 2 cm of height noise)
+    for noise in (0.0, 0.02):
+        c = contact_cost(rf, noise, blocks=500 if a.quick else 2000,
+                         repeats=2 if a.quick else 3)
+        print(f"contact phase on a 3 km plane (1 thread, rolling on), height noise {noise} m: "
+              f"{c['ns_per_half_cell']} ns per half cell crossed, {c['impacts_per_km']} "
+              f"impacts per km ({json.dumps(c)})")
     out = subprocess.run([sys.executable, __file__, "--event-only", "--threads",
                           str(a.threads)], capture_output=True, text=True, check=True)
     ev = json.loads(out.stdout.strip().splitlines()[-1])
@@ -316,6 +385,10 @@ def main():
           f"{extra:.1f} s more than simulate() in Python")
     print(qp["phase_line"])
     print("qgis_process profile of that run (s): " + qp["profile_text"])
+    floor = qgis_process_floor(qp_repeats)
+    print(f"QGIS's own floor: qgis_process run native:buffer on one point takes {floor} s "
+          f"(fastest of {qp_repeats}); the event's {extra:.1f} s over simulate() is that "
+          f"floor plus {extra - floor:.1f} s of the plugin's own fixed costs")
     load = json.loads(subprocess.run(
         [sys.executable, __file__, "--cache-load-only"], capture_output=True, text=True,
         check=True).stdout.strip().splitlines()[-1])
