@@ -1325,8 +1325,18 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             lodged = False
             if rough:
                 # the obstacles met along the step (one every `spacing` metres rolled)
-                s1, lodged = rolling_over(s1, rolled, rolled + ds, spacing, rg_t, k_cls,
-                                          radius, base, g)
+                s1, lodged, at = rolling_over(s1, rolled, rolled + ds, spacing, rg_t, k_cls,
+                                              radius, base, g)
+                if lodged and ds > 0.0:
+                    # caught by the obstacle at `at`: the step ends there (the share of its
+                    # chord, as for a tree or a barrier)
+                    frac = min(1.0, max(0.0, (at - rolled) / ds))
+                    x1, y1, fu1, fv1, h1 = patch_point(
+                        x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
+                        x_min, y_max, cw, ch)
+                    ds *= frac
+                    dt *= frac
+                    side = 0
                 rolled += ds
                 s2 = s1 * s1
             n_cells, last_cell = record_segment(
@@ -1529,7 +1539,8 @@ def rolling_over(speed, rolled0, rolled1, spacing, rg_t, k, radius, base, g):
     on class k, one every `spacing` metres (the j-th at j * spacing, its height drawn at the
     address (impact 0, ROUGHNESS, j): rg70, rg20 or rg10 with the shares 0.7, 0.2, 0.1). Each
     takes the speed of a rolling sphere hitting a step (STEP_SPEED_LOSS); one it cannot climb
-    (STEP_CLIMB) catches it. Returns (speed, lodged)."""
+    (STEP_CLIMB) catches it. Returns (speed, lodged, at): at, the distance rolled (m) where
+    it is caught (rolled1 when it is not)."""
     j = int(rolled0 / spacing) + 1
     last = int(rolled1 / spacing)
     while j <= last:
@@ -1537,12 +1548,12 @@ def rolling_over(speed, rolled0, rolled1, spacing, rg_t, k, radius, base, g):
         if h > 0.0:
             factor = 1.0 - STEP_SPEED_LOSS * h / radius
             if factor <= 0.0:
-                return 0.0, True
+                return 0.0, True, j * spacing
             speed *= factor
             if STEP_CLIMB * speed * speed < g * h:
-                return 0.0, True
+                return 0.0, True, j * spacing
         j += 1
-    return speed, False
+    return speed, False, rolled1
 
 
 @njit(cache=True)

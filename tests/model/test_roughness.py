@@ -187,15 +187,39 @@ def test_a_rolling_block_meets_its_obstacles_as_a_sphere_meets_a_step():
     base = piece_key(1, 0, 0)
     one = np.array([[0.1, 0.1, 0.1]])  # every obstacle 0.1 m high
     # one obstacle every metre: from 0.5 to 3.5 m rolled, three of them (at 1, 2 and 3 m)
-    speed, lodged = rolling_over(10.0, 0.5, 3.5, 1.0, one, 0, 1.0, base, g)
-    assert not lodged
+    speed, lodged, at = rolling_over(10.0, 0.5, 3.5, 1.0, one, 0, 1.0, base, g)
+    assert not lodged and at == 3.5
     assert speed == pytest.approx(10.0 * (1.0 - 5.0 / 7.0 * 0.1) ** 3, rel=1e-12)
     # none between two of them
-    assert rolling_over(10.0, 1.01, 1.99, 1.0, one, 0, 1.0, base, g) == (10.0, False)
-    # too slow to climb it: (7/10) v'^2 < g h
+    assert rolling_over(10.0, 1.01, 1.99, 1.0, one, 0, 1.0, base, g) == (10.0, False, 1.99)
+    # too slow to climb it: (7/10) v'^2 < g h; caught where the obstacle stands (1 m)
     v_min = math.sqrt(g * 0.1 / 0.7) / (1.0 - 5.0 / 7.0 * 0.1)
-    assert rolling_over(0.99 * v_min, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)[1]
+    assert rolling_over(0.99 * v_min, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)[1:] == (True, 1.0)
     assert not rolling_over(1.01 * v_min, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)[1]
-    # an obstacle of 1.4 radii or more stops any speed; none at all changes nothing
-    assert rolling_over(100.0, 0.5, 1.5, 1.0, one, 0, 0.07, base, g) == (0.0, True)
-    assert rolling_over(3.0, 0.0, 50.0, 1.0, np.zeros((1, 3)), 0, 0.1, base, g) == (3.0, False)
+    # an obstacle of 1.4 radii or more stops any speed (at the first one, 2 m: 1.5 to 2.5
+    # rolled); none at all changes nothing
+    assert rolling_over(100.0, 1.5, 2.5, 1.0, one, 0, 0.07, base, g) == (0.0, True, 2.0)
+    none = rolling_over(3.0, 0.0, 50.0, 1.0, np.zeros((1, 3)), 0, 0.1, base, g)
+    assert none == (3.0, False, 50.0)
+
+
+@pytest.mark.parametrize("spacing", [0.37, 1.0, 2.6])
+def test_a_block_caught_by_an_obstacle_stops_where_the_obstacle_stands(spacing):
+    # a plane falling to the south at 0.5 (26.6 deg, steeper than friction 0.2), every
+    # obstacle 1 m high: higher than 1.4 radii of a 0.001 m3 block (0.06 m), it catches the
+    # block at any speed. Released on the ground at rest, the block slides straight down from
+    # there: the first obstacle stands `spacing` metres along its path, and that is where it
+    # stops (not at the end of the contact step it falls in)
+    terr = plane(rows=60, cols=20, slope_y=0.5)
+    rel = Releases([10.3, 9.71, 10.05], [50.2, 49.9, 50.6], 0.0, 0.001)
+    table = CoverageTable([1], ["wall"], [0.3], [0.8], [0.2], rg70=[1.0], rg20=[1.0],
+                          rg10=[1.0])
+    params = Params(fragmentation=False, rolling=True, obstacle_spacing_m=spacing,
+                    friction_variation=0.0)
+    res = run(terr, rel, params, table, seed=3)
+    s = res.stops
+    assert np.all(s["status"] == 0)
+    z0 = np.asarray(terr.height(rel.x, rel.y), dtype=float)
+    travelled = np.sqrt((s["x"] - rel.x) ** 2 + (s["y"] - rel.y) ** 2 + (s["z"] - z0) ** 2)
+    np.testing.assert_allclose(travelled, spacing, rtol=1e-9)
+    np.testing.assert_allclose(s["x"], rel.x, atol=1e-9)  # straight down the fall line
