@@ -131,11 +131,22 @@ def contact_cost(rf, noise, blocks=2000, threads=1, repeats=3, seed=1):
             "ns_per_half_cell": round(1e9 * best * threads / (2.0 * run), 1)}
 
 
+def _demo():
+    """resources/demo/run_demo.py as a module, with the repository registered as ``rockgis``
+    and the development code as ``rockgis_dev`` (its register_package)."""
+    spec = importlib.util.spec_from_file_location("run_demo",
+                                                  ROOT / "resources" / "demo" / "run_demo.py")
+    demo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(demo)
+    demo.register_package()
+    return demo
+
+
 def qgis_process_floor(repeats=3):
     """QGIS's own fixed cost where users run: ``qgis_process run native:buffer`` on a layer of
     one point (start-up, all providers, one trivial algorithm, exit), the fastest of
     `repeats` runs after one; the plugin loaded as in the event's runs."""
-    sys.path.insert(0, str(ROOT / "tests" / "support"))
+    _demo()
     from rockgis_dev.qgis_process_runner import QgisProcess
     work = tempfile.mkdtemp(prefix="rockgis_floor_")
     try:
@@ -279,11 +290,7 @@ def event_through_qgis_process(repeats=2):
     fastest of `repeats` runs after one that may load or compile the kernel. Returns
     qgis_process_profile of that run: wall time, the algorithm's own time ("Done in"), its
     phases and where the whole wall time went."""
-    spec = importlib.util.spec_from_file_location("run_demo",
-                                                  ROOT / "resources" / "demo" / "run_demo.py")
-    demo = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(demo)
-    demo.register_package()
+    demo = _demo()
     from rockgis_dev.qgis_process_runner import QgisProcess
     from rockgis.rockgis_plugin.phase_times import CLOCK_ENV
     work = tempfile.mkdtemp(prefix="rockgis_bench_")

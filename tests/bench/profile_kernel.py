@@ -18,29 +18,24 @@ profile too: read the kernel's functions against each other, not against the tot
 """
 import argparse
 import os
-import pathlib
 import sys
 import tempfile
 import time
 
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-
 
 def _case(name, rf, threads):
-    """A callable running the case once, and its description."""
-    import kernel as bench  # tests/bench/kernel.py, beside this script
+    """A callable running the case once."""
+    import kernel as bench  # tests/bench/kernel.py, beside this script (on sys.path)
 
     if name == "event":
-        rf, terr, cov, xs, ys, vols, table = bench.example_site()
+        _rf, terr, cov, xs, ys, vols, table = bench.example_site()
         rel = rf.Releases.from_ibsd(vols, xs, ys, 20.0, seed=1)
         params = rf.Params()
         return (lambda: rf.simulate(terr, rel, params, coverage=cov, table=table, seed=1,
                                     threads=threads))
     if name == "plane":
         return lambda: bench.contact_cost(rf, 0.02, threads=threads, repeats=1)
-    loop = HERE.parents[2] / "shared" / "bench" / "minimal_loop.py"
-    dem = bench.yardstick_slope(loop)
+    dem = bench.yardstick_slope(bench.ROOT.parent / "shared" / "bench" / "minimal_loop.py")
     return lambda: bench.kernel_on_slope(rf, dem, 20000, threads)
 
 
