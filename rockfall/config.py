@@ -27,10 +27,17 @@ CONTACT_TOLERANCE_M = 1e-5
 
 # --- Contact (rolling / sliding) phase ---------------------------------------------------
 #: A contact step moves the block at most this fraction of the smaller cell side; it also
-#: ends where its half cell ends (kernel.propagate: the walk of the contact phase), so with
-#: 1.0 a step is in practice one half cell (half-cell steps cost 27 % less time than steps of
-#: half a cell inside them on the example site, for the same impacts).
-CONTACT_STEP_FRACTION = 1.0
+#: ends where its box ends (a patch or a half cell, see CONTACT_WALK_PATCHES; kernel.propagate:
+#: the walk of the contact phase), so with 1.5 a step is in practice one box: a patch is one
+#: cell wide, 1.04 cells along the path on a 16 deg slope and 1.41 across its diagonal (with
+#: 1.0, two steps crossed most patches of a slope, one long and one short).
+CONTACT_STEP_FRACTION = 1.5
+#: The contact phase walks whole patches (the bilinear surface between four cell centres,
+#: inside which no slope break lies) where the four raster cells a patch overlaps have the same
+#: class (kernel.propagate.uniform_patch); elsewhere, half cells, so that a step ends where the
+#: friction changes. False: half cells everywhere (about twice the contact steps on uniform
+#: ground, for the same physics).
+CONTACT_WALK_PATCHES = True
 #: After a rebound, a normal speed below this (m/s) means the block no longer flies: it
 #: enters the contact phase (when rolling is on). 1 m/s is a bounce of about 5 cm.
 ROLL_NORMAL_SPEED = 1.0

@@ -127,6 +127,7 @@ def _param_vector(params, terrain, table=None):
     prm[k.P_ZERO_FLIGHTS_MAX] = config.ZERO_FLIGHTS_MAX
     prm[k.P_BOUNDARY_TOL] = config.HALF_CELL_BOUNDARY_TOLERANCE
     prm[k.P_TURN_BACK] = config.CONTACT_TURN_BACK
+    prm[k.P_WALK_PATCHES] = 1.0 if config.CONTACT_WALK_PATCHES else 0.0
     prm[k.P_TINY] = config.KERNEL_TINY
     prm[k.P_LOOP_PASSES] = config.LOOP_PASSES_PER_CONTACT_STEP
     prm[k.P_RECORD_VERTICES] = 0.0

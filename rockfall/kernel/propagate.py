@@ -72,7 +72,8 @@ P_TREE_A = 42
 P_TREE_B = 43
 P_TREE_CENTRAL = 44
 P_TREE_DEFLECTION = 45
-N_PARAMS = 46
+P_WALK_PATCHES = 46
+N_PARAMS = 47
 
 # stop reasons (rockfall.STATUS_NAMES): LEFT_DEM is the DEM's edge or outline (nodata
 # connected to its border), NODATA a hole inside it (nodata code 2, rockfall.terrain),
@@ -200,8 +201,25 @@ def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, 
     i = int(math.floor(v0))
     j_end = int(math.floor(u1))
     i_end = int(math.floor(v1))
-    du = u1 - u0
-    dv = v1 - v0
+    step_i, step_j, t_i, t_j, t_di, t_dj = grid_walk_start(u0, v0, u1 - u0, v1 - v0, i, j)
+    n_steps = abs(j_end - j) + abs(i_end - i)
+    for s in range(n_steps + 1):
+        if 0 <= i < rows and 0 <= j < cols:
+            count, last_cell = record_cell(i * cols + j, energy, height, piece, rec_cell,
+                                           rec_piece, rec_e, rec_h, start, cap, count,
+                                           last_cell)
+        if s == n_steps:
+            break
+        i, j, t_i, t_j = grid_walk_next(i, j, t_i, t_j, step_i, step_j, t_di, t_dj)
+    return count, last_cell
+
+
+@njit(cache=True)
+def grid_walk_start(u0, v0, du, dv, i, j):
+    """The start of a walk over the cells of grid coordinates (u, v) along the segment from
+    (u0, v0) in cell (i, j) by (du, dv) (Amanatides-Woo): (step_i, step_j, t_i, t_j, t_di,
+    t_dj), the steps of row and column, the segment's fractions at its next row and column
+    boundaries and between two of them (1e300: none)."""
     step_j = 1 if du > 0 else -1
     step_i = 1 if dv > 0 else -1
     if du != 0.0:
@@ -216,21 +234,15 @@ def record_segment(x0, y0, x1, y1, energy, height, piece, x_min, y_max, cw, ch, 
     else:
         t_di = 1e300
         t_i = 1e300
-    n_steps = abs(j_end - j) + abs(i_end - i)
-    for s in range(n_steps + 1):
-        if 0 <= i < rows and 0 <= j < cols:
-            count, last_cell = record_cell(i * cols + j, energy, height, piece, rec_cell,
-                                           rec_piece, rec_e, rec_h, start, cap, count,
-                                           last_cell)
-        if s == n_steps:
-            break
-        if t_j < t_i:
-            j += step_j
-            t_j += t_dj
-        else:
-            i += step_i
-            t_i += t_di
-    return count, last_cell
+    return step_i, step_j, t_i, t_j, t_di, t_dj
+
+
+@njit(cache=True)
+def grid_walk_next(i, j, t_i, t_j, step_i, step_j, t_di, t_dj):
+    """The walk's next cell across the nearer boundary: (i, j, t_i, t_j)."""
+    if t_j < t_i:
+        return i, j + step_j, t_i, t_j + t_dj
+    return i + step_i, j, t_i + t_di, t_j
 
 
 @njit(cache=True)
@@ -762,32 +774,130 @@ def exit_time(c, b1, b2, length, turn_back):
 
 
 @njit(cache=True)
-def leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, tol):
+def leaving_side(wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch, tol):
     """The side (1: w up, 2: w down, 3: q up, 4: q down) through which a horizontal velocity
-    (vx, vy) leaves half cell (kw, kq) at once from (x, y) on its boundary (to tol of a half
+    (vx, vy) leaves the walk's box [wl, wh] x [ql, qh] (half-cell coordinates: a half cell,
+    or a whole patch, see walk_box) at once from (x, y) on its boundary (to tol of a half
     cell, config.HALF_CELL_BOUNDARY_TOLERANCE), or 0."""
     w = 2.0 * (x - x_min) / cw
     q = 2.0 * (y_max - y) / ch
-    if vx > 0.0 and kw + 1 - w <= tol:
+    if vx > 0.0 and wh - w <= tol:
         return 1
-    if vx < 0.0 and w - kw <= tol:
+    if vx < 0.0 and w - wl <= tol:
         return 2
-    if vy < 0.0 and kq + 1 - q <= tol:
+    if vy < 0.0 and qh - q <= tol:
         return 3
-    if vy > 0.0 and q - kq <= tol:
+    if vy > 0.0 and q - ql <= tol:
         return 4
     return 0
 
 
 @njit(cache=True)
-def _next_half_cell(kw, kq, side):
-    if side == 1:
-        return kw + 1, kq
-    if side == 2:
-        return kw - 1, kq
-    if side == 3:
-        return kw, kq + 1
-    return kw, kq - 1
+def uniform_patch(ig, jg, r0, c0, cls):
+    """True when the four raster cells that patch (ig, jg) of the whole grid overlaps (its
+    corners are their centres) have the same coverage class: friction and obstacles do not
+    change inside the patch, so its contact steps may cross the cells' boundaries (the
+    surface is one bilinear patch across them: no slope break lies there). Trees and lines,
+    which may differ from cell to cell, are met along each step's chord (stand_need,
+    near_line)."""
+    i = ig - r0
+    j = jg - c0
+    k = cls[i, j]
+    return cls[i, j + 1] == k and cls[i + 1, j] == k and cls[i + 1, j + 1] == k
+
+
+@njit(cache=True)
+def near_line(near, kw, kq, whole, r0, c0):
+    """Does a barrier or an evaluation line pass near the cell of half cell (kw, kq), or with
+    `whole` near any of the four cells of its patch (near: the cell flags, fences[5])?"""
+    if not whole:
+        return near[(kq >> 1) - r0, (kw >> 1) - c0]
+    i = ((kq - 1) >> 1) - r0
+    j = ((kw - 1) >> 1) - c0
+    return near[i, j] or near[i, j + 1] or near[i + 1, j] or near[i + 1, j + 1]
+
+
+@njit(cache=True)
+def stand_need(x0, y0, x1, y1, kw, kq, whole, forest, d_piece, tree_left, x_min, y_max, cw,
+               ch, r0, c0):
+    """The free-path measure (see fly) that a contact step's chord (x0, y0)-(x1, y1), from half
+    cell (kw, kq), uses among the trunks of the cells it crosses: n (d + D) per metre in each
+    (n stems per m2 of diameter D, the piece's diameter d); the cell of (kw, kq) alone, or with
+    `whole` the cells of its patch, in their order along the chord. Returns (need, frac): frac
+    the share of the chord where the measure reaches tree_left (the next tree; need is then
+    tree_left), or -1.0."""
+    length = math.sqrt((x1 - x0) ** 2 + (y1 - y0) ** 2)
+    i = (kq >> 1) - r0
+    j = (kw >> 1) - c0
+    if not whole:
+        n_stems = forest[i, j, 0]
+        if n_stems > 0.0:
+            need = n_stems * (d_piece + forest[i, j, 1]) * length
+            if need >= tree_left and need > 0.0:
+                return tree_left, tree_left / need
+            return need, -1.0
+        return 0.0, -1.0
+    # the cells of the patch along the chord (Amanatides-Woo, as record_segment)
+    i_lo = ((kq - 1) >> 1) - r0
+    j_lo = ((kw - 1) >> 1) - c0
+    u0 = (x0 - x_min) / cw - c0
+    v0 = (y_max - y0) / ch - r0
+    step_i, step_j, t_i, t_j, t_di, t_dj = grid_walk_start(
+        u0, v0, (x1 - x_min) / cw - c0 - u0, (y_max - y1) / ch - r0 - v0, i, j)
+    t_i = max(t_i, 0.0)
+    t_j = max(t_j, 0.0)
+    need = 0.0
+    f0 = 0.0
+    for _ in range(4):
+        f1 = min(t_j, t_i, 1.0)
+        ic = min(max(i, i_lo), i_lo + 1)
+        jc = min(max(j, j_lo), j_lo + 1)
+        n_stems = forest[ic, jc, 0]
+        if n_stems > 0.0 and f1 > f0:
+            rate = n_stems * (d_piece + forest[ic, jc, 1]) * length
+            if need + rate * (f1 - f0) >= tree_left:
+                return tree_left, f0 + (tree_left - need) / rate
+            need += rate * (f1 - f0)
+        if f1 >= 1.0:
+            break
+        f0 = f1
+        i, j, t_i, t_j = grid_walk_next(i, j, t_i, t_j, step_i, step_j, t_di, t_dj)
+    return need, -1.0
+
+
+@njit(cache=True)
+def walk_box(kw, kq, whole):
+    """The box (wl, wh, ql, qh), in half-cell coordinates, that a contact step stays in: the
+    half cell (kw, kq), or with `whole` the patch holding it (its 2 x 2 half cells, between
+    the centres of the cells: slope breaks lie only on its sides)."""
+    if whole:
+        wl = ((kw - 1) >> 1) * 2 + 1
+        ql = ((kq - 1) >> 1) * 2 + 1
+        return wl, wl + 2, ql, ql + 2
+    return kw, kw + 1, kq, kq + 1
+
+
+@njit(cache=True)
+def _clamped_floor(c, d, lo, hi):
+    """The half cell in [lo, hi - 1] holding half-cell coordinate c; on a boundary the one
+    that the direction d (of c's growth) moves into."""
+    k = int(math.floor(c))
+    if d < 0.0 and k == c:
+        k -= 1
+    return min(max(k, lo), hi - 1)
+
+
+@njit(cache=True)
+def across(side, wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch):
+    """The half cell (kw, kq) that a piece on side `side` (1-4, see leaving_side) of the box
+    [wl, wh] x [ql, qh] enters beyond it: the next along the side's axis, and along the other
+    axis the one within the box's range that holds (x, y) (its velocity deciding on a
+    boundary)."""
+    if side == 1 or side == 2:
+        kq = _clamped_floor(2.0 * (y_max - y) / ch, -vy, ql, qh)
+        return (wh if side == 1 else wl - 1), kq
+    kw = _clamped_floor(2.0 * (x - x_min) / cw, vx, wl, wh)
+    return kw, (qh if side == 3 else ql - 1)
 
 
 @njit(cache=True)
@@ -868,15 +978,16 @@ def contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz, speed, speed_f
 
 
 @njit(cache=True)
-def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw, ch,
-                  contact_step, tiny, turn_back):
+def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, wl, wh, ql, qh, crease, x_min, y_max,
+                  cw, ch, contact_step, tiny, turn_back):
     """The duration of a contact step under constant acceleration (ax, ay, az) from (x, y)
     in half cell (kw, kq): it moves at most contact_step (whether speed or acceleration
     rules), ends at the latest where the velocity's own direction would be slowed to a halt
     (friction turns with the velocity, the constant acceleration of a step does not), and
-    where its ground track (a parabola) leaves the half cell (not across a crease's line).
-    Returns (dt, side, capped): side 1-4 the half cell's side it leaves by (0: none; 1: w
-    up, 2: w down, 3: q up, 4: q down), capped when the halt ends it."""
+    where its ground track (a parabola) leaves the walk's box [wl, wh] x [ql, qh] (a half cell
+    or a patch, see walk_box; not across a crease's line). Returns (dt, side, capped): side
+    1-4 the box's side it leaves by (0: none; 1: w up, 2: w down, 3: q up, 4: q down), capped
+    when the halt ends it."""
     amag = math.sqrt(ax * ax + ay * ay + az * az)
     dt = math.sqrt(2.0 * contact_step / (amag + tiny))
     if speed * dt > contact_step:
@@ -894,14 +1005,12 @@ def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_
     dq2 = -ay / ch
     side = 0
     if crease != 1:
-        dt, side = _sooner(exit_time(max(kw + 1 - w, 0.0), dw1, dw2, dt, turn_back), 1, dt,
-                           side)
-        dt, side = _sooner(exit_time(max(w - kw, 0.0), -dw1, -dw2, dt, turn_back), 2, dt,
+        dt, side = _sooner(exit_time(max(wh - w, 0.0), dw1, dw2, dt, turn_back), 1, dt, side)
+        dt, side = _sooner(exit_time(max(w - wl, 0.0), -dw1, -dw2, dt, turn_back), 2, dt,
                            side)
     if crease != 2:
-        dt, side = _sooner(exit_time(max(kq + 1 - q, 0.0), dq1, dq2, dt, turn_back), 3, dt,
-                           side)
-        dt, side = _sooner(exit_time(max(q - kq, 0.0), -dq1, -dq2, dt, turn_back), 4, dt,
+        dt, side = _sooner(exit_time(max(qh - q, 0.0), dq1, dq2, dt, turn_back), 3, dt, side)
+        dt, side = _sooner(exit_time(max(q - ql, 0.0), -dq1, -dq2, dt, turn_back), 4, dt,
                            side)
     return dt, side, capped
 
@@ -915,22 +1024,22 @@ def _sooner(te, new_side, dt, side):
 
 
 @njit(cache=True)
-def step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq, jg, ig, z00, ca, cb, cc, x_min, y_max,
-             cw, ch):
+def step_end(x, y, vx, vy, ax, ay, dt, side, wl, wh, ql, qh, jg, ig, z00, ca, cb, cc, x_min,
+             y_max, cw, ch):
     """Where a contact step of duration dt ends: its ground track's end, put exactly on the
-    half cell's side it leaves by (side 1-4), in patch (ig, jg) of coefficients z00, ca, cb,
-    cc (whole-grid indices). Returns (x1, y1, fu1, fv1, h1): position, patch coordinates
-    and height there."""
+    side of the walk's box [wl, wh] x [ql, qh] it leaves by (side 1-4), in patch (ig, jg) of
+    coefficients z00, ca, cb, cc (whole-grid indices). Returns (x1, y1, fu1, fv1, h1):
+    position, patch coordinates and height there."""
     x1 = x + (vx + 0.5 * ax * dt) * dt
     y1 = y + (vy + 0.5 * ay * dt) * dt
     if side == 1:
-        x1 = x_min + (kw + 1) * 0.5 * cw
+        x1 = x_min + wh * 0.5 * cw
     elif side == 2:
-        x1 = x_min + kw * 0.5 * cw
+        x1 = x_min + wl * 0.5 * cw
     elif side == 3:
-        y1 = y_max - (kq + 1) * 0.5 * ch
+        y1 = y_max - qh * 0.5 * ch
     elif side == 4:
-        y1 = y_max - kq * 0.5 * ch
+        y1 = y_max - ql * 0.5 * ch
     return patch_point(x1, y1, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
 
 
@@ -1017,7 +1126,7 @@ def takes_off_at_once(x, y, vx, vy, vz, gx, gy, dem, nodata, geo, prm):
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
     vn = vx * nx + vy * ny + vz * nz
     go = (speed > prm[P_SPEED_FLOOR] and vn > prm[P_TAKEOFF_ANGLE] * speed
-          and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
+          and leaving_side(kw, kw + 1, kq, kq + 1, x, y, vx, vy, x_min, y_max, cw, ch,
                            prm[P_BOUNDARY_TOL]) == 0)
     return go, kw, kq, h, gx1, gy1
 
@@ -1033,9 +1142,10 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     rebound follows in simulate_root), or its end (mode DONE with its status: at rest, off
     the terrain, a safety limit).
 
-    It is walked half cell by half cell: every step ends at the latest where the half cell
-    ends, so no slope break (the patches meet at the half cells' boundaries) is crossed
-    unseen; there the velocity is compared with the patch ahead: it leaves the ground (a
+    It is walked box by box (walk_box: a whole patch where its four cells have one class,
+    uniform_patch, else a half cell): every step ends at the latest where its box ends, so no
+    slope break (the patches meet at the boxes' boundaries) is crossed unseen, nor a change
+    of class; there the velocity is compared with the patch ahead: it leaves the ground (a
     convex break: take-off at the break), meets it (a concave break: an impact when the
     normal speed exceeds contact_impact_vn, else a smooth change of direction at the same
     speed) or goes on along it. Inside a patch a step (step_duration, step_end) moves under
@@ -1095,6 +1205,10 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     cb = 0.0
     cc = 0.0
     fresh = True  # a new patch: test the ground ahead (slope break)
+    # the walk's box: the patch when nothing per cell changes inside it (uniform_patch), else
+    # the half cell (kw, kq)
+    walk_patches = prm[P_WALK_PATCHES] > 0.5
+    whole = False
     turns = 0  # slow turns (a hollow: see below), the last one's place
     turn_x = 0.0
     turn_y = 0.0
@@ -1119,6 +1233,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             pjg = jg
             loaded = True
             fresh = True
+            whole = walk_patches and uniform_patch(ig, jg, r0, c0, cls)
+        wl, wh, ql, qh = walk_box(kw, kq, whole)
         h, gx, gy = on_patch(x, y, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
         z = h
         nx, ny, nz = unit_normal(gx, gy)
@@ -1140,7 +1256,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 # parabola: take-off at the break (fly starts on the patch ahead),
                 # unless the velocity leaves this half cell at once (along its
                 # boundary): then the half cell it enters decides
-                out = leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch, bnd_tol)
+                out = leaving_side(wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch,
+                                   bnd_tol)
                 if out != 0:
                     zero_run += 1
                     if zero_run > zero_run_max:
@@ -1148,7 +1265,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                         status = STOPPED
                         break
                     zero_side = out
-                    kw, kq = _next_half_cell(kw, kq, out)
+                    kw, kq = across(out, wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch)
                     continue
                 mode = FLY
                 given = True
@@ -1177,7 +1294,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             au = vx / cw
             av = -vy / ch
             if (speed > 0.0 and -half_g - cc * au * av > 0.0
-                    and leaving_side(kw, kq, x, y, vx, vy, x_min, y_max, cw, ch,
+                    and leaving_side(wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch,
                                      bnd_tol) == 0):
                 mode = FLY
                 given = True
@@ -1201,8 +1318,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             ax, ay, az = contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz,
                                               speed, speed_floor)
             dt, side, capped = step_duration(
-                x, y, vx, vy, vz, ax, ay, az, speed, kw, kq, crease, x_min, y_max, cw,
-                ch, contact_step, tiny, turn_back)
+                x, y, vx, vy, vz, ax, ay, az, speed, wl, wh, ql, qh, crease, x_min, y_max,
+                cw, ch, contact_step, tiny, turn_back)
             crease = 0
             if dt <= 0.0 and side != 0:
                 # leaving through a boundary at once
@@ -1220,14 +1337,7 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                     zero_side = 0
                     continue
                 zero_side = side
-                if side == 1:
-                    kw += 1
-                elif side == 2:
-                    kw -= 1
-                elif side == 3:
-                    kq += 1
-                else:
-                    kq -= 1
+                kw, kq = across(side, wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch)
                 continue
             zero_run = 0
             zero_side = 0
@@ -1242,8 +1352,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 mode = DONE
                 status = STOPPED
                 break
-            x1, y1, fu1, fv1, h1 = step_end(x, y, vx, vy, ax, ay, dt, side, kw, kq,
-                                            jg, ig, z00, ca, cb, cc, x_min, y_max,
+            x1, y1, fu1, fv1, h1 = step_end(x, y, vx, vy, ax, ay, dt, side, wl, wh, ql,
+                                            qh, jg, ig, z00, ca, cb, cc, x_min, y_max,
                                             cw, ch)
             ds = math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2 + (h1 - h) ** 2)
             # energy-consistent speed: kinetic + potential - friction work
@@ -1266,37 +1376,35 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 ds *= frac
                 dt *= frac
                 side = 0
-            tree_rate = 0.0
+            met_trees = False
             left_before = tree_left
             if forest is not None:
                 # (a run without trees passes None: numba compiles that variant without this)
-                n_stems = forest[(kq >> 1) - r0, (kw >> 1) - c0, 0]
-                if n_stems > 0.0:
-                    # the trunks met along the step (on the ground: below any stem's height)
-                    tree_rate = n_stems * (d_piece + forest[(kq >> 1) - r0, (kw >> 1) - c0, 1])
-                    need = tree_rate * math.sqrt((x1 - x) ** 2 + (y1 - y) ** 2)
-                    if need >= tree_left and need > 0.0:
-                        # a tree: the step ends at it (the energy balance is linear along it)
-                        frac = tree_left / need
-                        # the step's part up to the point at `frac` of its chord
-                        x1, y1, fu1, fv1, h1 = patch_point(
-                            x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
-                            x_min, y_max, cw, ch)
-                        s2 = speed * speed + (s2 - speed * speed) * frac
-                        ds *= frac
-                        dt *= frac
-                        side = 0
-                        capped = False
-                        tree_hit = True
-                        tree_left = 0.0
-                    else:
-                        tree_left -= need
+                # the trunks met along the step (on the ground: below any stem's height)
+                need, frac = stand_need(x, y, x1, y1, kw, kq, whole, forest, d_piece,
+                                        tree_left, x_min, y_max, cw, ch, r0, c0)
+                met_trees = need > 0.0 or frac >= 0.0
+                if frac >= 0.0:
+                    # a tree: the step ends at it (the energy balance is linear along it)
+                    # the step's part up to the point at `frac` of its chord
+                    x1, y1, fu1, fv1, h1 = patch_point(
+                        x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
+                        x_min, y_max, cw, ch)
+                    s2 = speed * speed + (s2 - speed * speed) * frac
+                    ds *= frac
+                    dt *= frac
+                    side = 0
+                    capped = False
+                    tree_hit = True
+                    tree_left = 0.0
+                else:
+                    tree_left -= need
             held = False
             if fences is not None:
                 # (a run without lines passes None: numba compiles that variant without this)
-                if fences[5][(kq >> 1) - r0, (kw >> 1) - c0]:
-                    # the lines along the step (it stays in this cell: only where a line passes
-                    # near); a barrier that acts ends the step on it
+                if near_line(fences[5], kw, kq, whole, r0, c0):
+                    # the lines along the step (it stays in this cell, or patch: only where a
+                    # line passes near); a barrier that acts ends the step on it
                     frac, acted, e_after, n_cross = step_crossings(
                         x, y, x1, y1, speed * speed, s2, mass, time, dt, jg, ig, z00, ca, cb, cc,
                         geo, fences, crossed, prm, xs, n_cross)
@@ -1311,11 +1419,12 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                         capped = False
                         s2 = 2.0 * e_after / mass
                         held = acted == X_STOPPED
-                        if tree_rate > 0.0:
+                        if forest is not None and met_trees:
                             # the barrier comes first: the tree is not met
                             tree_hit = False
-                            tree_left = left_before - tree_rate * math.sqrt(
-                                (x1 - x) ** 2 + (y1 - y) ** 2)
+                            tree_left = left_before - stand_need(
+                                x, y, x1, y1, kw, kq, whole, forest, d_piece, np.inf, x_min,
+                                y_max, cw, ch, r0, c0)[0]
             # the direction at the end: the velocity's change, in the tangent plane
             # of the patch there
             wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
@@ -1394,15 +1503,13 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                     since_vertex = 0.0
                     n_verts = record_vertex(x, y, z, piece, vx_out, vy_out, vz_out,
                                             v_piece, vstart, vcap, n_verts)
-            # into the next half cell
-            if side == 1:
-                kw += 1
-            elif side == 2:
-                kw -= 1
-            elif side == 3:
-                kq += 1
-            elif side == 4:
-                kq -= 1
+            if side != 0:
+                # into the next half cell (beyond the box)
+                kw, kq = across(side, wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch)
+            elif whole:
+                # the half cell of the box the step ended in
+                kw = _clamped_floor(2.0 * (x - x_min) / cw, vx, wl, wh)
+                kq = _clamped_floor(2.0 * (y_max - y) / ch, -vy, ql, qh)
             contact_steps += 1
             if (time > max_time or path > max_path
                     or contact_steps > max_contact_steps):

@@ -8,7 +8,7 @@
    rasters; time per trajectory, runouts, impacts per block and flights of no length.
    Then the contact phase's own cost per half cell crossed, on a 3 km plane, smooth (its
    steps alone) and with 2 cm of height noise (with the take-offs and landings at the slope
-   breaks between the steps).
+   breaks between the steps), walking whole patches (the default) and half cells.
 2. The paper's 10,000 m3 event: about 3,000 IBSD blocks on the 1 m example site with the
    paper's Table 1 parameters and fragmentation, in a child process so that its peak
    memory is its own; then the same blocks without fragmentation (impacts per block,
@@ -102,12 +102,23 @@ def kernel_on_slope(rf, dem, blocks, threads, seed=1, rolling=False):
             "split_s": {k: round(res.summary[k + "_time_s"], 3) for k in ("kernel", "raster")}}
 
 
-def contact_cost(rf, noise, blocks=2000, threads=1, repeats=3, seed=1):
+def contact_cost(rf, noise, blocks=2000, threads=1, repeats=3, seed=1, walk_patches=True):
     """The contact phase's cost per half cell crossed, on a 0.3 slope (16.7 deg) of 1 m cells,
-    3 km long, rolling on: smooth (noise 0: one contact step per half cell, no flight) and
-    with normal height noise of `noise` m (slope breaks at every patch: take-offs, short
-    flights and landings between the steps). Blocks of 1 m3 released 0.5 m above the ground,
-    mu 0.25; the fastest of `repeats` runs after one that loads the kernels."""
+    3 km long, rolling on: smooth (noise 0: one contact step per patch, or with walk_patches
+    False per half cell, and no flight) and with normal height noise of `noise` m (slope
+    breaks at every patch: take-offs, short flights and landings between the steps). Blocks
+    of 1 m3 released 0.5 m above the ground, mu 0.25; the fastest of `repeats` runs after one
+    that loads the kernels."""
+    config = importlib.import_module(rf.__name__ + ".config")
+    walk = config.CONTACT_WALK_PATCHES
+    config.CONTACT_WALK_PATCHES = walk_patches
+    try:
+        return _contact_cost(rf, noise, blocks, threads, repeats, seed, walk_patches)
+    finally:
+        config.CONTACT_WALK_PATCHES = walk
+
+
+def _contact_cost(rf, noise, blocks, threads, repeats, seed, walk_patches):
     rows, cols = 3000, 100
     dem = 3000.0 - 0.3 * np.arange(rows, dtype=float)[:, None] + np.zeros((1, cols))
     dem = dem + np.random.default_rng(3).normal(0.0, noise, dem.shape) if noise else dem
@@ -126,7 +137,8 @@ def contact_cost(rf, noise, blocks=2000, threads=1, repeats=3, seed=1):
         t = res.summary["kernel_time_s"]
         best = t if best is None else min(best, t)
     run = float((y0 - res.stops["y"]).sum())
-    return {"noise_m": noise, "kernel_s": round(best, 3), "mean_run_m": round(run / blocks, 1),
+    return {"noise_m": noise, "walk": "patches" if walk_patches else "half cells",
+            "kernel_s": round(best, 3), "mean_run_m": round(run / blocks, 1),
             "impacts_per_km": round(1000.0 * float(res.stops["impacts"].sum()) / run, 1),
             "ns_per_half_cell": round(1e9 * best * threads / (2.0 * run), 1)}
 
@@ -369,13 +381,15 @@ def main():
     else:
         print(f"(no {loop}: the yardstick comparison is skipped; pass --shared DIR)")
     # where the contact phase's time goes: its steps (smooth plane) and the take-offs and
-    # landings at slope breaks between them (the same plane with 2 cm of height noise)
+    # landings at slope breaks between them (the same plane with 2 cm of height noise); the
+    # walk over whole patches (the default) beside the walk over half cells
     for noise in (0.0, 0.02):
-        c = contact_cost(rf, noise, blocks=500 if a.quick else 2000,
-                         repeats=2 if a.quick else 3)
-        print(f"contact phase on a 3 km plane (1 thread, rolling on), height noise {noise} m: "
-              f"{c['ns_per_half_cell']} ns per half cell crossed, {c['impacts_per_km']} "
-              f"impacts per km ({json.dumps(c)})")
+        for walk_patches in (True, False):
+            c = contact_cost(rf, noise, blocks=500 if a.quick else 2000,
+                             repeats=2 if a.quick else 3, walk_patches=walk_patches)
+            print(f"contact phase on a 3 km plane (1 thread, rolling on), height noise {noise} "
+                  f"m, walking {c['walk']}: {c['ns_per_half_cell']} ns per half cell crossed, "
+                  f"{c['impacts_per_km']} impacts per km ({json.dumps(c)})")
     out = subprocess.run([sys.executable, __file__, "--event-only", "--threads",
                           str(a.threads)], capture_output=True, text=True, check=True)
     ev = json.loads(out.stdout.strip().splitlines()[-1])
