@@ -1434,8 +1434,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             lodged = False
             if rough:
                 # the obstacles met along the step (one every `spacing` metres rolled)
-                s1, lodged, at = rolling_over(s1, rolled, rolled + ds, spacing, rg_t, k_cls,
-                                              radius, base, g)
+                s1, lodged, at = rolling_over(speed * speed, s2, rolled, rolled + ds, spacing,
+                                              rg_t, k_cls, radius, base, g)
                 if lodged and ds > 0.0:
                     # caught by the obstacle at `at`: the step ends there (the share of its
                     # chord, as for a tree or a barrier)
@@ -1641,26 +1641,43 @@ STEP_CLIMB = 0.7
 
 
 @njit(cache=True)
-def rolling_over(speed, rolled0, rolled1, spacing, rg_t, k, radius, base, g):
+def rolling_over(v2a, v2b, rolled0, rolled1, spacing, rg_t, k, radius, base, g):
     """The obstacles a piece rolling from rolled0 to rolled1 (m along its contact path) meets
     on class k, one every `spacing` metres (the j-th at j * spacing, its height drawn at the
-    address (impact 0, ROUGHNESS, j): rg70, rg20 or rg10 with the shares 0.7, 0.2, 0.1). Each
-    takes the speed of a rolling sphere hitting a step (STEP_SPEED_LOSS); one it cannot climb
-    (STEP_CLIMB) catches it. Returns (speed, lodged, at): at, the distance rolled (m) where
-    it is caught (rolled1 when it is not)."""
+    address (impact 0, ROUGHNESS, j): rg70, rg20 or rg10 with the shares 0.7, 0.2, 0.1). An
+    obstacle meets the speed where it stands: the squared speed is linear in the distance
+    along the step (its energy balance), v2a at rolled0 and v2b at rolled1, less what the
+    obstacles before it in the step took. Each takes the speed of a rolling sphere hitting a
+    step (STEP_SPEED_LOSS); one it cannot climb (STEP_CLIMB) catches it. Returns (speed,
+    lodged, at): the speed at rolled1; at, the distance rolled (m) where the piece is caught
+    (rolled1 when it is not), or where it comes to rest when the obstacles took the squared
+    speed the rest of the step needs (lodged too: at rest there)."""
     j = int(rolled0 / spacing) + 1
     last = int(rolled1 / spacing)
+    length = rolled1 - rolled0
+    lost = 0.0  # the squared speed the step's obstacles took
     while j <= last:
         h = obstacle_height(rg_t, k, uniform(base, 0, ROUGHNESS, j))
         if h > 0.0:
+            at = j * spacing
+            frac = (at - rolled0) / length if length > 0.0 else 1.0
+            v2 = max(v2a + (v2b - v2a) * frac - lost, 0.0)
             factor = 1.0 - STEP_SPEED_LOSS * h / radius
             if factor <= 0.0:
-                return 0.0, True, j * spacing
-            speed *= factor
-            if STEP_CLIMB * speed * speed < g * h:
-                return 0.0, True, j * spacing
+                return 0.0, True, at
+            after = factor * factor * v2
+            if STEP_CLIMB * after < g * h:
+                return 0.0, True, at
+            lost += v2 - after
         j += 1
-    return speed, False, rolled1
+    if lost == 0.0:
+        return math.sqrt(v2b), False, rolled1
+    v2_end = v2b - lost
+    if v2_end <= 0.0:
+        # slowing down, it stops before the step's end: where the squared speed reaches 0
+        frac = (v2a - lost) / (v2a - v2b) if v2a > v2b else 1.0
+        return 0.0, True, rolled0 + min(1.0, max(0.0, frac)) * length
+    return math.sqrt(v2_end), False, rolled1
 
 
 @njit(cache=True)
@@ -1883,9 +1900,10 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, forest, prm, stops, ce
     by design), crossing records.
 
     A piece goes through phases until it is done: a flight (fly: the exact parabola to the
-    first contact), the contact phase (sliding and rolling, walked half cell by half cell,
-    see contact_phase), and at every impact the rebound (rebound, Eq. 3)
-    and the breakage test (breakage, Eqs. 1-8), which may end it in fragments (new tasks).
+    first contact), the contact phase (sliding and rolling, walked patch by patch where the
+    class does not change, else half cell by half cell, see contact_phase), and at every
+    impact the rebound (rebound, Eq. 3) and the breakage test (breakage, Eqs. 1-8), which may
+    end it in fragments (new tasks).
     A barrier met in the air or on the ground holds it or takes energy from it (the flight or
     the contact step ends on the line: flight_crossings, step_crossings). A tree met below
     the stems' height (fly, contact_phase: the flight or step ends at it) takes energy and

@@ -186,21 +186,82 @@ def test_a_rolling_block_meets_its_obstacles_as_a_sphere_meets_a_step():
     g = config.GRAVITY
     base = piece_key(1, 0, 0)
     one = np.array([[0.1, 0.1, 0.1]])  # every obstacle 0.1 m high
-    # one obstacle every metre: from 0.5 to 3.5 m rolled, three of them (at 1, 2 and 3 m)
-    speed, lodged, at = rolling_over(10.0, 0.5, 3.5, 1.0, one, 0, 1.0, base, g)
+    f = 1.0 - 5.0 / 7.0 * 0.1  # the speed a sphere of radius 1 m keeps at each
+    # one obstacle every metre: from 0.5 to 3.5 m rolled at 10 m/s, three of them (at 1, 2
+    # and 3 m)
+    speed, lodged, at = rolling_over(100.0, 100.0, 0.5, 3.5, 1.0, one, 0, 1.0, base, g)
     assert not lodged and at == 3.5
-    assert speed == pytest.approx(10.0 * (1.0 - 5.0 / 7.0 * 0.1) ** 3, rel=1e-12)
+    assert speed == pytest.approx(10.0 * f ** 3, rel=1e-12)
     # none between two of them
-    assert rolling_over(10.0, 1.01, 1.99, 1.0, one, 0, 1.0, base, g) == (10.0, False, 1.99)
+    assert rolling_over(100.0, 100.0, 1.01, 1.99, 1.0, one, 0, 1.0, base, g) == (10.0, False,
+                                                                                 1.99)
     # too slow to climb it: (7/10) v'^2 < g h; caught where the obstacle stands (1 m)
-    v_min = math.sqrt(g * 0.1 / 0.7) / (1.0 - 5.0 / 7.0 * 0.1)
-    assert rolling_over(0.99 * v_min, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)[1:] == (True, 1.0)
-    assert not rolling_over(1.01 * v_min, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)[1]
+    v2_min = (g * 0.1 / 0.7) / f ** 2
+    assert rolling_over(0.98 * v2_min, 0.98 * v2_min, 0.5, 1.5, 1.0, one, 0, 1.0, base,
+                        g)[1:] == (True, 1.0)
+    assert not rolling_over(1.02 * v2_min, 1.02 * v2_min, 0.5, 1.5, 1.0, one, 0, 1.0, base,
+                            g)[1]
     # an obstacle of 1.4 radii or more stops any speed (at the first one, 2 m: 1.5 to 2.5
     # rolled); none at all changes nothing
-    assert rolling_over(100.0, 1.5, 2.5, 1.0, one, 0, 0.07, base, g) == (0.0, True, 2.0)
-    none = rolling_over(3.0, 0.0, 50.0, 1.0, np.zeros((1, 3)), 0, 0.1, base, g)
+    assert rolling_over(1e4, 1e4, 1.5, 2.5, 1.0, one, 0, 0.07, base, g) == (0.0, True, 2.0)
+    none = rolling_over(9.0, 9.0, 0.0, 50.0, 1.0, np.zeros((1, 3)), 0, 0.1, base, g)
     assert none == (3.0, False, 50.0)
+
+
+def test_an_obstacle_meets_the_speed_where_it_stands():
+    """The squared speed is linear along a contact step (its energy balance): an obstacle
+    halfway along a step from v^2 = 100 to 36 meets v^2 = 68, keeps f^2 of it, and the step
+    ends with 36 less what it took; when that is more than the rest of the step has, the
+    piece comes to rest where the squared speed reaches 0."""
+    from rockgis.rockfall.kernel.propagate import rolling_over
+    from rockgis.rockfall.kernel.rng import piece_key
+    g = config.GRAVITY
+    base = piece_key(1, 0, 0)
+    one = np.array([[0.1, 0.1, 0.1]])
+    f2 = (1.0 - 5.0 / 7.0 * 0.1) ** 2
+    speed, lodged, at = rolling_over(100.0, 36.0, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)
+    assert not lodged and at == 1.5
+    assert speed ** 2 == pytest.approx(36.0 - 68.0 * (1.0 - f2), rel=1e-12)
+    # from 10 to 0.5 with the obstacle at the middle: 5.25 at it, 10 - 9.5 s - 5.25 (1 - f2)
+    # reaches 0 at s = (10 - 5.25 (1 - f2)) / 9.5 of the step
+    speed, lodged, at = rolling_over(10.0, 0.5, 0.5, 1.5, 1.0, one, 0, 1.0, base, g)
+    assert lodged and speed == 0.0
+    assert at == pytest.approx(0.5 + (10.0 - 5.25 * (1.0 - f2)) / 9.5, rel=1e-12)
+
+
+def test_sliding_over_obstacles_follows_the_energy_balance_between_them():
+    """A block sliding up to rest on a 12 deg incline (mu 0.6) over obstacles of 2 cm, one
+    every 0.7 m of its path: between two obstacles v^2 falls by 2 g (mu cos a - sin a) per
+    metre, at each it keeps (1 - (5/7) h / R)^2 of it, and it stops where v^2 reaches 0 or at
+    the obstacle it cannot climb ((7/10) v'^2 < g h): the stop to 1e-6 m, whatever the contact
+    steps are (whole patches or half cells)."""
+    g = config.GRAVITY
+    theta, mu, v0, spacing, h, volume = math.radians(12.0), 0.6, 8.0, 0.7, 0.02, 1.0
+    radius = (0.75 * volume / math.pi) ** (1.0 / 3.0)
+    f2 = (1.0 - 5.0 / 7.0 * h / radius) ** 2
+    k = 2.0 * g * (mu * math.cos(theta) - math.sin(theta))
+    path, v2, j = 0.0, v0 * v0, 1
+    while True:
+        at = j * spacing
+        v2_at = v2 - k * (at - path)
+        if v2_at <= 0.0:
+            path += v2 / k
+            break
+        v2, path = f2 * v2_at, at
+        if 0.7 * v2 < g * h:
+            break
+        j += 1
+    terr = plane(rows=200, cols=60, slope_y=math.tan(theta), z0=0.0)
+    rel = Releases([30.3], [150.2], 0.0, volume, vy=-v0 * math.cos(theta),
+                   vz=-v0 * math.sin(theta))
+    table = CoverageTable([1], ["rough"], [0.3], [0.8], [mu], rg70=[h], rg20=[h], rg10=[h])
+    params = Params(fragmentation=False, rolling=True, obstacle_spacing_m=spacing,
+                    friction_variation=0.0, restitution_variation=0.0, size_effect=0.0,
+                    stop_velocity=1e-4)
+    s = run(terr, rel, params, table, seed=3).stops
+    assert s["status"][0] == 0
+    assert s["runout_m"][0] == pytest.approx(path * math.cos(theta), abs=1e-6)
+    assert j > 5  # over several obstacles
 
 
 @pytest.mark.parametrize("spacing", [0.37, 1.0, 2.6])
