@@ -981,7 +981,7 @@ def contact_acceleration(gtx, gty, gtz, gt, friction, vx, vy, vz, speed, speed_f
 def step_duration(x, y, vx, vy, vz, ax, ay, az, speed, wl, wh, ql, qh, crease, x_min, y_max,
                   cw, ch, contact_step, tiny, turn_back):
     """The duration of a contact step under constant acceleration (ax, ay, az) from (x, y)
-    in half cell (kw, kq): it moves at most contact_step (whether speed or acceleration
+    in the walk's box: it moves at most contact_step (whether speed or acceleration
     rules), ends at the latest where the velocity's own direction would be slowed to a halt
     (friction turns with the velocity, the constant acceleration of a step does not), and
     where its ground track (a parabola) leaves the walk's box [wl, wh] x [ql, qh] (a half cell
@@ -1050,6 +1050,17 @@ def patch_point(x1, y1, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch):
     fu1 = (x1 - x_min) / cw - 0.5 - jg
     fv1 = (y_max - y1) / ch - 0.5 - ig
     return x1, y1, fu1, fv1, z00 + ca * fu1 + cb * fv1 + cc * fu1 * fv1
+
+
+@njit(cache=True)
+def cut_step(x, y, x1, y1, frac, ds, dt, jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch):
+    """A contact step from (x, y) to (x1, y1) of length ds and duration dt, cut at the share
+    `frac` of its chord (a rest, a tree, a barrier or an obstacle there; the energy balance
+    is linear along it): (x1, y1, fu1, fv1, h1, ds, dt) of the step's part up to that point,
+    on patch (jg, ig) (see patch_point)."""
+    x1, y1, fu1, fv1, h1 = patch_point(x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00,
+                                       ca, cb, cc, x_min, y_max, cw, ch)
+    return x1, y1, fu1, fv1, h1, ds * frac, dt * frac
 
 
 @njit(cache=True)
@@ -1205,8 +1216,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
     cb = 0.0
     cc = 0.0
     fresh = True  # a new patch: test the ground ahead (slope break)
-    # the walk's box: the patch when nothing per cell changes inside it (uniform_patch), else
-    # the half cell (kw, kq)
+    # the walk's box: the patch when its four cells have one class (uniform_patch), else the
+    # half cell (kw, kq)
     walk_patches = prm[P_WALK_PATCHES] > 0.5
     whole = False
     turns = 0  # slow turns (a hollow: see below), the last one's place
@@ -1254,8 +1265,8 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             if speed > 0.0 and vn > takeoff_eps * speed:
                 # convex: the ground falls away from the velocity, faster than any
                 # parabola: take-off at the break (fly starts on the patch ahead),
-                # unless the velocity leaves this half cell at once (along its
-                # boundary): then the half cell it enters decides
+                # unless the velocity leaves this box at once (along its boundary):
+                # then the half cell it enters decides
                 out = leaving_side(wl, wh, ql, qh, x, y, vx, vy, x_min, y_max, cw, ch,
                                    bnd_tol)
                 if out != 0:
@@ -1366,15 +1377,12 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                 break
             if s2 <= 0.0:
                 # the block comes to rest inside the step: where, from the linear
-                # energy balance along it (inside the half cell)
+                # energy balance along it (inside the box)
                 denom = speed * speed - s2
                 frac = speed * speed / denom if denom > 0.0 else 0.0
-                # the step's part up to the point at `frac` of its chord
-                x1, y1, fu1, fv1, h1 = patch_point(x + (x1 - x) * frac, y + (y1 - y) * frac,
-                                                   jg, ig, z00, ca, cb, cc, x_min, y_max, cw, ch)
+                x1, y1, fu1, fv1, h1, ds, dt = cut_step(x, y, x1, y1, frac, ds, dt, jg, ig,
+                                                        z00, ca, cb, cc, x_min, y_max, cw, ch)
                 s2 = 0.0
-                ds *= frac
-                dt *= frac
                 side = 0
             met_trees = False
             left_before = tree_left
@@ -1385,14 +1393,11 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                                         tree_left, x_min, y_max, cw, ch, r0, c0)
                 met_trees = need > 0.0 or frac >= 0.0
                 if frac >= 0.0:
-                    # a tree: the step ends at it (the energy balance is linear along it)
-                    # the step's part up to the point at `frac` of its chord
-                    x1, y1, fu1, fv1, h1 = patch_point(
-                        x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
-                        x_min, y_max, cw, ch)
+                    # a tree: the step ends at it
+                    x1, y1, fu1, fv1, h1, ds, dt = cut_step(x, y, x1, y1, frac, ds, dt, jg,
+                                                            ig, z00, ca, cb, cc, x_min, y_max,
+                                                            cw, ch)
                     s2 = speed * speed + (s2 - speed * speed) * frac
-                    ds *= frac
-                    dt *= frac
                     side = 0
                     capped = False
                     tree_hit = True
@@ -1409,12 +1414,10 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
                         x, y, x1, y1, speed * speed, s2, mass, time, dt, jg, ig, z00, ca, cb, cc,
                         geo, fences, crossed, prm, xs, n_cross)
                     if acted >= 0:
-                        # the step's part up to the point at `frac` of its chord
-                        x1, y1, fu1, fv1, h1 = patch_point(
-                            x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
-                            x_min, y_max, cw, ch)
-                        ds *= frac
-                        dt *= frac  # the time to the line: by the share of the chord
+                        # the step ends on the line (its time: by the share of the chord)
+                        x1, y1, fu1, fv1, h1, ds, dt = cut_step(x, y, x1, y1, frac, ds, dt,
+                                                                jg, ig, z00, ca, cb, cc, x_min,
+                                                                y_max, cw, ch)
                         side = 0
                         capped = False
                         s2 = 2.0 * e_after / mass
@@ -1430,24 +1433,22 @@ def contact_phase(x, y, z, vx, vy, vz, gx, gy, time, path, e_max, status, crease
             wx, wy, wz, wmag = tangent_velocity(vx + ax * dt, vy + ay * dt,
                                                 vz + az * dt, (ca + cc * fv1) / cw,
                                                 -(cb + cc * fu1) / ch)
-            s1 = math.sqrt(s2)
             lodged = False
             if rough:
                 # the obstacles met along the step (one every `spacing` metres rolled)
                 s1, lodged, at = rolling_over(speed * speed, s2, rolled, rolled + ds, spacing,
                                               rg_t, k_cls, radius, base, g)
                 if lodged and ds > 0.0:
-                    # caught by the obstacle at `at`: the step ends there (the share of its
-                    # chord, as for a tree or a barrier)
+                    # caught by the obstacle at `at` (or at rest there): the step ends there
                     frac = min(1.0, max(0.0, (at - rolled) / ds))
-                    x1, y1, fu1, fv1, h1 = patch_point(
-                        x + (x1 - x) * frac, y + (y1 - y) * frac, jg, ig, z00, ca, cb, cc,
-                        x_min, y_max, cw, ch)
-                    ds *= frac
-                    dt *= frac
+                    x1, y1, fu1, fv1, h1, ds, dt = cut_step(x, y, x1, y1, frac, ds, dt, jg,
+                                                            ig, z00, ca, cb, cc, x_min, y_max,
+                                                            cw, ch)
                     side = 0
                 rolled += ds
                 s2 = s1 * s1
+            else:
+                s1 = math.sqrt(s2)
             n_cells, last_cell = record_segment(
                 x, y, x1, y1, KJ_PER_HALF_V2 * mass * max(speed * speed, s2), 0.0, piece,
                 x_min, y_max, cw, ch, r0, c0, rows, cols, rec_cell, rec_piece, rec_e,
