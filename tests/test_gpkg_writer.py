@@ -137,3 +137,58 @@ def test_unexpected_layers_are_refused(tmp_path, bad):
     ds = None
     with pytest.raises(NotBulkWritable):
         open_points(path, ["b"] if bad == "other columns" else ["a"])
+
+
+@pytest.mark.parametrize("n", [1, 51, 52, 2602, 20000])
+def test_a_packed_spatial_index_is_the_one_sqlite_builds(tmp_path, n):
+    """load_rtree writes the R*Tree's nodes directly: the same rows (32-bit boxes) as SQLite's
+    own inserts, a tree rtreecheck accepts at one, two and three levels, the same answers to
+    window queries, and a tree that later edits (deletes, inserts) keep sound."""
+    from rockgis.rockgis_plugin.gpkg_writer import load_rtree
+
+    rng = np.random.default_rng(n)
+    x = rng.normal(374000.0, 80.0, n)
+    y = rng.normal(4690000.0, 150.0, n)
+    x[: n // 3] = np.round(x[: n // 3])   # float32 ties and exact values too
+    x[-1:] = -x[-1:]                      # a negative coordinate (rounded the other way)
+    fids = np.arange(1, n + 1)
+    answers = []
+    for bulk in (True, False):
+        con = sqlite3.connect(str(tmp_path / "{}.sqlite".format(bulk)), isolation_level=None)
+        con.execute("CREATE VIRTUAL TABLE rt USING rtree(id, minx, maxx, miny, maxy)")
+        con.execute("BEGIN")
+        if bulk:
+            assert load_rtree(con, "rt", fids, x, y)
+        else:
+            con.executemany("INSERT INTO rt VALUES (?, ?, ?, ?, ?)",
+                            zip(fids.tolist(), x.tolist(), x.tolist(), y.tolist(), y.tolist()))
+        con.execute("COMMIT")
+        checks = [con.execute("SELECT rtreecheck('rt')").fetchone()[0]]
+        rows = sorted(con.execute("SELECT * FROM rt").fetchall())
+        hits = [sorted(r[0] for r in con.execute(
+            "SELECT id FROM rt WHERE minx <= ? AND maxx >= ? AND miny <= ? AND maxy >= ?",
+            (374000.0 + 7 * k - 50, 374000.0 + 7 * k - 90, 4690000.0 + 15 * k - 130,
+             4690000.0 + 15 * k - 170))) for k in range(20)]
+        con.execute("BEGIN")
+        con.execute("DELETE FROM rt WHERE id % 3 = 0")
+        con.execute("INSERT INTO rt VALUES (?, ?, ?, ?, ?)", (10 ** 7, 1.0, 2.0, 3.0, 4.0))
+        con.execute("COMMIT")
+        checks.append(con.execute("SELECT rtreecheck('rt')").fetchone()[0])
+        after = con.execute("SELECT COUNT(*) FROM rt").fetchone()[0]
+        con.close()
+        answers.append((rows, hits, checks, after))
+    assert answers[0] == answers[1]
+    assert answers[0][2] == ["ok", "ok"]
+    if n > 100:
+        assert sum(map(len, answers[0][1])) > n // 10   # the windows do find points
+
+
+def test_a_spatial_index_not_empty_is_left_to_sqlite(tmp_path):
+    from rockgis.rockgis_plugin.gpkg_writer import load_rtree
+
+    con = sqlite3.connect(str(tmp_path / "r.sqlite"), isolation_level=None)
+    con.execute("CREATE VIRTUAL TABLE rt USING rtree(id, minx, maxx, miny, maxy)")
+    con.execute("INSERT INTO rt VALUES (1, 0, 0, 0, 0)")
+    assert not load_rtree(con, "rt", np.array([2]), np.array([1.0]), np.array([1.0]))
+    assert con.execute("SELECT COUNT(*) FROM rt").fetchone()[0] == 1
+    con.close()
