@@ -258,6 +258,67 @@ def test_warp_coarser_raster_same_crs_partial_extent(tmp_path, dem_path):
     np.testing.assert_array_equal(array[:, 2:], [[7, 7, 8], [7, 7, 8], [9, 9, 10], [9, 9, 10]])
 
 
+@pytest.mark.parametrize("case", ["nodata value", "no nodata", "NaN", "mask band", "two bands",
+                                  "same CRS spelled otherwise"])
+def test_a_raster_on_the_grid_is_read_as_the_warp_would_give_it(
+        tmp_path, dem_path, case, monkeypatch):
+    """A coverage on the DEM's own grid is read as it is, not warped: the same values and
+    the same valid cells as the warp gives (nodata value, NaN, a mask band, band 2)."""
+    grid = read_raster(dem_path)
+    rng = np.random.default_rng(5)
+    classes = rng.integers(1, 5, (4, 5)).astype(np.float32)
+    gt = grid.geotransform
+    path = str(tmp_path / "on_grid.tif")
+    if case == "nodata value":
+        classes[1, 2] = -1
+        make_tif(path, classes, gt, nodata=-1)
+    elif case == "NaN":
+        classes[0, 4] = np.nan
+        make_tif(path, classes, gt, nodata=float("nan"))
+    elif case in ("no nodata", "same CRS spelled otherwise"):
+        make_tif(path, classes, gt)
+    else:
+        ds = gdal.GetDriverByName("GTiff").Create(path, 5, 4, 2, gdal.GDT_Float32)
+        ds.SetGeoTransform(gt)
+        ds.SetProjection(srs_wkt(UTM31N))
+        ds.GetRasterBand(1).WriteArray(classes)
+        ds.GetRasterBand(2).WriteArray(classes + 10)
+        if case == "mask band":
+            ds.CreateMaskBand(gdal.GMF_PER_DATASET)
+            mask = np.full((4, 5), 255, np.uint8)
+            mask[3, 0] = 0
+            ds.GetRasterBand(1).GetMaskBand().WriteArray(mask)
+        ds = None
+    band = 2 if case == "two bands" else 1
+    if case == "same CRS spelled otherwise":
+        srs = osr.SpatialReference()
+        srs.ImportFromWkt(grid.crs_wkt)
+        grid = RasterGrid(grid.array, grid.geotransform, grid.nodata_mask,
+                          srs.ExportToPrettyWkt())
+        assert grid.crs_wkt != srs_wkt(UTM31N)
+    read = []
+    real = raster_io._on_grid
+    monkeypatch.setattr(raster_io, "_on_grid", lambda *a: read.append(real(*a)) or read[-1])
+    direct = warp_to_grid(path, grid, band=band)
+    monkeypatch.setattr(raster_io, "_on_grid", lambda *a: False)
+    warped = warp_to_grid(path, grid, band=band)
+    assert read == [True]
+    np.testing.assert_array_equal(direct[1], warped[1])
+    np.testing.assert_array_equal(direct[0], warped[0])   # NaN where not valid, both
+    assert (~direct[1]).sum() == (0 if case in ("no nodata", "two bands",
+                                                "same CRS spelled otherwise") else 1)
+
+
+def test_a_raster_off_the_grid_is_warped(tmp_path, dem_path):
+    grid = read_raster(dem_path)
+    shifted = list(grid.geotransform)
+    shifted[0] += 5.0
+    path = make_tif(tmp_path / "shifted.tif", np.ones((4, 5)), shifted)
+    assert not raster_io._on_grid(gdal.Open(str(path)), grid, srs_wkt(UTM31N))
+    other = make_tif(tmp_path / "other_crs.tif", np.ones((4, 5)), grid.geotransform, epsg=25830)
+    assert not raster_io._on_grid(gdal.Open(str(other)), grid, srs_wkt(25830))
+
+
 def test_warp_errors_name_the_input(tmp_path, dem_path):
     grid = read_raster(dem_path)
     with pytest.raises(QgsProcessingException, match="^COVERAGE: cannot read"):
