@@ -66,3 +66,37 @@ def test_perfect_model_cog_scatter_and_polygon_chances(rv):
     for p in (80, 95):
         need = math.ceil(rv.TARGETS["inside_{}".format(p)] * n)
         assert f["inside_chance"][p] == pytest.approx(binom.sf(need - 1, n, p / 100.0))
+
+
+def _held(flags, errors):
+    """Folds as held_figures and bootstrap_held read them: inside flags per polygon and
+    per_run rows (source, observed, simulated median, below, width) with the given errors."""
+    out = []
+    for f, e in zip(flags, errors):
+        out.append({"inside": {p: np.asarray(f, bool) for p in (50, 80, 95)},
+                    "per_run": [(k, 100.0, 100.0 * (1.0 + x), 0.5, 1.0)
+                                for k, x in enumerate(e)],
+                    "shares": {p: float(np.mean(f)) for p in (50, 80, 95)},
+                    "n_obs": len(f), "cog_distance_m": 1.0})
+    return out
+
+
+def test_bootstrap_of_the_held_out_figures(rv):
+    # all inside, one error: no spread at all
+    b = rv.bootstrap_held(_held([[1, 1, 1], [1, 1, 1]], [[0.1] * 3, [0.1] * 3]), draws=500)
+    assert b["inside_95"] == (1.0, 1.0)
+    assert b["runout_error"] == pytest.approx((0.1, 0.1))
+    # half the stops inside: the share of n resampled stops is binomial(n, 1/2) / n
+    n = 40
+    flags = [[1, 0] * (n // 4), [0, 1] * (n // 4)]
+    errors = [list(np.linspace(0.0, 0.3, n // 2)), list(np.linspace(0.3, 0.6, n // 2))]
+    b = rv.bootstrap_held(_held(flags, errors), draws=20000, seed=3, level=0.90)
+    assert b["n"] == n
+    lo, hi = b["inside_80"]
+    assert lo == pytest.approx(binom.ppf(0.05, n, 0.5) / n, abs=1.01 / n)
+    assert hi == pytest.approx(binom.ppf(0.95, n, 0.5) / n, abs=1.01 / n)
+    # the interval of the median error holds the pooled median, and is narrower than the range
+    lo, hi = b["runout_error"]
+    pooled = float(np.median(np.concatenate(errors)))
+    assert 0.0 < lo < pooled < hi < 0.6
+    assert rv.held_figures(_held(flags, errors))["runout_error"] == pytest.approx(pooled)

@@ -53,6 +53,9 @@ SWEEP = ("rt[1]=0.9,0.95; friction[1]=0.2,0.25,0.3; rg70[1]=0,0.01; rg20[1]=0,0.
          "OBSTACLE_SPACING=10,20; FRICTION_VARIATION=0,0.3")
 REPETITIONS = 20
 SEED = 1
+#: Seeds of the held-out predictions run again, to show how much of each figure is the
+#: seed's (trajectories are chaotic; REPETITIONS runs of three blocks is a small sample).
+OTHER_SEEDS = (2, 3, 4, 5)
 
 #: The sweep of the comparison: the model without roughness and variability (rt, friction).
 PLAIN_SWEEP = "rt[1]=0.8,0.85,0.9,0.95; friction[1]=0.2,0.25,0.3"
@@ -120,16 +123,21 @@ def read_polygons(path):
     return out
 
 
-def inside_share(wkb, x, y):
+def inside_flags(wkb, x, y):
+    """Which of the points (x, y) lie inside the polygon ``wkb`` (a bool array)."""
     from osgeo import ogr
 
     geom = ogr.CreateGeometryFromWkb(wkb)
-    inside = 0
-    for px, py in zip(x, y):
+    flags = np.zeros(len(x), dtype=bool)
+    for k, (px, py) in enumerate(zip(x, y)):
         point = ogr.Geometry(ogr.wkbPoint)
         point.AddPoint_2D(float(px), float(py))
-        inside += bool(geom.Contains(point))
-    return inside / len(x)
+        flags[k] = bool(geom.Contains(point))
+    return flags
+
+
+def inside_share(wkb, x, y):
+    return float(np.mean(inside_flags(wkb, x, y)))
 
 
 def read_table(path, key="set"):
@@ -353,10 +361,12 @@ def simulate_and_compare(qp, work, name, values, sources, obs):
     stops["status"] = np.asarray(stops["status"])
     polygons = read_polygons(sim["results"]["DENSITY_POLYGONS"].split("|")[0])
     keep = stops["status"] == "stopped"
-    shares = {p: inside_share(polygons[float(p)][1], obs["x"], obs["y"]) for p in PERCENTAGES}
+    inside = {p: inside_flags(polygons[float(p)][1], obs["x"], obs["y"]) for p in PERCENTAGES}
+    shares = {p: float(np.mean(inside[p])) for p in PERCENTAGES}
     cog_obs = weighted_cog(obs["x"], obs["y"], obs["volume"])
     cog_sim = weighted_cog(stops["x"][keep], stops["y"][keep], stops["volume_m3"][keep])
-    return {"stops": stops, "polygons": polygons, "shares": shares, "keep": keep,
+    return {"stops": stops, "polygons": polygons, "shares": shares, "inside": inside,
+            "keep": keep,
             "cog_obs": cog_obs, "cog_sim": cog_sim,
             "cog_distance_m": math.hypot(cog_obs[0] - cog_sim[0], cog_obs[1] - cog_sim[1]),
             "per_run": per_run(obs, stops)}
@@ -447,6 +457,24 @@ def main(argv=None):
         held.append(result)
     t_folds = time.perf_counter() - t0
 
+    # ---- 2b. the same held-out predictions with other seeds: how much is the seed's --------
+    t0 = time.perf_counter()
+    by_seed = [held_figures(held)]
+    for seed in OTHER_SEEDS:
+        again = []
+        for row in folds:
+            values = fold_inputs(work, calibrated, row, axes)
+            values["SEED"] = seed
+            mine = obs["fold"] == row["fold"]
+            uri = '{}|layername=release_points|subset="fold" = {:d}'.format(
+                sources, int(row["fold"]))
+            result = simulate_and_compare(qp, work, "fold_{:g}_seed_{}".format(
+                row["fold"], seed), values, uri, subset(obs, mine))
+            result["n_obs"] = int(mine.sum())
+            again.append(result)
+        by_seed.append(held_figures(again))
+    t_seeds = time.perf_counter() - t0
+
     # ---- 3. the set calibrated on all runs, rerun for the maps ------------------------------
     rerun = dict(calibrated)
     rerun["COVERAGE_TABLE"] = str(HERE / calibrated["COVERAGE_TABLE"])
@@ -491,6 +519,9 @@ def main(argv=None):
     }
     heldout = held_figures(held)
     summary["heldout"] = heldout
+    summary["by_seed"] = by_seed
+    summary["seeds_s"] = t_seeds
+    summary["bootstrap"] = bootstrap_held(held)
     summary["floors"] = data_floors(obs)
     (docs / "validation.md").write_text(render_markdown(summary), encoding="utf-8")
     consistent = fit["consistent"] and all(h["consistent"] for h in held)
@@ -559,6 +590,26 @@ def held_figures(held):
     return {"inside": inside, "runout_error": float(np.nanmedian(errors)),
             "runout_errors": errors, "cog_median": float(np.median(cogs)),
             "cog_max": float(np.max(cogs)), "n": n}
+
+
+def bootstrap_held(held, draws=20000, seed=0, level=0.90):
+    """How much the pooled held-out figures depend on which field runs were observed: the
+    observed stops (each with its inside flags and its run's relative runout error, from its
+    own fold) resampled with replacement, ``draws`` times; the central ``level`` interval of
+    the shares inside the polygons and of the median runout error per run."""
+    flags = {p: np.concatenate([h["inside"][p] for h in held]) for p in PERCENTAGES}
+    errors = np.array([abs(m - o) / o for h in held for _sid, o, m, _b, _w in h["per_run"]])
+    n = errors.size
+    pick = np.random.default_rng(seed).integers(0, n, (draws, n))
+    lo, hi = 50.0 * (1.0 - level), 50.0 * (1.0 + level)
+    out = {"level": level, "draws": draws, "n": n}
+    for p in PERCENTAGES:
+        out["inside_{}".format(p)] = tuple(np.percentile(flags[p][pick].mean(axis=1),
+                                                         [lo, hi]))
+    with np.errstate(all="ignore"):
+        medians = np.nanmedian(errors[pick], axis=1)
+    out["runout_error"] = tuple(np.nanpercentile(medians, [lo, hi]))
+    return out
 
 
 def per_run(obs, stops):
@@ -667,7 +718,66 @@ def render_markdown(s):
         ho_err=ho["runout_error"], sim_min=s["sim_q"][0], cog_max=ho["cog_max"],
         short_sim=s["short_sim"], short_obs=s["short_obs"],
         n_close=sum(1 for e in ho["runout_errors"] if e < 0.10),
-        cog_median=ho["cog_median"], floors=floors_markdown(s["floors"], ho, held))
+        cog_median=ho["cog_median"], floors=floors_markdown(s["floors"], ho, held),
+        steadiness=steadiness_markdown(s["by_seed"], s["bootstrap"]), t_seeds=s["seeds_s"],
+        n_seeds=len(OTHER_SEEDS), other_seeds=", ".join(map(str, OTHER_SEEDS)))
+
+
+def steadiness_markdown(by_seed, boot):
+    """The section on how much the held-out figures move with the seed and with the runs
+    observed (by_seed: held_figures per seed, SEED first; boot: bootstrap_held)."""
+    seeds = [SEED] + list(OTHER_SEEDS)
+
+    def spread(values, fmt):
+        return "{} - {} (median {})".format(fmt(min(values)), fmt(max(values)),
+                                            fmt(float(np.median(values))))
+
+    def pct(v):
+        return "{:.0%}".format(v)
+
+    def pct1(v):
+        return "{:.1%}".format(v)
+
+    def metres(v):
+        return "{:.1f} m".format(v)
+
+    rows = []
+    for p in sorted(PERCENTAGES, reverse=True):
+        values = [f["inside"][p] for f in by_seed]
+        lo, hi = boot["inside_{}".format(p)]
+        rows.append("| observed stops inside the {} % polygon | {} | {} | {} - {} |".format(
+            p, pct(values[0]), spread(values, pct), pct(lo), pct(hi)))
+    values = [f["runout_error"] for f in by_seed]
+    lo, hi = boot["runout_error"]
+    rows.append("| median relative runout error per run | {} | {} | {} - {} |".format(
+        pct1(values[0]), spread(values, pct1), pct1(lo), pct1(hi)))
+    values = [f["cog_median"] for f in by_seed]
+    rows.append("| c.o.g. distance of a fold (median) | {} | {} | - |".format(
+        metres(values[0]), spread(values, metres)))
+    head = _head(["held out", "seed {} (above)".format(seeds[0]),
+                  "seeds {} to {}: lowest - highest".format(seeds[0], seeds[-1]),
+                  "{:.0%} interval over the runs observed".format(boot["level"])])
+    return STEADY_MD.format(head=head, rows="\n".join(rows), n_seeds=len(seeds),
+                            first=seeds[0],
+                            last=seeds[-1], level=boot["level"], n=boot["n"],
+                            draws=boot["draws"], reps=REPETITIONS)
+
+
+STEADY_MD = """### How steady these figures are
+
+Trajectories are chaotic, and each fold's prediction compares three observed stops with
+{reps} simulated runs of three blocks. Below, the same held-out predictions (the same folds
+and sets) with {n_seeds} seeds ({first} to {last}), and the {n} observed stops resampled with
+replacement ({draws:,} draws, seed {first}):
+
+{head}
+{rows}
+
+A change of the model that moves a held-out figure by less than its spread over the seeds is
+not one this validation can see; the interval over the runs says how much another 18 runs on
+the same slope could move it.
+
+"""
 
 
 def floors_markdown(f, ho, held):
@@ -767,7 +877,7 @@ three stops a fold, one stop moves a fold's share by a third and its c.o.g. by m
 of metres: these figures are coarse, and the six folds picked {distinct} different sets (see
 the fold table): 15 runs identify a set only loosely.
 
-{floors}
+{steadiness}{floors}
 ## What was run
 
 1. `rockgis:calibrate` on the 18 release points (each with its measured volume, release height
@@ -779,7 +889,8 @@ the fold table): 15 runs identify a set only loosely.
    once on all runs for `calibrated.json`. Time: **{t_cal:.0f} s** on this 2-core machine
    (through `qgis_process`, including its start-up).
 2. `rockgis:simulaterockfall` for each fold with its best set on its own release points (a
-   subset of the layer): {t_folds:.0f} s for the six.
+   subset of the layer): {t_folds:.0f} s for the six; the same with {n_seeds} other seeds
+   ({other_seeds}): {t_seeds:.0f} s.
 3. `rockgis:simulaterockfall` with the values saved in `calibrated.json` on all 18 runs
    (same seed and repetitions), density polygons 50/80/95 %: {t_sim:.0f} s.
 4. The same cross-validation of the model without roughness and variability
