@@ -192,3 +192,41 @@ def test_a_spatial_index_not_empty_is_left_to_sqlite(tmp_path):
     assert not load_rtree(con, "rt", np.array([2]), np.array([1.0]), np.array([1.0]))
     assert con.execute("SELECT COUNT(*) FROM rt").fetchone()[0] == 1
     con.close()
+
+
+def test_ogr_finds_bulk_written_points_through_the_packed_index(tmp_path):
+    """Thousands of points written in bulk into a layer GDAL made (a three-level index):
+    OGR's spatial filter, which reads the R*Tree, returns exactly the points inside."""
+    from rockgis.rockgis_plugin.gpkg_writer import open_points
+
+    path = str(tmp_path / "p.gpkg")
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    srs = ogr.osr.SpatialReference()
+    srs.ImportFromEPSG(25831)
+    layer = ds.CreateLayer("p", srs, ogr.wkbPoint25D)
+    layer.CreateField(ogr.FieldDefn("a", ogr.OFTReal))
+    ds = None
+    rng = np.random.default_rng(11)
+    n = 3000
+    x = rng.uniform(374000.0, 375000.0, n)
+    y = rng.uniform(4690000.0, 4691000.0, n)
+    out = open_points(path, ["a"])
+    out.append(x[:1000], y[:1000], np.zeros(1000), [list(range(1000))])
+    out.append(x[1000:], y[1000:], np.ones(n - 1000), [list(range(1000, n))])
+    out.commit()
+    con = sqlite3.connect(path)
+    depth = con.execute("SELECT hex(substr(data, 1, 2)) FROM rtree_p_geom_node WHERE "
+                        "nodeno = 1").fetchone()[0]
+    assert con.execute("SELECT rtreecheck('rtree_p_geom')").fetchone()[0] == "ok"
+    con.close()
+    assert int(depth, 16) == 2   # 3,000 points: leaves, one level of nodes, the root
+    ds = ogr.Open(path)
+    layer = ds.GetLayer(0)
+    assert layer.GetFeatureCount() == n
+    for x0, y0, w in ((374100.0, 4690100.0, 50.0), (374500.0, 4690800.0, 300.0),
+                      (374940.0, 4690000.0, 60.0)):
+        layer.SetSpatialFilterRect(x0, y0, x0 + w, y0 + w)
+        found = sorted(f.GetFID() for f in layer)
+        inside = np.flatnonzero((x >= x0) & (x <= x0 + w) & (y >= y0) & (y <= y0 + w)) + 1
+        assert found == inside.tolist() and len(found) > 0
+    ds = None
