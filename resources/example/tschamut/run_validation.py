@@ -51,7 +51,11 @@ REPO_ROOT = HERE.parent.parent.parent
 #: folds), which is a mild form of tuning to them: read the held-out figures with that in mind.
 SWEEP = ("rt[1]=0.9,0.95; friction[1]=0.2,0.25,0.3; rg70[1]=0,0.01; rg20[1]=0,0.02,0.05; "
          "OBSTACLE_SPACING=10,20; FRICTION_VARIATION=0,0.3")
-REPETITIONS = 20
+#: Runs per set and block. 50, not 20: with 20 the held-out figures moved with the seed by
+#: more than the model changes they were meant to judge (median runout error per run 10.5-18.9
+#: % over seeds 1-5, 8.1 % median with 50; c.o.g. median 14.3 m against 8.9 m), for 1.8 times
+#: the calibration's time.
+REPETITIONS = 50
 SEED = 1
 #: Seeds of the held-out predictions run again, to show how much of each figure is the
 #: seed's (trajectories are chaotic; REPETITIONS runs of three blocks is a small sample).
