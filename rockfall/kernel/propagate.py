@@ -304,14 +304,18 @@ def parabola_length(vh, vz0, t, g):
         return (w0 * w0 + w1 * w1) / (2.0 * g)
     s0 = math.sqrt(vh * vh + w0 * w0)
     s1 = math.sqrt(vh * vh + w1 * w1)
-    # asinh(w / vh) = sign(w) log((|w| + sqrt(vh^2 + w^2)) / vh), without cancellation
-    a0 = math.log((abs(w0) + s0) / vh)
-    a1 = math.log((abs(w1) + s1) / vh)
-    if w0 < 0.0:
-        a0 = -a0
-    if w1 < 0.0:
-        a1 = -a1
-    return 0.5 * (w0 * s0 - w1 * s1 + vh * vh * (a0 - a1)) / g
+    # asinh(w / vh) = sign(w) log((|w| + sqrt(vh^2 + w^2)) / vh), without cancellation; the
+    # difference of the two in one log where w keeps its sign (w1 <= w0: rising, or falling,
+    # the whole flight, as every short hop does), in two through the apex
+    p0 = abs(w0) + s0
+    p1 = abs(w1) + s1
+    if w1 >= 0.0:
+        d = math.log(p0 / p1)
+    elif w0 < 0.0:
+        d = math.log(p1 / p0)
+    else:
+        d = math.log(p0 / vh) + math.log(p1 / vh)
+    return 0.5 * (w0 * s0 - w1 * s1 + vh * vh * d) / g
 
 
 @njit(cache=True)

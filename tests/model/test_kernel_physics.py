@@ -700,3 +700,31 @@ def test_a_stop_on_the_edge_of_a_nodata_patch_is_on_the_terrain():
     assert math.isnan(terr.height(2.2, 2.4))  # inside patch (3, 1)
     assert math.isnan(terr.height(2.5, 2.0))  # on the edge between (3, 1) and (3, 2)
     assert terr.height(1.4, 1.7) == pytest.approx(50.0)  # inside patch (3, 0)
+
+
+@pytest.mark.parametrize("vh, vz0, t", [
+    (5.0, 3.0, 0.2),      # rising the whole flight
+    (5.0, 3.0, 1.5),      # through the apex
+    (5.0, -2.0, 0.7),     # falling the whole flight
+    (0.01, 8.0, 1.7),     # nearly vertical, through the apex
+    (30.0, 0.5, 1e-4),    # a hop: short, nearly straight
+    (2.0, 0.0, 3.0),      # from the apex
+])
+def test_the_path_of_a_flight_is_the_arc_length_of_its_parabola(vh, vz0, t):
+    """parabola_length (the path counted against MAX_PATH and handed to fragments) against
+    the integral of the speed, sqrt(vh^2 + (vz0 - g s)^2) over [0, t]."""
+    from scipy.integrate import quad
+
+    from rockgis.rockfall.kernel.propagate import parabola_length
+
+    g = 9.81
+    apex = vz0 / g
+    points = [apex] if 0.0 < apex < t else None
+    exact_length, _err = quad(lambda s: math.hypot(vh, vz0 - g * s), 0.0, t, points=points,
+                              epsabs=0.0, epsrel=1e-13, limit=200)
+    assert parabola_length(vh, vz0, t, g) == pytest.approx(exact_length, rel=1e-9)
+    # a vertical flight: the distance travelled, up and down
+    up = vz0 * vz0 / (2.0 * g) if 0.0 < apex < t else 0.0
+    if up:
+        down = 0.5 * g * (t - apex) ** 2
+        assert parabola_length(0.0, vz0, t, g) == pytest.approx(up + down, rel=1e-12)
