@@ -285,34 +285,31 @@ class CoverageTable:
         else:
             classes = classes.astype(np.int64)
         lut_codes = np.asarray(self.codes, dtype=np.int64)
-        lo = hi = 0
-        if classes.size:
-            lo, hi = int(classes.min()), int(classes.max())
-        if hi - lo < max(1 << 16, classes.size // 4):
-            # class codes in a short range (the usual case): a look-up table, in one pass
-            seen = np.bincount((classes[valid] - lo).ravel(), minlength=hi - lo + 1)
-            present = np.flatnonzero(seen) + lo
-            lut = np.zeros(hi - lo + 1, dtype=np.int32)
-            inside = (lut_codes >= lo) & (lut_codes <= hi)
-            lut[lut_codes[inside] - lo] = np.flatnonzero(inside)
-            known = np.zeros(hi - lo + 1, dtype=bool)
-            known[lut_codes[inside] - lo] = True
-            missing = [int(c) for c in present if not known[c - lo]]
-            if not missing:
-                out = lut[classes - lo]
+        lo, hi = (int(classes.min()), int(classes.max())) if classes.size else (0, 0)
+        # class codes in a short range (the usual case): the classes present by a bincount,
+        # the positions by a look-up table, each in one pass; else by sorting
+        short = hi - lo < max(1 << 16, classes.size // 4)
+        if short:
+            present = np.flatnonzero(np.bincount((classes[valid] - lo).ravel(),
+                                                 minlength=hi - lo + 1)) + lo
         else:
             present = np.unique(classes[valid])
-            missing = [int(c) for c in present if int(c) not in self._index]
-            if not missing:
-                out = np.empty(classes.shape, dtype=np.int32)
-                order = np.argsort(lut_codes)
-                pos = np.searchsorted(lut_codes[order], classes)
-                pos = np.clip(pos, 0, len(lut_codes) - 1)
-                out[...] = order[pos]
+        missing = [int(c) for c in present if int(c) not in self._index]
         if missing:
             raise ValueError("coverage raster: class(es) " + ", ".join(map(str, missing))
                              + " are not in the coverage table (classes there: "
                              + ", ".join(str(c) for c in self.codes) + ")")
+        if short:
+            lut = np.zeros(hi - lo + 1, dtype=np.int32)
+            inside = (lut_codes >= lo) & (lut_codes <= hi)
+            lut[lut_codes[inside] - lo] = np.flatnonzero(inside)
+            out = lut[classes - lo]
+        else:
+            out = np.empty(classes.shape, dtype=np.int32)
+            order = np.argsort(lut_codes)
+            pos = np.searchsorted(lut_codes[order], classes)
+            pos = np.clip(pos, 0, len(lut_codes) - 1)
+            out[...] = order[pos]
         if not valid.all():
             if default_class is None:
                 raise ValueError("coverage raster: some DEM cells have no coverage class and "

@@ -159,12 +159,7 @@ class PointLayer:
         con = self.con
         try:
             if self.rtree is not None and self.rtree_rows:
-                fids = np.concatenate([np.asarray(f, dtype=np.int64)
-                                       for f, _x, _y in self.rtree_rows])
-                xs = np.concatenate([np.asarray(v, dtype=np.float64)
-                                     for _f, v, _y in self.rtree_rows])
-                ys = np.concatenate([np.asarray(v, dtype=np.float64)
-                                     for _f, _x, v in self.rtree_rows])
+                fids, xs, ys = (np.concatenate(part) for part in zip(*self.rtree_rows))
                 if not load_rtree(con, self.rtree, fids, xs, ys):
                     con.executemany("INSERT INTO {} VALUES (?, ?, ?, ?, ?)".format(
                         _quoted(self.rtree)), zip(fids.tolist(), xs.tolist(), xs.tolist(),
@@ -237,8 +232,8 @@ def load_rtree(con, rtree, fids, x, y):
     points (x, y) of features ``fids`` by writing its node tables directly, bottom up in
     sort-tile-recursive order: the same rows as inserting them one by one (the same 32-bit
     boxes), a packed tree, and a fraction of the time (38,574 points: 0.07 s against 0.33 s
-    on the bench machine). Returns False, having written nothing, where the tables are not what this
-    writes (then insert the rows instead)."""
+    on the bench machine). Returns False, having written nothing, where the tables are not
+    what this writes (then insert the rows instead)."""
     try:
         root = con.execute("SELECT length(data), data FROM {} WHERE nodeno = 1".format(
             _quoted(rtree + "_node"))).fetchall()

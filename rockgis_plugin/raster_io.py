@@ -133,19 +133,23 @@ def grid_differences(a, b):
     """What differs between the grids of RasterGrids ``a`` and ``b``: a list of (what, text)
     pairs, ``what`` one of "size", "cells" (origin or cell size), "crs"; empty for the same
     size, cells, origin and CRS."""
+    return _differences((a.width, a.height), a.geotransform, a.crs_wkt,
+                        (b.width, b.height), b.geotransform, b.crs_wkt)
+
+
+def _differences(size_a, gt_a, wkt_a, size_b, gt_b, wkt_b):
+    """grid_differences of two grids given by (width, height), geotransform and CRS WKT."""
     from qgis.core import QgsCoordinateReferenceSystem
 
     out = []
-    if a.array.shape != b.array.shape:
-        out.append(("size", "size {} x {} against {} x {} cells".format(
-            a.width, a.height, b.width, b.height)))
-    tolerance = 1e-6 * min(a.cell_w, a.cell_h)
-    if not np.allclose(a.geotransform, b.geotransform, rtol=0.0, atol=tolerance):
+    if tuple(size_a) != tuple(size_b):
+        out.append(("size", "size {} x {} against {} x {} cells".format(*size_a, *size_b)))
+    tolerance = 1e-6 * min(gt_a[1], -gt_a[5])
+    if not np.allclose(gt_a, gt_b, rtol=0.0, atol=tolerance):
         out.append(("cells", "cells and origin {} against {} (GDAL geotransform)".format(
-            tuple(round(v, 6) for v in a.geotransform),
-            tuple(round(v, 6) for v in b.geotransform))))
-    crs_a = QgsCoordinateReferenceSystem.fromWkt(a.crs_wkt)
-    crs_b = QgsCoordinateReferenceSystem.fromWkt(b.crs_wkt)
+            tuple(round(v, 6) for v in gt_a), tuple(round(v, 6) for v in gt_b))))
+    crs_a = QgsCoordinateReferenceSystem.fromWkt(wkt_a)
+    crs_b = QgsCoordinateReferenceSystem.fromWkt(wkt_b)
     if crs_a != crs_b:
         out.append(("crs", "CRS {} against {}".format(
             crs_a.authid() or crs_a.description() or "none",
@@ -279,23 +283,11 @@ def read_raster(source, band=1, name="DEM"):
 
 
 def _on_grid(ds, target, src_wkt):
-    """True when the dataset ``ds`` (CRS ``src_wkt``) lies exactly on the grid of ``target``
-    (a RasterGrid): the same geotransform, size and CRS."""
-    if (ds.RasterXSize, ds.RasterYSize) != (target.width, target.height):
-        return False
-    if tuple(float(v) for v in ds.GetGeoTransform()) != tuple(target.geotransform):
-        return False
-    if src_wkt == target.crs_wkt:
-        return True
-    from osgeo import osr
-    a, b = osr.SpatialReference(), osr.SpatialReference()
-    try:
-        with _gdal_exceptions():
-            a.ImportFromWkt(src_wkt)
-            b.ImportFromWkt(target.crs_wkt)
-    except RuntimeError:
-        return False
-    return bool(a.IsSame(b))
+    """True when the dataset ``ds`` (CRS ``src_wkt``) lies on the grid of ``target`` (a
+    RasterGrid): no grid_differences between them."""
+    return not _differences((ds.RasterXSize, ds.RasterYSize), ds.GetGeoTransform(), src_wkt,
+                            (target.width, target.height), target.geotransform,
+                            target.crs_wkt)
 
 
 def warp_to_grid(source, target, resample="near", name="COVERAGE", band=1):

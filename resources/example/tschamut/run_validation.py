@@ -444,17 +444,26 @@ def main(argv=None):
              "score_median": float(np.median([r["test_score"] for r in plain_folds]))}
 
     # ---- 2. every fold's best set predicts the fold left out --------------------------------
-    t0 = time.perf_counter()
-    held = []
-    for row in folds:
+    def predict(row, seed=None):
+        """The fold ``row``'s best set simulated on the fold's own release points (with
+        ``seed``, or the calibration's), compared with its observed stops."""
         values = fold_inputs(work, calibrated, row, axes)
+        name = "fold_{:g}".format(row["fold"])
+        if seed is not None:
+            values["SEED"] = seed
+            name += "_seed_{}".format(seed)
         mine = obs["fold"] == row["fold"]
         uri = '{}|layername=release_points|subset="fold" = {:d}'.format(sources,
                                                                         int(row["fold"]))
-        result = simulate_and_compare(qp, work, "fold_{:g}".format(row["fold"]), values, uri,
-                                      subset(obs, mine))
+        result = simulate_and_compare(qp, work, name, values, uri, subset(obs, mine))
         result["row"] = row
         result["n_obs"] = int(mine.sum())
+        return result
+
+    t0 = time.perf_counter()
+    held = []
+    for row in folds:
+        result = predict(row)
         # the fold's rerun is the set the cross-validation scored on it (same seeds)
         result["consistent"] = (abs(result["shares"][95] - row["test_inside_95"]) < 1e-9
                                 and abs(result["shares"][80] - row["test_inside_80"]) < 1e-9)
@@ -465,18 +474,7 @@ def main(argv=None):
     t0 = time.perf_counter()
     by_seed = [held_figures(held)]
     for seed in OTHER_SEEDS:
-        again = []
-        for row in folds:
-            values = fold_inputs(work, calibrated, row, axes)
-            values["SEED"] = seed
-            mine = obs["fold"] == row["fold"]
-            uri = '{}|layername=release_points|subset="fold" = {:d}'.format(
-                sources, int(row["fold"]))
-            result = simulate_and_compare(qp, work, "fold_{:g}_seed_{}".format(
-                row["fold"], seed), values, uri, subset(obs, mine))
-            result["n_obs"] = int(mine.sum())
-            again.append(result)
-        by_seed.append(held_figures(again))
+        by_seed.append(held_figures([predict(row, seed) for row in folds]))
     t_seeds = time.perf_counter() - t0
 
     # ---- 3. the set calibrated on all runs, rerun for the maps ------------------------------
