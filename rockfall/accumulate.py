@@ -315,23 +315,45 @@ class RunRasters:
     passage: sum over runs; reach probability: blocks that reached a cell over blocks released
     in all runs; energy and height: max over runs, mean weighted by the passages of each run,
     p95 the largest of the runs' p95 (exact for one run, an upper bound otherwise).
+
+    One run (the default REPETITIONS) is its own combination: its arrays are used as they are
+    (read, never written), and the sums are only built when a second run is added, so that a
+    single run costs no pass over the grid here.
     """
 
     def __init__(self, shape):
-        self.passage = np.zeros(shape, np.int64)
-        self.reach = np.zeros(shape, np.int64)
+        self.shape = tuple(shape)
+        self.passage = np.zeros(self.shape, np.int64)
+        self.reach = np.zeros(self.shape, np.int64)
         self.released = 0
-        self.values = {}
-        for q in ("energy", "height"):
-            self.values[q] = {"max": np.zeros(shape), "sum": np.zeros(shape),
-                              "p95": np.zeros(shape)}
+        self.runs = 0
+        self._single = None  # the one run added so far (its rasters are not copied)
+        self.values = None
 
     def add(self, result, released):
         """Add a run: its SimulationResult and the number of blocks it released."""
+        self.released += int(released)
+        self.runs += 1
+        if self.runs == 1:
+            self.passage = np.asarray(result.passage, dtype=np.int64)
+            self.reach = np.asarray(result.reach, dtype=np.int64)
+            self._single = {q: {k: np.asarray(getattr(result, q + "_" + k), dtype=np.float64)
+                                for k in ("max", "mean", "p95")}
+                            for q in ("energy", "height")}
+            return
+        if self._single is not None:
+            # a second run: the first one's arrays become sums of our own
+            first, self._single = self._single, None
+            self.values = {}
+            for q in ("energy", "height"):
+                self.values[q] = {"max": np.maximum(first[q]["max"], 0.0),
+                                  "sum": first[q]["mean"] * self.passage,
+                                  "p95": np.maximum(first[q]["p95"], 0.0)}
+            self.passage = self.passage.copy()
+            self.reach = self.reach.copy()
         passage = np.asarray(result.passage, dtype=np.int64)
         self.passage += passage
         self.reach += np.asarray(result.reach, dtype=np.int64)
-        self.released += int(released)
         for q in ("energy", "height"):
             acc = self.values[q]
             np.maximum(acc["max"], getattr(result, q + "_max"), out=acc["max"])
@@ -340,6 +362,12 @@ class RunRasters:
 
     def bands(self, quantity):
         """[max, mean, p95] arrays of "energy" (kJ) or "height" (m)."""
+        if self._single is not None:
+            one = self._single[quantity]
+            return [one["max"], one["mean"], one["p95"]]
+        if self.values is None:
+            zero = np.zeros(self.shape)
+            return [zero, zero.copy(), zero.copy()]
         acc = self.values[quantity]
         mean = np.where(self.passage > 0, acc["sum"] / np.maximum(self.passage, 1), 0.0)
         return [acc["max"], mean, acc["p95"]]
