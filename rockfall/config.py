@@ -126,8 +126,13 @@ HEIGHT_HIST_MIN_M = 2.0 ** -7
 ENERGY_HIST_OCTAVES = 35
 HEIGHT_HIST_OCTAVES = 20
 #: The raster merge runs on every thread; thread t owns every t-th band of this many grid
-#: rows (bands interleave, so that the work is shared evenly along a slope).
-MERGE_BAND_ROWS = 16
+#: rows (bands interleave, so that the work is shared evenly along a slope). A piece's run of
+#: records is cut into one segment per band it crosses, so wider bands mean fewer segments;
+#: 64 rows took 15-20 % less merge time than 16 (the yardstick slope of 300 columns, the
+#: example site's 400, the held-out-like grid's 1,600: 0.20 -> 0.17 s, 0.13 -> 0.11 s,
+#: 0.74 -> 0.59 s, the fastest of several runs on 2 threads), 128 and 256 no less. The results
+#: do not depend on it (a cell's records are merged in record order, whatever its band).
+MERGE_BAND_ROWS = 64
 #: The high percentile reported with max and mean.
 HIGH_PERCENTILE = 95.0
 
