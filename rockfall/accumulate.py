@@ -323,34 +323,35 @@ class RunRasters:
 
     def __init__(self, shape):
         self.shape = tuple(shape)
-        self.passage = np.zeros(self.shape, np.int64)
-        self.reach = np.zeros(self.shape, np.int64)
         self.released = 0
         self.runs = 0
-        self._single = None  # the one run added so far (its rasters are not copied)
-        self.values = None
+        self._first = None  # the only run so far, published as it is (see bands)
+        self._empty_sums()
+
+    def _empty_sums(self):
+        # np.zeros: no page is touched before the sums are written
+        self.passage = np.zeros(self.shape, np.int64)
+        self.reach = np.zeros(self.shape, np.int64)
+        self.values = {q: {k: np.zeros(self.shape) for k in ("max", "sum", "p95")}
+                       for q in ("energy", "height")}
 
     def add(self, result, released):
         """Add a run: its SimulationResult and the number of blocks it released."""
         self.released += int(released)
         self.runs += 1
         if self.runs == 1:
+            self._first = result
             self.passage = np.asarray(result.passage, dtype=np.int64)
             self.reach = np.asarray(result.reach, dtype=np.int64)
-            self._single = {q: {k: np.asarray(getattr(result, q + "_" + k), dtype=np.float64)
-                                for k in ("max", "mean", "p95")}
-                            for q in ("energy", "height")}
             return
-        if self._single is not None:
-            # a second run: the first one's arrays become sums of our own
-            first, self._single = self._single, None
-            self.values = {}
-            for q in ("energy", "height"):
-                self.values[q] = {"max": np.maximum(first[q]["max"], 0.0),
-                                  "sum": first[q]["mean"] * self.passage,
-                                  "p95": np.maximum(first[q]["p95"], 0.0)}
-            self.passage = self.passage.copy()
-            self.reach = self.reach.copy()
+        if self.runs == 2:
+            # a second run: the sums start, with the first run in them
+            first, self._first = self._first, None
+            self._empty_sums()
+            self._sum(first)
+        self._sum(result)
+
+    def _sum(self, result):
         passage = np.asarray(result.passage, dtype=np.int64)
         self.passage += passage
         self.reach += np.asarray(result.reach, dtype=np.int64)
@@ -362,12 +363,9 @@ class RunRasters:
 
     def bands(self, quantity):
         """[max, mean, p95] arrays of "energy" (kJ) or "height" (m)."""
-        if self._single is not None:
-            one = self._single[quantity]
-            return [one["max"], one["mean"], one["p95"]]
-        if self.values is None:
-            zero = np.zeros(self.shape)
-            return [zero, zero.copy(), zero.copy()]
+        if self.runs == 1:
+            return [np.asarray(getattr(self._first, quantity + "_" + k), dtype=np.float64)
+                    for k in ("max", "mean", "p95")]
         acc = self.values[quantity]
         mean = np.where(self.passage > 0, acc["sum"] / np.maximum(self.passage, 1), 0.0)
         return [acc["max"], mean, acc["p95"]]
