@@ -76,7 +76,9 @@ def run_and_time(registry, context, alg_id, params, feedback):
 def test_cancel_during_kernel_from_a_timer(registry, processing_context, tmp_path,
                                            record_property):
     """cancel() from another thread 0.2 s after the kernel's first progress report."""
-    params = sim_params(tmp_path, n_blocks=3000)             # 9000 blocks: many chunks
+    # 180,000 blocks: many chunks and about 3 s of kernel after its first progress report, so
+    # that the cancel lands inside the run (9,000 blocks left only 0.25-0.30 s: it came late)
+    params = sim_params(tmp_path, n_blocks=60000)
     feedback = CancelFeedback(lambda p: False)
     started = threading.Event()
     feedback.progressChanged.connect(lambda p: p > 0 and started.set())
