@@ -17,10 +17,10 @@ seed 1; cases: rolling on and off, 1 and 2 threads.
   with NUMBA_NUM_THREADS setting its threads (the algorithm uses all numba threads); peak
   memory from os.wait4 of that child.
 
-Each side is the fastest of ``--repeats`` runs, the sides in turns. Memory per cell and per
-piece from two more Python runs: the same event on a grid of half the side, and every other
-IBSD block on the full grid (peak memory = base + a cells + b pieces, solved for the three
-runs).
+Each side is the fastest of ``--repeats`` runs, the sides and the cases in turns (every
+round runs every case once). Memory per cell and per piece from two more Python runs: the
+same event on a grid of half the side, and every other IBSD block on the full grid (peak
+memory = base + a cells + b pieces, solved for the three runs).
 
     /usr/bin/python3 tests/bench/held_out.py [--size 1600] [--repeats 3] [--quick]
 """
@@ -264,15 +264,21 @@ def compare(size=1600, repeats=3, cases=CASES, memory=True, out=print):
         qgis.run(site, True, 2, "warm", IBSD="", N_BLOCKS=1)
         out("held-out-like event: {0} x {0} cells (1 m), 40 release points, {1} IBSD blocks "
             "({2:,.0f} m3), paper Table 1 with fragmentation, seed 1; each side the fastest "
-            "of {3} run(s), the sides in turns".format(size, site["blocks"],
-                                                       site["released_m3"], repeats))
-        results = []
-        for rolling, threads in cases:
-            py_runs, qp_runs = [], []
-            for k in range(repeats):
+            "of {3} run(s), the sides and the cases in turns".format(
+                size, site["blocks"], site["released_m3"], repeats))
+        # every round runs every case once, both sides: a slow spell of the machine then
+        # hits all the cases, not the repeats of one (the 1- and 2-thread ratio compares
+        # runs taken minutes apart otherwise)
+        runs = {case: ([], []) for case in cases}
+        for k in range(repeats):
+            for rolling, threads in cases:
+                py_runs, qp_runs = runs[(rolling, threads)]
                 py_runs.append(run_python(site, rolling, threads))
                 qp_runs.append(qgis.run(site, rolling, threads, "{}{}{}".format(
                     int(rolling), threads, k)))
+        results = []
+        for rolling, threads in cases:
+            py_runs, qp_runs = runs[(rolling, threads)]
             py, qp = fastest(py_runs), fastest(qp_runs)
             results.append({"rolling": rolling, "threads": threads, "python": py,
                             "qgis_process": qp})
