@@ -516,6 +516,10 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         if progress is not None and progress(done / n):
             raise Cancelled("cancelled by the user")
 
+    # the chunks' buffers (their touched pages: most of the run's memory besides the
+    # rasters) are of no further use: freed before the summaries and the published rasters
+    # are made, not added to them at the run's peak
+    arenas = spawn = waves = None
     raw = {name: (np.concatenate(parts) if parts else np.empty(0))
            for name, parts in stop_parts.items()}
     root = np.concatenate(stop_root) if stop_root else np.empty(0, np.int64)
