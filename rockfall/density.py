@@ -169,16 +169,19 @@ def histogram(x, y, weights, grid):
     return flat.reshape(grid.rows, grid.cols)
 
 
-def density_surface(x, y, weights, grid, bandwidth):
+def density_surface(x, y, weights, grid, bandwidth, hist=None):
     """Smoothed point density on ``grid`` (weight per m2).
 
     ``bandwidth`` is the standard deviation of the Gaussian kernel in metres (0: no smoothing);
     it is converted to cells for ``scipy.ndimage.gaussian_filter``. Weight smoothed beyond the
     grid edge is lost (mode "constant"), which :func:`default_margin` makes negligible.
+    ``hist``: the points' :func:`histogram` on ``grid`` when the caller has it already (it is
+    not computed again).
     """
     from scipy.ndimage import gaussian_filter
 
-    hist = histogram(x, y, weights, grid)
+    if hist is None:
+        hist = histogram(x, y, weights, grid)
     if not (np.isfinite(bandwidth) and bandwidth >= 0):
         raise ValueError("bandwidth must be zero or positive (got {})".format(bandwidth))
     sigma_cells = float(bandwidth) / grid.cell
@@ -187,7 +190,8 @@ def density_surface(x, y, weights, grid, bandwidth):
                                    truncate=KERNEL_TRUNCATE)
     else:
         smoothed = hist.copy()
-    return smoothed / grid.cell_area
+    smoothed /= grid.cell_area  # a new array either way: divided in place
+    return smoothed
 
 
 def check_percentages(percentages):
@@ -311,5 +315,5 @@ def density_regions(x, y, weights, cell, bandwidth, percentages, margin=None):
         margin = default_margin(cell, bandwidth)
     grid = grid_for_points(x, y, cell, margin)
     counts = histogram(x, y, w, grid)
-    density = density_surface(x, y, w, grid, bandwidth)
+    density = density_surface(x, y, w, grid, bandwidth, hist=counts)
     return grid, density, density_levels(density, counts, percentages)

@@ -46,6 +46,23 @@ def test_histogram_and_surface_keep_the_weight():
     assert abs(g.x_min + (c + 0.5) * g.cell - 500.0) < 4.0
 
 
+@pytest.mark.parametrize("bandwidth", [0.0, 6.0])
+def test_surface_from_a_given_histogram_is_the_same_and_leaves_it_alone(bandwidth):
+    """density_regions hands its histogram to density_surface instead of binning the points
+    twice: the same surface to the last bit, and the histogram is not written."""
+    x, y = clusters()
+    w = np.linspace(0.1, 2.0, x.size)
+    g = dn.grid_for_points(x, y, 2.0, dn.default_margin(2.0, 6.0))
+    h = dn.histogram(x, y, w, g)
+    kept = h.copy()
+    given = dn.density_surface(x, y, w, g, bandwidth, hist=h)
+    assert np.array_equal(given, dn.density_surface(x, y, w, g, bandwidth))
+    assert np.array_equal(h, kept)
+    assert given is not h
+    grid, density, _levels = dn.density_regions(x, y, w, 2.0, bandwidth, [50, 95])
+    assert np.array_equal(density, dn.density_surface(x, y, w, grid, bandwidth))
+
+
 def test_regions_hold_their_shares_and_nest():
     x, y = clusters()
     pct = [99, 50, 80, 96]
