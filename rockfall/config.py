@@ -144,6 +144,10 @@ CELLS_PER_BLOCK_FIRST = 4096
 #: Cell records one chunk may reserve (16 bytes each): 1 GiB of address space, taken at once
 #: (untouched address space costs no memory); a chunk that needs more grows it.
 CHUNK_RECORD_BUDGET = 64_000_000
+#: A chunk that reserved more than this many times the cell records it wrote gives its
+#: buffer's pages back (simulate._Arena.release): the scattered heads of mostly untouched
+#: slices would keep their pages for the rest of the run.
+SPARSE_ROOM_RATIO = 4
 #: Pieces (tasks) a chunk's buffers of stop records and fragments first have room for.
 CHUNK_TASKS_FIRST = 65_536
 VERTICES_PER_BLOCK_FIRST = 4096

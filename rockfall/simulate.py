@@ -286,6 +286,13 @@ class _Arena:
     def reset(self):
         self.used = 0
 
+    def release(self):
+        """Give the arrays' pages back (the next reservation takes fresh address space):
+        after a chunk whose slices were mostly left untouched, their scattered heads would
+        otherwise stay in memory for the rest of the run."""
+        self.arrays = [np.empty(0, t) for t in self.types]
+        self.used = 0
+
     def rows(self):
         """The first array as rows of `cols` values."""
         flat = self.arrays[0]
@@ -483,6 +490,13 @@ def _run(terrain, releases, params, table, cls, ground, seed, progress, chunk_si
         rasters.add(order, c_off, counts, *arenas[1].arrays, merge=merge_parallel,
                     block_start=block_start)
         t_raster += _time.perf_counter() - t0
+        # the first pieces of a run get the room of the longest path (_CellHint): the cell
+        # records fill a small part of their slices, whose heads lie far apart and, once
+        # touched, keep their pages. When the chunk used less than a fourth of the room it
+        # took, its buffers are given back; the next chunks, sized from the pieces run so
+        # far, take compact slices (a few pages to touch again, against hundreds of MB kept)
+        if arenas[1].used > config.SPARSE_ROOM_RATIO * int(counts[:, kp.C_CELLS].sum()):
+            arenas[1].release()
         # final pieces (put in block, piece order at the end)
         final = counts[:, kp.C_FINAL] == 1
         rows = np.concatenate([w.p_off for w in waves])[final]

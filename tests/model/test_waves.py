@@ -89,3 +89,40 @@ def test_small_first_room_and_arenas_give_the_same_run(monkeypatch):
     for a, b in zip(plain.trajectories, tight.trajectories):
         assert a[:2] == b[:2]
         np.testing.assert_array_equal(a[2], b[2])
+
+
+def test_buffers_given_back_after_a_sparse_chunk_give_the_same_run(monkeypatch):
+    """A chunk that filled less than 1 / SPARSE_ROOM_RATIO of the room it reserved for cell
+    records gives the buffer's pages back (the first pieces get the room of the longest
+    path). Giving them back after every chunk, or never, changes no result; with the default
+    ratio the first chunk of a shattering run gives them back."""
+    terr, rel, p = shattering()
+    released = []
+    release = simulate_module._Arena.release
+
+    def counted(arena):
+        released.append(arena.used)
+        release(arena)
+
+    monkeypatch.setattr(simulate_module._Arena, "release", counted)
+    plain = run(terr, rel, p, seed=3, chunk_size=6)
+    assert released and released[0] > 0  # the first chunk's room: the longest path's
+    monkeypatch.setattr(config, "SPARSE_ROOM_RATIO", 0)  # after every chunk
+    released.clear()
+    always = run(terr, rel, p, seed=3, chunk_size=6)
+    assert len(released) == 4  # 24 blocks in chunks of 6
+    monkeypatch.setattr(config, "SPARSE_ROOM_RATIO", 10 ** 12)  # never
+    released.clear()
+    never = run(terr, rel, p, seed=3, chunk_size=6)
+    assert not released
+    assert_same_run(plain, always)
+    assert_same_run(plain, never)
+
+
+def test_released_arena_reserves_afresh():
+    arena = simulate_module._Arena((np.int32, np.float32), first=8)
+    arena.reserve([3, 4])
+    arena.release()
+    assert arena.used == 0 and all(a.size == 0 for a in arena.arrays)
+    off = arena.reserve([5])
+    assert off[0] == 0 and arena.used == 5 and arena.arrays[0].size >= 8
