@@ -580,6 +580,10 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                 raise self.cancelled() from None
             except ValueError as err:
                 raise QgsProcessingException(str(err)) from err
+            # the exact mergeable sums (SimulationResult.sums) serve distributed runs only;
+            # their builder holds the run's merge state (cell records and histograms), given
+            # back here, before the outputs are written
+            result.sums = None
             self._report_run(feedback, r + 1, seed_r, releases, result, repetitions)
             runs.append((r + 1, seed_r, releases, result))
         return runs
