@@ -69,8 +69,11 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         "field of both SOURCES and INVENTORY numbering the folds), every fold is also "
         "calibrated on the other folds and its best set scored on the fold left out; FOLDS "
         "and the log give the training and held-out scores side by side, so that a fit is not "
-        "mistaken for a prediction.<br>The sets run one after another; each run uses every "
-        "core (numba threads).")
+        "mistaken for a prediction.<br>A best value that is the smallest or largest of its "
+        "sweep, where the parameter could go further, is reported as a warning in the log and"
+        " in REPORT (for the calibration on all runs and for every fold): the score may "
+        "improve beyond the sweep, so widen it before reading the best set as calibrated."
+        "<br>The sets run one after another; each run uses every core (numba threads).")
 
     INVENTORY = "INVENTORY"
     INVENTORY_VOLUME_FIELD = "INVENTORY_VOLUME_FIELD"
@@ -316,6 +319,8 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         for axis in result.axes:
             feedback.pushInfo("Best {} = {:g}".format(axis.name, best[axis.column]))
+        for edge in cal.sweep_edges(result):
+            feedback.pushWarning("Best set at the edge of the sweep: {}.".format(edge.message()))
         feedback.pushInfo("Best set {} of {}: score {:.4g}; c.o.g. distance {:.2f} m, runout "
                           "KS {:.3f}, inside 80 % {:.2f}, inside 95 % {:.2f}. Done in {:.1f} s."
                           .format(best["set"], len(result.rows), best["score"],
@@ -403,6 +408,9 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         feedback.pushInfo("Cross-validation (training folds | fold left out):")
         for fold in folds:
             best = fold.train.best_row
+            for edge in cal.sweep_edges(fold.train):
+                feedback.pushWarning("  fold {:g}: best set at the edge of the sweep: {}."
+                                     .format(fold.fold, edge.message()))
             feedback.pushInfo(
                 "  fold {:g}: best {}; score {:.3f} | {:.3f}; c.o.g. {:.1f} | {:.1f} m; inside "
                 "50/80/95 % {:.2f}/{:.2f}/{:.2f} | {:.2f}/{:.2f}/{:.2f}".format(
@@ -461,6 +469,18 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         rings = cio.geometry_rings([p["geometry"] for p in polys])
         report = cio.build_report(result, inventory, result.release_xy, rings,
                                   "RockGIS calibration", settings)
+        edges = [("all runs", e) for e in cal.sweep_edges(result)]
+        edges += [("fold {:g}".format(f.fold), e) for f in folds or ()
+                  for e in cal.sweep_edges(f.train)]
+        if edges:
+            report.heading("Best sets at the edge of the sweep")
+            report.paragraph(
+                "These best values are the smallest or largest of their sweep, and the model "
+                "would accept values further out: the score may improve beyond the sweep. "
+                "Widen it before reading the best set as calibrated.")
+            report.table(["calibration", "parameter", "best value", "edge", "next value out"],
+                         [[who, e.axis.name, "{:g}".format(e.value), e.side,
+                           "{:g}".format(e.beyond)] for who, e in edges])
         if folds:
             columns = self.fold_columns(result)
             report.heading("Cross-validation")

@@ -614,6 +614,53 @@ def calibrate(terrain, releases, inventory, sweep, params=None, table=None, cove
                              best_scores, columns, tuple(release_xy))
 
 
+@dataclass
+class SweepEdge:
+    """A swept parameter whose best value is the smallest or largest of its values, where the
+    model would accept a value one step further out: the score may still improve beyond the
+    sweep (the best set is the best of the sets run, not necessarily near the optimum).
+
+    axis: the SweepAxis; value: its best value; side: "smallest" or "largest"; beyond: the
+    value one step (the spacing of its two outermost values) further out."""
+
+    axis: SweepAxis
+    value: float
+    side: str
+    beyond: float
+
+    def message(self):
+        return ("{} = {:g} is the {} value of its sweep and {:g} would be accepted: the "
+                "score may improve beyond it; widen the sweep past {:g}".format(
+                    self.axis.name, self.value, self.side, self.beyond, self.value))
+
+
+def sweep_edges(result):
+    """The :class:`SweepEdge` list of a CalibrationResult: every axis of two or more values
+    whose best value is its smallest or its largest, unless the value one step further out is
+    one the model refuses (apply_set raises: a friction variation of 0 swept from 0 up, an rn
+    of 1 swept up to 1), where the edge is the parameter's own bound."""
+    best = result.best_row
+    out = []
+    for axis in result.axes:
+        values = sorted(set(float(v) for v in axis.values))
+        if len(values) < 2:
+            continue
+        value = float(best[axis.column])
+        if value == values[0]:
+            side, beyond = "smallest", values[0] - (values[1] - values[0])
+        elif value == values[-1]:
+            side, beyond = "largest", values[-1] + (values[-1] - values[-2])
+        else:
+            continue
+        beyond = float(round(beyond, 12))
+        try:
+            apply_set([axis], [beyond], result.best_params, result.best_table)
+        except ValueError:
+            continue
+        out.append(SweepEdge(axis, value, side, beyond))
+    return out
+
+
 # ---------------------------------------------------------------------------------------------
 # Cross-validation
 

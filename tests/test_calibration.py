@@ -262,6 +262,19 @@ def test_calibrate_through_qgis_process(qgis_process, tiny_case):
     html = (out / "report.html").read_text()
     assert "Best set: {} of 6".format(best["set"]) in html
     assert (out / "report_files" / "figure_03.png").exists()
+    # a best value on the edge of its sweep is a warning, in the log and in the report: rt
+    # has two values (always an edge), rn three (an edge unless the best is 0.3)
+    log = json.dumps(doc["log"])
+    edges = ["rt[1] = {:g} is the {} value of its sweep".format(
+        best["rt_1"], "largest" if best["rt_1"] == 0.6 else "smallest")]
+    if best["rn_1"] != 0.3:
+        edges.append("rn[1] = {:g} is the {} value of its sweep".format(
+            best["rn_1"], "largest" if best["rn_1"] == 0.4 else "smallest"))
+    for text in edges:
+        assert text in log
+    assert log.count("is the largest value") + log.count("is the smallest value") == len(edges)
+    assert "Best sets at the edge of the sweep" in html
+    assert html.count("<td>all runs</td>") == len(edges)
 
 
 def test_calibrate_refuses_a_bad_sweep_before_running(qgis_process, tiny_case):
@@ -298,7 +311,7 @@ def test_calibrate_cross_validates_on_folds_and_sweeps_any_parameter(qgis_proces
         COVERAGE_TABLE=str(out / "table.csv"), DEFAULT_CLASS=1, ROLLING=True,
         FRAGMENTATION=False, INVENTORY=str(out / "inventory_f.gpkg"),
         INVENTORY_VOLUME_FIELD="vol", INVENTORY_SOURCE_FIELD="src",
-        SWEEP="rg70[1]=0,0.2; FRICTION_VARIATION=0,0.3",
+        SWEEP="rg70[1]=0,0.2; FRICTION_VARIATION=0,0.3; rt[1]=0.5,0.6",
         REPETITIONS=2, SEED=4, FOLD_FIELD="run_fold", TABLE=str(out / "cv_table.gpkg"),
         FOLDS=str(out / "folds.gpkg"), BEST_PARAMETERS=str(out / "cv.json"),
         REPORT=str(out / "cv.html"))
@@ -314,6 +327,17 @@ def test_calibrate_cross_validates_on_folds_and_sweeps_any_parameter(qgis_proces
         for name in ("score", "cog_distance_m", "inside_50", "inside_80", "inside_95",
                      "runout_error"):
             assert f["train_" + name] is not None and f["test_" + name] is not None
+    # each fold's best set at the edge of its sweep, where the parameter can go further: rt
+    # always (two values), rg70 and FRICTION_VARIATION unless 0 (their own bounds)
+    everything = json.dumps(doc["log"])
+    for f in folds:
+        head = "fold {:g}: best set at the edge of the sweep: ".format(f["fold"])
+        assert head + "rt[1] = {:g} is the {} value".format(
+            f["rt_1"], "largest" if f["rt_1"] == 0.6 else "smallest") in everything
+        for column, name in (("rg70_1", "rg70[1]"), ("FRICTION_VARIATION",
+                                                     "FRICTION_VARIATION")):
+            text = head + "{} = {:g} is the largest".format(name, f[column])
+            assert (text in everything) == (f[column] > 0)
     log = "\n".join(doc["log"]["info"])
     assert "Cross-validation (training folds | fold left out):" in log
     assert "median over folds: score" in log

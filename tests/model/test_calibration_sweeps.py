@@ -35,12 +35,18 @@ def best_value(result):
     return result.best_row[result.axes[0].column]
 
 
-def test_a_sweep_over_a_parameter_key_recovers_the_planted_value(site):
+def size_effect_sweep(site, planted, sweep):
+    """The calibration of SIZE_EFFECT over ``sweep`` against field stops made with the
+    ``planted`` value."""
     terr, rel = site
-    inventory = field_inventory(terr, rel, Params(fragmentation=False, size_effect=0.4), TABLE)
-    result = cal.calibrate(terr, rel, inventory, "SIZE_EFFECT:0:0.8:0.2",
-                           params=Params(fragmentation=False), table=TABLE, repetitions=5,
-                           seed=1, aliases=MODEL_KEYS)
+    inventory = field_inventory(terr, rel, Params(fragmentation=False, size_effect=planted),
+                                TABLE)
+    return cal.calibrate(terr, rel, inventory, sweep, params=Params(fragmentation=False),
+                         table=TABLE, repetitions=5, seed=1, aliases=MODEL_KEYS)
+
+
+def test_a_sweep_over_a_parameter_key_recovers_the_planted_value(site):
+    result = size_effect_sweep(site, 0.4, "SIZE_EFFECT:0:0.8:0.2")
     assert result.axes[0].target == ("params", "size_effect")
     assert best_value(result) == pytest.approx(0.4)
     assert result.best_params.size_effect == pytest.approx(0.4)
@@ -161,3 +167,56 @@ def test_the_runout_error_per_run_pairs_each_field_stop_with_its_release_point()
                     .raw["runout_error"])
     with pytest.raises(ValueError, match="whole numbers"):
         cal.Inventory([1.0], [2.0], source_id=[1.5])
+
+
+def _result_at(sweep, best, params=None, table=TABLE):
+    """A CalibrationResult whose best set has the values `best` (axis column -> value): what
+    sweep_edges reads, without running the sets."""
+    axes = cal.parse_sweep(sweep, aliases=MODEL_KEYS)
+    params = Params() if params is None else params
+    values = [best[a.column] for a in axes]
+    best_params, best_table = cal.apply_set(axes, values, params, table)
+    row = {"set": 1, "score": 0.1}
+    row.update(best)
+    return cal.CalibrationResult(axes, [row], 0, best_params, best_table, [], None,
+                                 ["set"] + list(best) + ["score"])
+
+
+def test_a_best_value_at_the_edge_of_its_sweep_is_reported_with_the_next_value_out():
+    res = _result_at("rt[1]=0.85,0.9,0.95; friction[1]:0.2:0.4:0.1; SIZE_EFFECT=0.3",
+                     {"rt_1": 0.95, "friction_1": 0.2, "SIZE_EFFECT": 0.3})
+    edges = cal.sweep_edges(res)
+    assert [(e.axis.column, e.value, e.side) for e in edges] == [
+        ("rt_1", 0.95, "largest"), ("friction_1", 0.2, "smallest")]
+    assert edges[0].beyond == pytest.approx(1.0) and edges[1].beyond == pytest.approx(0.1)
+    assert "rt[1] = 0.95 is the largest value of its sweep" in edges[0].message()
+    assert "widen the sweep past 0.95" in edges[0].message()
+    # inside its sweep, or a sweep of one value: nothing to report
+    assert cal.sweep_edges(_result_at("rt[1]=0.85,0.9,0.95", {"rt_1": 0.9})) == []
+
+
+def test_an_edge_that_is_the_parameters_own_bound_is_not_reported():
+    # rt cannot exceed 1, rg70 and FRICTION_VARIATION cannot go below 0: the model's own
+    # validation (apply_set) says where a sweep cannot go further
+    res = _result_at("rt[1]=0.9,1.0; rg70[1]=0,0.01; FRICTION_VARIATION=0,0.3",
+                     {"rt_1": 1.0, "rg70_1": 0.0, "FRICTION_VARIATION": 0.0},
+                     table=CoverageTable([1], ["meadow"], [0.3], [0.8], [0.35], rg70=[0.0]))
+    assert cal.sweep_edges(res) == []
+    # the other end of the same sweeps can go further
+    res = _result_at("rt[1]=0.9,1.0; rg70[1]=0,0.01; FRICTION_VARIATION=0,0.3",
+                     {"rt_1": 0.9, "rg70_1": 0.01, "FRICTION_VARIATION": 0.3},
+                     table=CoverageTable([1], ["meadow"], [0.3], [0.8], [0.35], rg70=[0.0]))
+    assert [(e.axis.column, e.side, round(e.beyond, 9)) for e in cal.sweep_edges(res)] == [
+        ("rt_1", "smallest", 0.8), ("rg70_1", "largest", 0.02),
+        ("FRICTION_VARIATION", "largest", 0.6)]
+
+
+def test_a_planted_value_beyond_the_sweep_puts_the_best_set_on_its_edge(site):
+    result = size_effect_sweep(site, 0.6, "SIZE_EFFECT:0:0.4:0.2")
+    assert best_value(result) == pytest.approx(0.4)
+    (edge,) = cal.sweep_edges(result)
+    assert edge.side == "largest" and edge.beyond == pytest.approx(0.6)
+    # widened past it, the planted value wins and nothing is at an edge
+    wider = size_effect_sweep(site, 0.6, "SIZE_EFFECT:0.2:0.8:0.2")
+    assert best_value(wider) == pytest.approx(0.6)
+    assert cal.sweep_edges(wider) == []
