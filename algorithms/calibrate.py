@@ -269,7 +269,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         n_folds = len(set(source_folds.values()) | set(stop_folds.tolist())) if fold_field \
             else 0
         share = n_folds / (n_folds + 1.0)
-        options = dict(params=params, table=table, coverage=inputs.coverage,
+        options = dict(params=params, table=table, coverage=inputs.local_coverage,
                        default_class=inputs.default_class, repetitions=repetitions,
                        seed=inputs.seed)
         folds = None
@@ -293,7 +293,7 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         try:
             result = cal.calibrate(terrain, releases, inventory, axes, params=params,
-                                   table=table, coverage=inputs.coverage,
+                                   table=table, coverage=inputs.local_coverage,
                                    default_class=inputs.default_class, repetitions=repetitions,
                                    seed=inputs.seed, progress=progress)
         except Cancelled:

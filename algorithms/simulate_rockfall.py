@@ -522,7 +522,11 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
         engine, scheduler = getattr(self, "_engine", (0, ""))
         closers = []
+        # local runs take the coverage as mapped when it was checked (no run maps it again);
+        # the dask engine cuts the class raster itself into its windows
+        coverage = inputs.local_coverage
         if self.ENGINES[engine] == "dask":
+            coverage = inputs.coverage
             from ..rockfall import distributed as dist
             from ..rockgis_plugin.simulation_io import connect_dask
             client, closers = connect_dask(scheduler, feedback)
@@ -534,13 +538,13 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
                                                  **kwargs)
         try:
             return self._runs(simulate, Cancelled, derive_seed, terrain, inputs, trajectories,
-                              feedback)
+                              feedback, coverage)
         finally:
             for thing in closers:
                 thing.close()
 
     def _runs(self, simulate, Cancelled, derive_seed, terrain, inputs, trajectories,
-              feedback):
+              feedback, coverage):
         runs = []
         repetitions = inputs.repetitions
         for r in range(repetitions):
@@ -553,7 +557,7 @@ class SimulateRockfallAlgorithm(RockGISAlgorithm):
 
             if feedback.isCanceled():
                 raise self.cancelled()
-            kwargs = dict(coverage=inputs.coverage, table=inputs.table,
+            kwargs = dict(coverage=coverage, table=inputs.table,
                           trajectories=trajectories, default_class=inputs.default_class,
                           barriers=getattr(self, "_lines", None),
                           forest=getattr(self, "_forest", None))

@@ -83,7 +83,7 @@ from dataclasses import dataclass, field, fields as dc_fields
 import numpy as np
 
 from . import density as _density
-from .coverage import COEFFICIENTS, CoverageTable
+from .coverage import COEFFICIENTS, CoverageIndex, CoverageTable
 from .params import Params
 from .simulate import Cancelled
 from .statistics import weighted_centre
@@ -556,6 +556,15 @@ def release_centroid(releases):
     return weighted_centre(releases.x, releases.y, releases.volume)
 
 
+def index_coverage(coverage, table, default_class):
+    """A coverage raster as the CoverageIndex of ``table`` (mapped once for every run of a
+    sweep: its sets change coefficients, not classes); None and an index as they are."""
+    if coverage is None or isinstance(coverage, CoverageIndex):
+        return coverage
+    return (CoverageTable.default() if table is None else table).indexed(
+        np.asarray(coverage), default_class=default_class)
+
+
 def calibrate(terrain, releases, inventory, sweep, params=None, table=None, coverage=None,
               default_class=None, repetitions=1, seed=1, weights=None,
               percentages=INSIDE_PERCENTAGES, runner=None, progress=None, threads=None,
@@ -580,6 +589,7 @@ def calibrate(terrain, releases, inventory, sweep, params=None, table=None, cove
     sets = parameter_grid(axes)
     for values in sets:            # every set checked before any work
         apply_set(axes, values, params, table)
+    coverage = index_coverage(coverage, table, default_class)
     first = releases(derive_seed(seed, 0)) if callable(releases) else releases
     if release_xy is None:
         release_xy = release_centroid(first)
@@ -750,6 +760,8 @@ def cross_validate(terrain, releases, inventory, sweep, source_folds, inventory_
     axes = (parse_sweep(sweep, kwargs.get("aliases")) if isinstance(sweep, str)
             else list(sweep))
     options = {k: v for k, v in kwargs.items() if k not in ("aliases", "release_xy")}
+    options["coverage"] = index_coverage(options.get("coverage"), options.get("table"),
+                                         options.get("default_class"))
     percentages = options.get("percentages", INSIDE_PERCENTAGES)
     out = []
     for k, label in enumerate(labels):

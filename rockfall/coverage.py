@@ -317,6 +317,47 @@ class CoverageTable:
             out[~valid] = self.index_of(default_class)
         return np.ascontiguousarray(out)
 
+    def indexed(self, classes, valid=None, default_class=None):
+        """The :class:`CoverageIndex` of a class raster (index_raster, with its checks): what
+        simulate() takes instead of the raster, so that runs sharing one (repetitions,
+        batches, the sets of a calibration, which change coefficients, not classes) map it
+        once."""
+        return CoverageIndex(self.index_raster(classes, valid=valid,
+                                               default_class=default_class),
+                             tuple(int(c) for c in self.codes),
+                             None if default_class is None else int(default_class))
+
+
+class CoverageIndex:
+    """A coverage raster mapped to the positions of a table's classes (CoverageTable.indexed).
+
+    positions: int32 array, each cell's row in the table; codes: the table's class codes, in
+    order, the positions refer to; default_class: the class uncovered cells got (or None).
+    Valid for any table with the same codes in the same order (coefficients may differ)."""
+
+    def __init__(self, positions, codes, default_class=None):
+        self.positions = positions
+        self.codes = tuple(codes)
+        self.default_class = default_class
+        self.shape = positions.shape
+
+    def for_table(self, table, shape, default_class=None):
+        """The positions, for ``table`` on a DEM of ``shape``; ValueError when the index was
+        made for other classes, another grid or another default class."""
+        codes = tuple(int(c) for c in table.codes)
+        if codes != self.codes:
+            raise ValueError("coverage index: made for the classes {} of a coverage table, "
+                             "but this table has {}; index the raster with this table"
+                             .format(list(self.codes), list(codes)))
+        if tuple(self.shape) != tuple(shape):
+            raise ValueError(f"coverage raster: shape {self.shape} differs from the DEM's "
+                             f"{tuple(shape)}; resample it onto the DEM grid first")
+        if default_class is not None and self.default_class is not None \
+                and int(default_class) != self.default_class:
+            raise ValueError("coverage index: made with default class {}, asked for {}"
+                             .format(self.default_class, int(default_class)))
+        return self.positions
+
 
 def forest_value_error(column, value):
     """What is wrong with a stand value of `column` (FOREST), or "" (a number from 0 to its

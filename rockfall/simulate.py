@@ -18,7 +18,7 @@ import numpy as np
 
 from . import config
 from .accumulate import STOP_FIELDS, assemble, sums_of, hist_bins
-from .coverage import CoverageTable
+from .coverage import CoverageIndex, CoverageTable
 from .params import Params
 
 #: Stop status of a final piece, by code: stopped on the DEM, left the DEM over its edge or
@@ -166,6 +166,9 @@ def _validate(terrain, releases, params, coverage, table, default_class, barrier
         if default_class is None:
             default_class = int(table.codes[0])
         cls = np.full(terrain.shape, table.index_of(default_class), dtype=np.int32)
+    elif isinstance(coverage, CoverageIndex):
+        # mapped once for several runs (CoverageTable.indexed)
+        cls = coverage.for_table(table, terrain.shape, default_class)
     else:
         coverage = np.asarray(coverage)
         if coverage.shape != terrain.shape:
@@ -221,7 +224,9 @@ def simulate(terrain, releases, params=None, coverage=None, table=None, seed=1,
 
     terrain: rockfall.Terrain. releases: rockfall.Releases (one entry per block).
     params: rockfall.Params. coverage: class codes on the DEM grid (None: the whole DEM is
-    `default_class`, by default the table's first class). table: CoverageTable (default:
+    `default_class`, by default the table's first class), or their CoverageIndex
+    (CoverageTable.indexed: mapped once for runs that share them; valid for any table with
+    the same classes). table: CoverageTable (default:
     paper Table 1). seed: integer; fixes the run. progress: callable(fraction) called between
     chunks; returning True cancels (raises Cancelled). threads: numba threads (default: all).
     chunk_size: released blocks per chunk (default: adaptive, about a quarter second each;

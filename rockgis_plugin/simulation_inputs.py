@@ -234,7 +234,9 @@ class SimulationInputs:
     coverage: classes on the DEM grid (float array, NaN uncovered) or None; points: the
     release points (simulation_io.read_sources: arrays x, y, fid, source_id, n_blocks,
     volume, height, vx, vy, vz), used_fields: the names of their fields used; defaults: the
-    release defaults {"n_blocks", "volume", "height"}; ibsd: block volumes (m3) or None.
+    release defaults {"n_blocks", "volume", "height"}; ibsd: block volumes (m3) or None;
+    coverage_index: the coverage's rockfall.CoverageIndex for ``table`` (or None), which the
+    local runs take instead of ``coverage`` (mapped once, when it was checked).
     """
 
     params: object
@@ -249,6 +251,12 @@ class SimulationInputs:
     used_fields: list
     defaults: dict
     ibsd: object
+    coverage_index: object = None
+
+    @property
+    def local_coverage(self):
+        """What a local run takes as its coverage: the index (mapped once), else None."""
+        return self.coverage_index if self.coverage_index is not None else self.coverage
 
     @property
     def blocks_per_run(self):
@@ -300,7 +308,8 @@ def read_inputs(alg, parameters, context, feedback):
     if not dem_crs.isValid():
         dem_crs = dem_layer.crs()
     coverage_layer = alg.parameterAsRasterLayer(parameters, COVERAGE, context)
-    coverage = sio.prepare_coverage(coverage_layer, grid, table, default_class, feedback)
+    coverage, coverage_index = sio.prepare_coverage(coverage_layer, grid, table, default_class,
+                                                    feedback, indexed=True)
 
     sources = alg.parameterAsSource(parameters, SOURCES, context)
     if sources is None:
@@ -312,4 +321,4 @@ def read_inputs(alg, parameters, context, feedback):
                                            feedback=feedback)
     ibsd = read_ibsd(alg, parameters, context, feedback)
     return SimulationInputs(params, table, default_class, seed, repetitions, grid, dem_crs,
-                            coverage, points, used_fields, defaults, ibsd)
+                            coverage, points, used_fields, defaults, ibsd, coverage_index)

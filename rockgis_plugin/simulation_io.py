@@ -430,8 +430,12 @@ def connect_dask(scheduler, feedback):
     return client, closers
 
 
-def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COVERAGE"):
-    """Coverage classes on the DEM grid (float array, NaN where uncovered) after the checks.
+def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COVERAGE",
+                     indexed=False):
+    """Coverage classes on the DEM grid (float array, NaN where uncovered) after the checks;
+    with ``indexed``, (classes, their rockfall.CoverageIndex for ``table``): the check's
+    mapping, which simulate() takes instead of the classes so that no run maps them again
+    (None, None without a layer).
 
     The raster is resampled onto the DEM grid by nearest neighbour whatever its extent, cell
     size or CRS (warp_to_grid). DEM cells it does not cover get ``default_class``, and a
@@ -442,20 +446,21 @@ def prepare_coverage(layer, grid, table, default_class, feedback=None, name="COV
 
     if layer is None:
         check_default_class(table, default_class)
-        return None
+        return (None, None) if indexed else None
     classes, valid = warp_to_grid(layer, grid, resample="near", name=name)
     dem_cells = ~grid.nodata_mask
     uncovered = dem_cells & ~valid
     check_uncovered(layer, int(uncovered.sum()), int(dem_cells.sum()), table, default_class,
                     feedback, name)
-    try:
-        table.index_raster(classes, valid=valid & dem_cells, default_class=default_class)
-    except ValueError as err:
-        raise QgsProcessingException("{}: {}".format(name, err)) from err
     classes = np.where(valid & dem_cells, classes, np.nan)
     # Under DEM nodata no block ever moves; any known class keeps the model's check quiet.
     classes[grid.nodata_mask] = float(table.codes[0])
-    return classes
+    try:
+        # the check: the classes of the covered DEM cells (NaN ones get default_class)
+        index = table.indexed(classes, default_class=default_class)
+    except ValueError as err:
+        raise QgsProcessingException("{}: {}".format(name, err)) from err
+    return (classes, index) if indexed else classes
 
 
 # --- outputs ------------------------------------------------------------------------------------

@@ -378,3 +378,18 @@ def test_temporary_outputs_are_the_layers_loaded(run_alg, site, tmp_path):
     written = {res[k] for k in ("STOP_POINTS", "PASSAGE_FREQUENCY", "DENSITY_POLYGONS",
                                 "KINETIC_ENERGY", "PASSING_HEIGHT", "REACH_PROBABILITY")}
     assert loads == written
+
+
+def test_the_coverage_is_mapped_to_the_table_once_for_all_repetitions(
+        run_alg, site, tmp_path, monkeypatch):
+    # checked (every class in the table) and mapped to table rows once, when it is read: the
+    # runs take that mapping (rockfall.CoverageIndex), none maps the raster again
+    from rockgis.rockfall.coverage import CoverageTable
+    from rockgis_dev.kernel_cases import count_calls
+
+    calls = count_calls(monkeypatch, CoverageTable, "index_raster")
+    res = run_alg("simulaterockfall", base_params(site, tmp_path, "once", REPETITIONS=3,
+                                                  N_BLOCKS=2))
+    assert len(calls) == 1
+    _names, stops = data.read_features(res["STOP_POINTS"])
+    assert sorted({r[2]["run"] for r in stops}) == [1, 2, 3]

@@ -59,3 +59,17 @@ def assert_same_run(a, b):
         np.testing.assert_array_equal(a.stops[k], b.stops[k], err_msg=k)
     for name in a.RASTERS:
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+def count_calls(monkeypatch, owner, name):
+    """Count the calls of ``owner.name`` (a function or method) from now on, through
+    monkeypatch: returns the list that gets one entry per call."""
+    calls = []
+    original = getattr(owner, name)
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(owner, name, counted)
+    return calls
