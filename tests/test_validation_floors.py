@@ -100,3 +100,22 @@ def test_bootstrap_of_the_held_out_figures(rv):
     pooled = float(np.median(np.concatenate(errors)))
     assert 0.0 < lo < pooled < hi < 0.6
     assert rv.held_figures(_held(flags, errors))["runout_error"] == pytest.approx(pooled)
+
+
+def test_the_sweep_edge_warnings_of_the_calibration_reach_the_report(rv):
+    doc = {"log": {"info": [
+        "Best rt[1] = 0.95",
+        "Best set at the edge of the sweep: rt[1] = 0.95 is the largest value of its sweep "
+        "and 1 would be accepted: the score may improve beyond it; widen the sweep past 0.95.",
+        "  fold 2: best set at the edge of the sweep: rg20[1] = 0.05 is the largest value of "
+        "its sweep and 0.08 would be accepted: the score may improve beyond it; widen the "
+        "sweep past 0.05."]}}
+    doc["log"]["info"].append(doc["log"]["info"][2].replace("fold 2", "fold 3"))
+    lines = rv.edge_lines(doc)
+    assert len(lines) == 3 and lines[1].startswith("fold 2: ")
+    text = rv.edges_markdown(lines)
+    assert "\n| rt[1] | 0.95 | largest | 1 | all runs |\n" in text
+    assert text.endswith("\n| rg20[1] | 0.05 | largest | 0.08 | fold 2, fold 3 |")
+    assert "No best set" in rv.edges_markdown(rv.edge_lines({"log": {"info": ["Best x"]}}))
+    with pytest.raises(ValueError, match="unexpected rockgis:calibrate warning"):
+        rv.edges_markdown(["fold 1: best set at the edge of the sweep: something else"])

@@ -34,6 +34,7 @@ import argparse
 import json
 import math
 import pathlib
+import re
 import runpy
 import sys
 import tempfile
@@ -518,6 +519,7 @@ def main(argv=None):
         "top": sorted(table, key=lambda r: (r["score"], r["set"]))[:8], "plain": plain,
         "short_sim": float(np.mean(stops["runout_m"] < 50.0)),
         "short_obs": float(np.mean(obs_runout < 50.0)),
+        "edges": edge_lines(cal),
     }
     heldout = held_figures(held)
     summary["heldout"] = heldout
@@ -632,6 +634,45 @@ def _head(names):
     return "| {} |\n|{}|".format(" | ".join(names), "|".join("---" for _ in names))
 
 
+def edge_lines(doc):
+    """The warnings of a rockgis:calibrate run (its qgis_process document) about best sets at
+    the edge of the sweep, in the order logged."""
+    lines = []
+    for part in doc.get("log", {}).values():
+        for line in part if isinstance(part, list) else [part]:
+            if "at the edge of the sweep" in str(line):
+                lines.append(str(line).strip())
+    return lines
+
+
+_EDGE = re.compile(r"^(?:fold (?P<fold>\S+): best set at the edge of the sweep|Best set at the "
+                   r"edge of the sweep): (?P<name>\S+) = (?P<value>\S+) is the (?P<side>smallest|"
+                   r"largest) value of its sweep and (?P<beyond>\S+) would be accepted")
+
+
+def edges_markdown(lines):
+    """The table of best sets at the edge of the sweep (lines: edge_lines), one row per
+    parameter, value and edge with the calibrations (folds, all runs) that chose it."""
+    if not lines:
+        return ("No best set, of a fold or of all runs, lies at the edge of the sweep where "
+                "its parameter could go further.")
+    groups = {}
+    for line in lines:
+        m = _EDGE.match(line)
+        if m is None:
+            raise ValueError("unexpected rockgis:calibrate warning: " + line)
+        key = (m["name"], m["value"], m["side"], m["beyond"])
+        groups.setdefault(key, []).append("fold " + m["fold"] if m["fold"] else "all runs")
+    rows = "\n".join("| {} | {} | {} | {} | {} |".format(*key, ", ".join(who))
+                     for key, who in groups.items())
+    return ("**Best sets at the edge of the sweep.** rockgis:calibrate warns where a best "
+            "value is the smallest or largest of its sweep and the parameter could go "
+            "further: the score may improve beyond the sweep there, and the set is the best "
+            "of those run, not an optimum.\n\n"
+            "| parameter | best value | edge of the sweep | next value out | calibrations |\n"
+            "|---|---|---|---|---|\n" + rows)
+
+
 def render_markdown(s):
     b = s["best"]
     axes = s["axes"]
@@ -722,7 +763,8 @@ def render_markdown(s):
         n_close=sum(1 for e in ho["runout_errors"] if e < 0.10),
         cog_median=ho["cog_median"], floors=floors_markdown(s["floors"], ho, held),
         steadiness=steadiness_markdown(s["by_seed"], s["bootstrap"]), t_seeds=s["seeds_s"],
-        n_seeds=len(OTHER_SEEDS), other_seeds=", ".join(map(str, OTHER_SEEDS)))
+        n_seeds=len(OTHER_SEEDS), other_seeds=", ".join(map(str, OTHER_SEEDS)),
+        edges=edges_markdown(s.get("edges", [])))
 
 
 def steadiness_markdown(by_seed, boot):
@@ -862,6 +904,8 @@ were compared with those simulations.
 
 {fold_head}
 {fold_rows}
+
+{edges}
 
 Pooled over the six folds ({n_ho} observed stops, each scored against the model calibrated
 without it), against the targets set for this validation and against the model without
