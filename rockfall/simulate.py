@@ -731,13 +731,17 @@ def numba_threads():
 
 
 def _call(run_pieces, todo, kernel_args, wave, arenas, spawn):
+    from .kernel.propagate import split_tuple
+
     p_arena, c_arena, v_arena, x_arena = arenas
-    run_pieces(todo, kernel_args[0], wave.tasks, *kernel_args[1:],
-               (wave.p_off,) + tuple(p_arena.arrays),
-               (wave.c_off, wave.c_cap) + tuple(c_arena.arrays),
-               (wave.v_off, wave.v_cap) + tuple(v_arena.arrays),
+    seed, roots, ground, fences, stand, prm = kernel_args
+    # tuples of at most four arrays: the dispatcher types those from its cache (run_pieces)
+    run_pieces(todo, seed, wave.tasks, roots, *split_tuple(ground, 2), fences, stand, prm,
+               *split_tuple((wave.p_off,) + tuple(p_arena.arrays), 4),
+               *split_tuple((wave.c_off, wave.c_cap) + tuple(c_arena.arrays), 2),
+               *split_tuple((wave.v_off, wave.v_cap) + tuple(v_arena.arrays), 2),
                (wave.x_off, wave.x_cap, x_arena.rows())
-               if kernel_args[3] is not None or kernel_args[4] is not None else None,
+               if fences is not None or stand is not None else None,
                (wave.s_off, wave.s_cap, spawn.rows()), wave.counts)
 
 

@@ -2330,10 +2330,17 @@ def simulate_piece(t, seed, tasks, roots, ground, fences, forest, prm, stops, ce
 
 
 @njit(parallel=True, nogil=True, cache=True)
-def run_pieces(todo, seed, tasks, roots, ground, fences, forest, prm, stops, cells, verts,
-               crosses, spawn, counts):
+def run_pieces(todo, seed, tasks, roots, ground_a, ground_b, fences, forest, prm, stops_a,
+               stops_b, stops_c, stops_d, cells_a, cells_b, verts_a, verts_b, crosses, spawn,
+               counts):
     """Propagate the pieces of the tasks listed in `todo` (rows of `tasks`), in parallel;
     every task writes only into its own slices and row of `counts` (C_* columns).
+
+    The tuples of more than four arrays come in parts of at most four (ground = ground_a +
+    ground_b, stops = stops_a + ... + stops_d, cells = cells_a + cells_b, verts = verts_a +
+    verts_b; see split_tuple): numba's dispatcher finds the type of a tuple argument in its
+    cache only when the tuple's fingerprint is short (four arrays); it types a longer one in
+    Python at every call (0.35 ms a call for these four, a tenth of a small run's time).
 
     tasks: one row per piece (S_* columns: its state at release or birth, its released
     block, its budget of final pieces);
@@ -2358,6 +2365,19 @@ def run_pieces(todo, seed, tasks, roots, ground, fences, forest, prm, stops, cel
     tree-impact records (X_LINE TREE_RECORD); None without lines and trees;
     spawn = (s_off, s_cap, rows): its slice of rows (S_* columns) for the fragments it breaks
     into."""
+    ground = ground_a + ground_b
+    stops = stops_a + stops_b + stops_c + stops_d
+    cells = cells_a + cells_b
+    verts = verts_a + verts_b
     for k in prange(todo.size):
         simulate_piece(todo[k], seed, tasks, roots, ground, fences, forest, prm, stops, cells,
                        verts, crosses, spawn, counts)
+
+
+def split_tuple(items, parts):
+    """``items`` (a tuple) as ``parts`` tuples of at most four items each, in order (the
+    arguments of run_pieces)."""
+    if len(items) > 4 * parts:
+        raise ValueError("split_tuple: {} items do not fit {} tuples of 4".format(
+            len(items), parts))
+    return tuple(tuple(items[4 * k:4 * k + 4]) for k in range(parts))

@@ -126,3 +126,30 @@ def test_released_arena_reserves_afresh():
     assert arena.used == 0 and all(a.size == 0 for a in arena.arrays)
     off = arena.reserve([5])
     assert off[0] == 0 and arena.used == 5 and arena.arrays[0].size >= 8
+
+
+def test_the_kernel_call_is_typed_from_numbas_cache(monkeypatch):
+    # numba's dispatcher types a tuple argument from its cache only when the tuple is short
+    # (about four arrays): longer ones went through Python's typeof at every call, 0.35 ms a
+    # call. run_pieces takes its long tuples in parts (propagate.split_tuple): none of its
+    # arguments is typed in Python once the kernel is compiled (in a run with barriers or
+    # evaluation lines, their 6-tuple still is: one typeof a call)
+    import numba.core.dispatcher as dispatcher
+
+    from rockgis.rockfall import Releases, Params, simulate
+    from rockgis.rockfall.kernel.propagate import split_tuple
+    from rockgis_dev.kernel_cases import bumpy_slope, count_calls
+
+    assert split_tuple(tuple(range(6)), 2) == ((0, 1, 2, 3), (4, 5))
+    assert split_tuple((1,), 2) == ((1,), ())
+    with pytest.raises(ValueError, match="9 items do not fit 2 tuples"):
+        split_tuple(tuple(range(9)), 2)
+    terr = bumpy_slope()
+    rel = Releases(np.linspace(40.0, 120.0, 6), terr.y_max - 8.0, 2.0, 2.0)
+    for params in (Params(fragmentation=False), Params(energy_threshold_kj=1.0)):
+        simulate(terr, rel, params, seed=1)          # compiled (or loaded) here
+        calls = count_calls(monkeypatch, dispatcher.Dispatcher, "typeof_pyval")
+        res = simulate(terr, rel, params, seed=2)
+        assert len(calls) == 0
+        monkeypatch.undo()
+    assert res.summary["breakages"] > 0
