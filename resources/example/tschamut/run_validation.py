@@ -351,16 +351,22 @@ def fold_inputs(work, calibrated, fold_row, axes):
     return values
 
 
-def simulate_and_compare(qp, work, name, values, sources, obs):
-    """simulaterockfall with ``values`` on ``sources`` (a layer URI), and its comparison with
-    the observed stops ``obs`` (a dict of arrays of the same runs)."""
+def output_paths(work, name):
+    """simulaterockfall's outputs as files of ``work`` named after ``name``."""
     out = {}
     for key in ("STOP_POINTS", "DENSITY_POLYGONS"):
         out[key] = str(work / "{}_{}.gpkg".format(name, key.lower()))
     for key in ("PASSAGE_FREQUENCY", "KINETIC_ENERGY", "PASSING_HEIGHT", "REACH_PROBABILITY"):
         out[key] = str(work / "{}_{}.tif".format(name, key.lower()))
+    return out
+
+
+def simulate_and_compare(qp, work, name, values, sources, obs):
+    """simulaterockfall with ``values`` on ``sources`` (a layer URI), and its comparison with
+    the observed stops ``obs`` (a dict of arrays of the same runs)."""
     sim = qp.run("simulaterockfall", DEM=str(HERE / "dem.tif"), SOURCES=sources, **values,
-                 DENSITY_PERCENTAGES=",".join(str(p) for p in PERCENTAGES), **out)
+                 DENSITY_PERCENTAGES=",".join(str(p) for p in PERCENTAGES),
+                 **output_paths(work, name))
     stops = read_points(sim["results"]["STOP_POINTS"].split("|")[0],
                         ["source_id", "run", "volume_m3", "runout_m", "status"])
     stops["status"] = np.asarray(stops["status"])
@@ -388,7 +394,7 @@ def main(argv=None):
                         help="folder of validation.md and images/ (default: %(default)s)")
     args = parser.parse_args(argv)
     register_package()
-    from rockgis_dev.qgis_process_runner import QgisProcess
+    from rockgis_dev.qgis_process_runner import QgisProcess, stable_plugins_dir
 
     docs = pathlib.Path(args.docs)
     images = docs / "images"
@@ -397,12 +403,20 @@ def main(argv=None):
     start_table = work / "meadow.csv"
     start_table.write_text(",".join(START_COLUMNS) + "\n" + ",".join(map(str, START_ROW))
                            + "\n", encoding="utf-8")
-    qp = QgisProcess(str(work / "qgis_process"), plugin_source=REPO_ROOT)
+    # the plugin at the same path from run to run (numba keys the kernel's cache on it), as
+    # the tests and the demo have it
+    qp = QgisProcess(str(work / "qgis_process"), plugin_source=REPO_ROOT,
+                     plugins_dir=stable_plugins_dir(REPO_ROOT, work / "plugins"))
     qp.enable()
 
     sources = str(HERE / "release_points.gpkg")
     common = {"DEM": str(HERE / "dem.tif"), "SOURCES": sources, "DEFAULT_CLASS": 1,
               "FRAGMENTATION": False}
+    # ---- 0. the kernel loaded (compiled on the first run from this clone), timed apart ----
+    t0 = time.perf_counter()
+    qp.run("simulaterockfall", **common, COVERAGE_TABLE=str(start_table),
+           **output_paths(work, "warmup"))
+    t_warm = time.perf_counter() - t0
     # ---- 1. calibration, cross-validated on the folds, then on all runs ---------------------
     t0 = time.perf_counter()
     cal = qp.run("calibrate", **common, COVERAGE_TABLE=str(start_table),
@@ -509,6 +523,7 @@ def main(argv=None):
 
     summary = {
         "best": best, "sets": len(table), "axes": axes, "calibration_s": t_cal,
+        "warmup_s": t_warm,
         "folds_s": t_folds, "rerun_s": t_sim, "fit": fit, "held": held,
         "ks_own": ks(sim_runout, obs_runout), "left": left, "lat_obs": lat_obs,
         "lat_sim": lat_sim, "stopped": int(keep.sum()), "pieces": int(stops["x"].size),
@@ -735,6 +750,7 @@ def render_markdown(s):
     return VALIDATION_MD.format(
         n_sim=s["sets"] * REPETITIONS * (len(held) + 1),
         sweep=SWEEP, sets=s["sets"], reps=REPETITIONS, seed=SEED, t_cal=s["calibration_s"],
+        t_warm=s.get("warmup_s", float("nan")),
         t_folds=s["folds_s"], t_sim=s["rerun_s"], n_folds=len(held), axis_head=axis_head,
         axis_rule="|".join("---" for _ in axes), fold_rows=fold_rows, fold_head=fold_head,
         runs_head=runs_head, targets=targets,
@@ -933,7 +949,9 @@ the fold table): 15 runs identify a set only loosely.
    ({sets} sets), {reps} runs per set, seed {seed}, `FOLD_FIELD = fold` ({n_folds} folds).
    It ran the sweep {n_folds} + 1 times ({n_sim} simulations): once per fold on the others, and
    once on all runs for `calibrated.json`. Time: **{t_cal:.0f} s** on this 2-core machine
-   (through `qgis_process`, including its start-up).
+   (through `qgis_process`, including its start-up), after one small `simulaterockfall` run
+   that loaded the kernel ({t_warm:.0f} s; it compiles the kernel on the first run from a
+   clone).
 2. `rockgis:simulaterockfall` for each fold with its best set on its own release points (a
    subset of the layer): {t_folds:.0f} s for the six; the same with {n_seeds} other seeds
    ({other_seeds}): {t_seeds:.0f} s.
@@ -1070,9 +1088,10 @@ measured, not swept), and more runs per block.
 ## Running time and parallelism
 
 The calibration ran {sets} sets x {reps} runs x ({n_folds} folds + all runs) = {n_sim}
-simulations of 15-18 blocks in {t_cal:.0f} s through `qgis_process`; the first run on a
-machine adds 20-40 s to compile the kernel. The sets run one after another; every simulation
-uses both cores through numba's threads (pieces spread over the threads).
+simulations of 15-18 blocks in {t_cal:.0f} s through `qgis_process`, the kernel already
+loaded (the first run from a clone compiles it first: 30-60 s). The sets run one after
+another; every simulation uses both cores through numba's threads (pieces spread over the
+threads).
 `rockfall.calibration.calibrate` (and `cross_validate`) take a `runner` argument, the hook for
 a distributed (Dask) engine that evaluates the sets on other machines.
 """
