@@ -304,22 +304,26 @@ class CalibrateAlgorithm(RockGISAlgorithm):
 
         # ---- outputs -------------------------------------------------------------------
         best = result.best_row
+        # best values at the edge of their sweep, of the run on all runs and of every fold
+        # (for the log and the report)
+        edges = cal.sweep_edges(result)
+        fold_edges = {f.fold: cal.sweep_edges(f.train) for f in folds or ()}
         results = {self.TABLE: self._write_table(parameters, context, result, inputs.dem_crs)}
         results.update(self._write_best(parameters, context, result, inputs))
         if folds is not None:
             dest = self._write_folds(parameters, context, result, folds, inputs.dem_crs)
             if dest is not None:
                 results[self.FOLDS] = dest
-            self._log_folds(feedback, folds)
+            self._log_folds(feedback, folds, fold_edges)
         report_path = self.parameterAsFileOutput(parameters, self.REPORT, context)
         if report_path:
             self._write_report(report_path, parameters, context, result, inputs, inventory,
-                               volume_field, len(sets), folds)
+                               volume_field, len(sets), folds, edges, fold_edges)
             results[self.REPORT] = report_path
 
         for axis in result.axes:
             feedback.pushInfo("Best {} = {:g}".format(axis.name, best[axis.column]))
-        for edge in cal.sweep_edges(result):
+        for edge in edges:
             feedback.pushWarning("Best set at the edge of the sweep: {}.".format(edge.message()))
         feedback.pushInfo("Best set {} of {}: score {:.4g}; c.o.g. distance {:.2f} m, runout "
                           "KS {:.3f}, inside 80 % {:.2f}, inside 95 % {:.2f}. Done in {:.1f} s."
@@ -401,14 +405,15 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         return dest
 
     @staticmethod
-    def _log_folds(feedback, folds):
-        """The training and held-out figures side by side, fold by fold and their medians."""
+    def _log_folds(feedback, folds, fold_edges):
+        """The training and held-out figures side by side, fold by fold and their medians,
+        with each fold's best values at the edge of its sweep (fold_edges, by fold label)."""
         from ..rockfall import calibration as cal
 
         feedback.pushInfo("Cross-validation (training folds | fold left out):")
         for fold in folds:
             best = fold.train.best_row
-            for edge in cal.sweep_edges(fold.train):
+            for edge in fold_edges[fold.fold]:
                 feedback.pushWarning("  fold {:g}: best set at the edge of the sweep: {}."
                                      .format(fold.fold, edge.message()))
             feedback.pushInfo(
@@ -448,8 +453,10 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         return results
 
     def _write_report(self, path, parameters, context, result, inputs, inventory,
-                      volume_field, n_sets, folds=None):
-        """The HTML report, with the best set's 50, 80 and 95 % density polygons."""
+                      volume_field, n_sets, folds=None, edges=(), fold_edges=None):
+        """The HTML report, with the best set's 50, 80 and 95 % density polygons; edges,
+        fold_edges: rockfall.calibration.sweep_edges of the run on all runs and of every fold
+        (by fold label)."""
         from ..rockfall import calibration as cal
         from ..rockgis_plugin import calibration_io as cio
         from ..rockgis_plugin.density import density_polygons
@@ -469,9 +476,9 @@ class CalibrateAlgorithm(RockGISAlgorithm):
         rings = cio.geometry_rings([p["geometry"] for p in polys])
         report = cio.build_report(result, inventory, result.release_xy, rings,
                                   "RockGIS calibration", settings)
-        edges = [("all runs", e) for e in cal.sweep_edges(result)]
-        edges += [("fold {:g}".format(f.fold), e) for f in folds or ()
-                  for e in cal.sweep_edges(f.train)]
+        edges = [("all runs", e) for e in edges]
+        edges += [("fold {:g}".format(fold), e) for fold, found in (fold_edges or {}).items()
+                  for e in found]
         if edges:
             report.heading("Best sets at the edge of the sweep")
             report.paragraph(

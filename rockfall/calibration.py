@@ -562,7 +562,7 @@ def index_coverage(coverage, table, default_class):
     if coverage is None or isinstance(coverage, CoverageIndex):
         return coverage
     return (CoverageTable.default() if table is None else table).indexed(
-        np.asarray(coverage), default_class=default_class)
+        coverage, default_class=default_class)
 
 
 def calibrate(terrain, releases, inventory, sweep, params=None, table=None, coverage=None,

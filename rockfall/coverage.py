@@ -339,7 +339,10 @@ class CoverageIndex:
         self.positions = positions
         self.codes = tuple(codes)
         self.default_class = default_class
-        self.shape = positions.shape
+
+    @property
+    def shape(self):
+        return self.positions.shape
 
     def for_table(self, table, shape, default_class=None):
         """The positions, for ``table`` on a DEM of ``shape``; ValueError when the index was

@@ -255,7 +255,8 @@ class SimulationInputs:
 
     @property
     def local_coverage(self):
-        """What a local run takes as its coverage: the index (mapped once), else None."""
+        """What a local run takes as its coverage: the index (mapped once) if there is one,
+        else ``coverage``."""
         return self.coverage_index if self.coverage_index is not None else self.coverage
 
     @property
